@@ -41,7 +41,9 @@ pub enum LtiError {
         ts: f64,
     },
     /// A discrete-time model has no sample time and none was supplied.
-    #[error("plant {name:?} is discrete-time but has no sample time (sample_time: null); supply one")]
+    #[error(
+        "plant {name:?} is discrete-time but has no sample time (sample_time: null); supply one"
+    )]
     MissingSampleTime {
         /// Name of the plant.
         name: String,
@@ -131,6 +133,23 @@ pub enum LtiError {
         method: &'static str,
         /// Iterations spent.
         iterations: usize,
+    },
+    /// A numerical result overflowed (an entry became infinite or NaN).
+    #[error("{operation} overflowed: the result has non-finite entries")]
+    Overflow {
+        /// What was computed.
+        operation: &'static str,
+    },
+    /// A Tustin prewarp frequency is not usable with this sample time: it must be
+    /// positive, finite and below the Nyquist frequency π/T.
+    #[error(
+        "prewarp frequency {omega} rad/s is invalid for sample time {ts} s: need 0 < omega < pi/T"
+    )]
+    InvalidPrewarp {
+        /// The prewarp frequency in rad/s.
+        omega: f64,
+        /// The sample time in seconds.
+        ts: f64,
     },
 }
 

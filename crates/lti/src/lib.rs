@@ -7,11 +7,19 @@
 //! # References
 //! - method.md §1 (plant) and §3 (Tustin map) of this project.
 //! - F. Leibfritz, *COMPleib*, Universität Trier, 2004.
+//! - N. J. Higham, "The scaling and squaring method for the matrix exponential revisited",
+//!   SIAM J. Matrix Anal. Appl. 26(4), 2005.
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod error;
+pub mod expm;
+#[allow(dead_code)] // helpers for the discretisation module still to come
+mod linalg;
 pub mod model;
 
+pub use analysis::{eigenvalues, spectral_abscissa, spectral_radius};
 pub use error::{LtiError, Result};
+pub use expm::{expm, expm_into, ExpmWorkspace};
 pub use model::{Plant, PlantDims, PlantMatrices, StateSpace, TimeDomain};
 pub use num_complex::Complex64;
