@@ -1,2 +1,36 @@
-//! LMI modelling over clarabel and certified H-infinity state-feedback synthesis for s2c
+//! # s2c-lmi
+//!
+//! A small LMI modelling layer over clarabel, and certified H∞ state-feedback synthesis
+//! (the Solv role of s2c) on top of it.
+//!
+//! - [`expr`]: decision variables and affine matrix expressions;
+//! - [`problem`]: LMI problems, their lowering to clarabel's PSD-triangle cones, and
+//!   the typed solve status;
+//! - [`synthesis`]: the bounded-real-lemma synthesis of method.md §2;
+//! - [`certificate`]: the independent re-check of a returned design.
+//!
+//! By default clarabel's dense linear algebra runs on `s2c-lapack-faer` (pure Rust, no
+//! native library). The `system-blas` feature leaves the BLAS/LAPACK symbols to a library
+//! the user links (for example OpenBLAS through `blas-src`/`lapack-src` features of their
+//! own).
+//!
+//! # References
+//! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
+//! - method.md §2 of this project (the synthesis LMI).
 #![warn(missing_docs)]
+
+pub mod error;
+pub mod expr;
+pub mod problem;
+
+pub use error::{LmiError, Result};
+pub use expr::{FullVar, MatExpr, Scalar, SymmetricVar};
+pub use problem::{LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
+pub mod certificate;
+pub mod synthesis;
+
+pub use certificate::{check_certificate, Certificate};
+pub use synthesis::{
+    hinf_state_feedback, DiscreteGain, HinfOptions, StateFeedbackDesign, Synthesis,
+};
+mod lti_compat;

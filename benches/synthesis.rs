@@ -1,0 +1,76 @@
+//! Criterion benchmarks of H∞ state-feedback synthesis (build the LMI, solve it with
+//! clarabel, recover K), end to end as a user calls it.
+//!
+//! Groups: `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
+//! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = nw = 2, z = [x; u]).
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use faer::Mat;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use s2c::lmi::{hinf_state_feedback, HinfOptions};
+use s2c::lti::{compleib, Plant, PlantMatrices, TimeDomain};
+
+fn random_plant(nx: usize, seed: u64) -> Plant {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (nu, nw) = (2, 2);
+    let mut r = |rows: usize, cols: usize| Mat::from_fn(rows, cols, |_, _| rng.gen_range(-1.0..1.0));
+    let a = r(nx, nx);
+    let b = r(nx, nu);
+    let b1 = r(nx, nw);
+    let c = r(1, nx);
+    let nz = nx + nu;
+    let c1 = Mat::from_fn(nz, nx, |i, j| if i == j { 1.0 } else { 0.0 });
+    let d12 = Mat::from_fn(nz, nu, |i, j| if i == nx + j { 1.0 } else { 0.0 });
+    Plant::new(
+        format!("random{nx}"),
+        PlantMatrices {
+            a,
+            b1,
+            b,
+            c1,
+            c,
+            d11: Mat::zeros(nz, nw),
+            d12,
+            d21: Mat::zeros(1, nw),
+            d22: Mat::zeros(1, nu),
+        },
+        TimeDomain::Continuous,
+    )
+    .expect("random plant is well formed")
+}
+
+fn bench_compleib(c: &mut Criterion) {
+    for (group, opts) in [
+        ("brl", HinfOptions::default()),
+        ("brl_alpha", HinfOptions::from_settling_time(10.0).unwrap()),
+    ] {
+        let mut g = c.benchmark_group(group);
+        g.sample_size(20);
+        for name in compleib::names() {
+            let plant = compleib::plant(name).unwrap();
+            g.bench_with_input(BenchmarkId::from_parameter(name), &plant, |bch, p| {
+                bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
+            });
+        }
+        g.finish();
+    }
+}
+
+fn bench_random(c: &mut Criterion) {
+    let mut g = c.benchmark_group("brl_random");
+    g.sample_size(10);
+    let opts = HinfOptions::default();
+    for nx in [4, 8, 16, 32] {
+        let plant = random_plant(nx, 7);
+        g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
+            bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_compleib, bench_random);
+criterion_main!(benches);

@@ -1,0 +1,246 @@
+//! Independent check of a synthesis certificate (method.md §4).
+//!
+//! At the returned `(X, Y)` and in plain f64, independent of the solver and of the LMI
+//! modelling layer:
+//!
+//! ```text
+//! X ≻ 0                                   (Cholesky of X)
+//! −Ψ(X, Y, γ′) ≻ 0                        (Cholesky, with the plant's true D11)
+//! −(He(A X + B Y) + 2 α X) ≻ 0            (Cholesky, when α is set)
+//! ```
+//!
+//! The certified level γ_c is the smallest γ′ ≥ γ, found by bisection up to γ·(1 + 1e-3),
+//! for which the first two factor. Ψ depends on γ′ only through its −γ′I blocks, so γ_c
+//! exists whenever `He(A X + B Y) ≺ 0` and γ′ is large enough; a point that needs more
+//! than γ·(1 + 1e-3) is refused. Eigenvalues are computed only to report margins.
+//!
+//! A certificate from the LMI alone is not enough to call a design certified: the
+//! H∞ norm of the closed loop must also be recomputed by an independent algorithm and
+//! satisfy `‖T_zw‖∞ ≤ γ_c (1 + 1e-8)`. That is the seam [`Certificate::with_hinf_norm`]:
+//! until it is called, `certified` is `false` with the reason "H∞ norm not recomputed".
+//! The verification crate calls it with its Hamiltonian norm.
+//!
+//! A design made on the Tustin image of a discrete plant certifies the image only
+//! (method.md §3): `certified_image` may be true, `certified` stays false.
+//!
+//! # References
+//! - method.md §3–§4 of this project.
+//! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
+
+use faer::{Mat, MatRef, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::synthesis::StateFeedbackDesign;
+
+/// How far above the solver's γ the certified level may be sought.
+pub const GAMMA_SEARCH_FACTOR: f64 = 1e-3;
+/// Relative tolerance of the H∞ cross-check `‖T_zw‖∞ ≤ γ_c (1 + tol)`.
+pub const HINF_CHECK_TOL: f64 = 1e-8;
+
+/// The result of checking a design's certificate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Certificate {
+    /// γ as the solver returned it.
+    pub gamma: f64,
+    /// The certified level γ_c ≥ γ, if the checks pass.
+    pub gamma_certified: Option<f64>,
+    /// λ_max(Ψ) at the solver's γ (negative when the LMI holds there).
+    pub psi_max_eig: f64,
+    /// λ_min(X).
+    pub x_min_eig: f64,
+    /// λ_max(He(A X + B Y) + 2 α X), when α is set.
+    pub decay_max_eig: Option<f64>,
+    /// The LMI checks (Cholesky) passed on the plant the LMI was solved on.
+    pub lmi_checks_passed: bool,
+    /// The recomputed ‖T_zw‖∞ of the synthesis plant's closed loop, once supplied.
+    pub hinf_recomputed: Option<f64>,
+    /// The LMI and the recomputed norm certify the synthesis plant (for a discrete plant,
+    /// its Tustin image).
+    pub certified_image: bool,
+    /// The design is certified for the plant it was asked for.
+    pub certified: bool,
+    /// Why `certified` is false (or a note when true).
+    pub reason: Option<String>,
+}
+
+fn sym_min_max(m: MatRef<'_, f64>) -> (f64, f64) {
+    match m.self_adjoint_eigenvalues(Side::Lower) {
+        Ok(ev) if !ev.is_empty() => (ev[0], ev[ev.len() - 1]),
+        _ => (f64::NAN, f64::NAN),
+    }
+}
+
+fn is_pd(m: MatRef<'_, f64>) -> bool {
+    m.llt(Side::Lower).is_ok()
+}
+
+/// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, with the given D11.
+pub fn psi_matrix(
+    a: MatRef<'_, f64>,
+    b1: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c1: MatRef<'_, f64>,
+    d11: MatRef<'_, f64>,
+    d12: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+    y: MatRef<'_, f64>,
+    gamma: f64,
+) -> Mat<f64> {
+    let (nx, nw, nz) = (a.nrows(), b1.ncols(), c1.nrows());
+    let axby = a * x + b * y;
+    let cz = c1 * x + d12 * y;
+    let m = nx + nw + nz;
+    let mut psi = Mat::<f64>::zeros(m, m);
+    for j in 0..nx {
+        for i in 0..nx {
+            psi[(i, j)] = axby[(i, j)] + axby[(j, i)];
+        }
+    }
+    for j in 0..nw {
+        for i in 0..nx {
+            psi[(i, nx + j)] = b1[(i, j)];
+            psi[(nx + j, i)] = b1[(i, j)];
+        }
+        psi[(nx + j, nx + j)] = -gamma;
+    }
+    for i in 0..nz {
+        for j in 0..nx {
+            psi[(nx + nw + i, j)] = cz[(i, j)];
+            psi[(j, nx + nw + i)] = cz[(i, j)];
+        }
+        for j in 0..nw {
+            psi[(nx + nw + i, nx + j)] = d11[(i, j)];
+            psi[(nx + j, nx + nw + i)] = d11[(i, j)];
+        }
+        psi[(nx + nw + i, nx + nw + i)] = -gamma;
+    }
+    psi
+}
+
+/// Checks the LMI certificate of `design` at its returned (X, Y) (module docs).
+///
+/// `certified` stays `false` until [`Certificate::with_hinf_norm`] supplies the
+/// recomputed norm.
+pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
+    let p = &design.synthesis_plant;
+    let (x, y, gamma) = (design.x.as_ref(), design.y.as_ref(), design.gamma);
+    let psi_at = |g: f64| psi_matrix(p.a(), p.b1(), p.b(), p.c1(), p.d11(), p.d12(), x, y, g);
+
+    let (x_min_eig, _) = sym_min_max(x);
+    let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());
+    let x_pd = is_pd(x);
+    let neg_pd = |g: f64| is_pd((-psi_at(g)).as_ref());
+
+    let mut reasons = Vec::new();
+    if !x_pd {
+        reasons.push(format!("X is not positive definite (λ_min = {x_min_eig:.3e})"));
+    }
+    let gamma_certified = if !x_pd || !(gamma.is_finite() && gamma > 0.0) {
+        None
+    } else if neg_pd(gamma) {
+        Some(gamma)
+    } else {
+        let hi0 = gamma * (1.0 + GAMMA_SEARCH_FACTOR);
+        if neg_pd(hi0) {
+            let (mut lo, mut hi) = (gamma, hi0);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if neg_pd(mid) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            Some(hi)
+        } else {
+            reasons.push(format!(
+                "−Ψ is not positive definite for any γ′ ≤ γ·(1 + {GAMMA_SEARCH_FACTOR:e}) \
+                 (λ_max(Ψ) at γ = {psi_max_eig:.3e})"
+            ));
+            None
+        }
+    };
+
+    let decay_max_eig = match design.decay_rate {
+        Some(alpha) => {
+            let axby = p.a() * x + p.b() * y;
+            let n = x.nrows();
+            let m = Mat::from_fn(n, n, |i, j| {
+                axby[(i, j)] + axby[(j, i)] + 2.0 * alpha * x[(i, j)]
+            });
+            let (_, max) = sym_min_max(m.as_ref());
+            if !is_pd((-&m).as_ref()) {
+                reasons.push(format!(
+                    "the decay-rate LMI He(AX + BY) + 2αX ≺ 0 fails (λ_max = {max:.3e})"
+                ));
+            }
+            Some(max)
+        }
+        None => None,
+    };
+
+    let lmi_checks_passed = reasons.is_empty() && gamma_certified.is_some();
+    if lmi_checks_passed {
+        reasons.push("H∞ norm not recomputed".into());
+    }
+    Ok(Certificate {
+        gamma,
+        gamma_certified,
+        psi_max_eig,
+        x_min_eig,
+        decay_max_eig,
+        lmi_checks_passed,
+        hinf_recomputed: None,
+        certified_image: false,
+        certified: false,
+        reason: Some(reasons.join("; ")),
+    })
+}
+
+impl Certificate {
+    /// Completes the certificate with the independently recomputed `‖T_zw‖∞` of the
+    /// synthesis plant's closed loop `(A + BK, B1, C1 + D12 K, D11)`.
+    ///
+    /// `discrete_plant` says the design was made on a Tustin image; then at most
+    /// `certified_image` becomes true (method.md §3).
+    pub fn with_hinf_norm(mut self, hinf: f64, discrete_plant: bool) -> Self {
+        self.hinf_recomputed = Some(hinf);
+        let mut reasons = Vec::new();
+        let norm_ok = match self.gamma_certified {
+            Some(gc) => {
+                let ok = hinf.is_finite() && hinf <= gc * (1.0 + HINF_CHECK_TOL);
+                if !ok {
+                    reasons.push(format!(
+                        "recomputed ‖T_zw‖∞ = {hinf:.10e} exceeds γ_c = {gc:.10e}"
+                    ));
+                }
+                ok
+            }
+            None => false,
+        };
+        if !self.lmi_checks_passed {
+            if let Some(r) = &self.reason {
+                reasons.insert(0, r.clone());
+            }
+        }
+        self.certified_image = self.lmi_checks_passed && norm_ok;
+        self.certified = self.certified_image && !discrete_plant;
+        if self.certified_image && discrete_plant {
+            reasons.push(
+                "designed on the Tustin image: the LMI certifies the continuous image only; \
+                 the discrete loop is verified, not LMI-certified"
+                    .into(),
+            );
+        }
+        self.reason = if reasons.is_empty() {
+            None
+        } else {
+            Some(reasons.join("; "))
+        };
+        self
+    }
+}
