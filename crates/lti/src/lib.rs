@@ -14,6 +14,7 @@
 pub mod analysis;
 pub mod error;
 pub mod expm;
+pub mod json;
 #[allow(dead_code)] // helpers for the discretisation module still to come
 mod linalg;
 pub mod model;
@@ -21,5 +22,6 @@ pub mod model;
 pub use analysis::{eigenvalues, spectral_abscissa, spectral_radius};
 pub use error::{LtiError, Result};
 pub use expm::{expm, expm_into, ExpmWorkspace};
+pub use json::PlantReadOptions;
 pub use model::{Plant, PlantDims, PlantMatrices, StateSpace, TimeDomain};
 pub use num_complex::Complex64;

@@ -273,6 +273,8 @@ pub struct PlantMatrices {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
     name: String,
+    source: Option<String>,
+    description: Option<String>,
     time: TimeDomain,
     a: Mat<f64>,
     b1: Mat<f64>,
@@ -311,6 +313,8 @@ impl Plant {
         time.validate()?;
         Ok(Self {
             name: name.into(),
+            source: None,
+            description: None,
             time,
             a: m.a,
             b1: m.b1,
@@ -327,6 +331,14 @@ impl Plant {
     /// The plant's name (e.g. `"NN1"`).
     pub fn name(&self) -> &str {
         &self.name
+    }
+    /// Where the plant comes from (the JSON field `source`, e.g. `"COMPleib"`), if known.
+    pub fn source(&self) -> Option<&str> {
+        self.source.as_deref()
+    }
+    /// A free-text description (the JSON field `description`), if any.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
     }
     /// Time domain.
     pub fn time(&self) -> TimeDomain {
@@ -395,6 +407,16 @@ impl Plant {
     /// The same plant with another name.
     pub fn with_name(mut self, name: impl Into<String>) -> Self {
         self.name = name.into();
+        self
+    }
+    /// The same plant with another `source` (`None` removes it).
+    pub fn with_source(mut self, source: Option<String>) -> Self {
+        self.source = source;
+        self
+    }
+    /// The same plant with another `description` (`None` removes it).
+    pub fn with_description(mut self, description: Option<String>) -> Self {
+        self.description = description;
         self
     }
     /// The same plant read in another time domain (for example NN8 read as discrete with
