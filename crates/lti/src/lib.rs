@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod compleib;
 pub mod error;
 pub mod expm;
 pub mod json;
