@@ -1,0 +1,407 @@
+//! Frequency response: the largest singular value of the transfer matrix on a grid.
+//!
+//! For a model `(A, B, C, D)` this evaluates
+//!
+//! ```text
+//! continuous:  σ_max(G(jω)),        G(s) = C (sI − A)⁻¹ B + D,   G(j∞) = D
+//! discrete:    σ_max(G(e^{jωT})),   G(z) = C (zI − A)⁻¹ B + D,   T the sample time
+//! ```
+//!
+//! with ω in rad/s. A is reduced once to upper Hessenberg form `H = Qᵀ A Q` by Householder
+//! reflections (B̃ = QᵀB, C̃ = CQ), so that each frequency costs one Hessenberg solve,
+//! `O(n² · nu)` operations (Gaussian elimination with partial pivoting only ever swaps
+//! adjacent rows of a Hessenberg matrix), instead of an `O(n³)` LU factorisation.
+//! σ_max is the 2-norm of the vector when G has one row or one column, and the largest
+//! singular value from faer's SVD otherwise.
+//!
+//! A point that is exactly a pole (the shifted Hessenberg matrix has a zero pivot) gives
+//! σ_max = +∞, the limit of |G| there.
+//!
+//! # References
+//! - A. J. Laub, "Efficient multivariable frequency response computations", *IEEE Trans.
+//!   Automatic Control* 26(2), 1981 (the Hessenberg method).
+//! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4 (Householder
+//!   reduction to Hessenberg form).
+
+use faer::{Mat, MatRef};
+use num_complex::Complex64;
+use s2c_lti::{StateSpace, TimeDomain};
+
+use crate::error::{Result, VerifyError};
+
+/// A realisation in upper Hessenberg form, ready for fast evaluation at many points.
+#[derive(Debug, Clone)]
+pub(crate) struct HessenbergRealisation {
+    n: usize,
+    nu: usize,
+    ny: usize,
+    /// H = Qᵀ A Q, column-major `n × n` (entries below the subdiagonal are zero).
+    h: Vec<f64>,
+    /// B̃ = Qᵀ B, column-major `n × nu`.
+    b: Vec<f64>,
+    /// C̃ = C Q, `ny × n`.
+    c: Mat<f64>,
+    /// D, `ny × nu`.
+    d: Mat<f64>,
+}
+
+impl HessenbergRealisation {
+    /// Reduces `(A, B, C, D)` to Hessenberg form.
+    pub(crate) fn new(
+        a: MatRef<'_, f64>,
+        b: MatRef<'_, f64>,
+        c: MatRef<'_, f64>,
+        d: MatRef<'_, f64>,
+    ) -> Self {
+        let n = a.nrows();
+        let (nu, ny) = (b.ncols(), c.nrows());
+        let mut h = a.to_owned();
+        let mut bt = b.to_owned();
+        let mut ct = c.to_owned();
+        let mut v = vec![0.0; n];
+        for k in 0..n.saturating_sub(2) {
+            // Householder vector v that maps h[k+1.., k] onto a multiple of e1.
+            let norm = (k + 1..n)
+                .map(|i| h[(i, k)] * h[(i, k)])
+                .sum::<f64>()
+                .sqrt();
+            if norm == 0.0 {
+                continue;
+            }
+            let x0 = h[(k + 1, k)];
+            // alpha has the sign opposite to x0, so v[0] = x0 − alpha does not cancel.
+            let alpha = if x0 > 0.0 { -norm } else { norm };
+            for i in k + 1..n {
+                v[i] = h[(i, k)];
+            }
+            v[k + 1] -= alpha;
+            let vv: f64 = (k + 1..n).map(|i| v[i] * v[i]).sum();
+            if vv == 0.0 {
+                continue;
+            }
+            let tau = 2.0 / vv;
+            // Left: rows k+1.. of H (columns k..) and of B̃.
+            for j in k..n {
+                let s: f64 = (k + 1..n).map(|i| v[i] * h[(i, j)]).sum::<f64>() * tau;
+                for i in k + 1..n {
+                    h[(i, j)] -= s * v[i];
+                }
+            }
+            for j in 0..nu {
+                let s: f64 = (k + 1..n).map(|i| v[i] * bt[(i, j)]).sum::<f64>() * tau;
+                for i in k + 1..n {
+                    bt[(i, j)] -= s * v[i];
+                }
+            }
+            // Right: columns k+1.. of H (all rows) and of C̃.
+            for i in 0..n {
+                let s: f64 = (k + 1..n).map(|j| h[(i, j)] * v[j]).sum::<f64>() * tau;
+                for j in k + 1..n {
+                    h[(i, j)] -= s * v[j];
+                }
+            }
+            for i in 0..ny {
+                let s: f64 = (k + 1..n).map(|j| ct[(i, j)] * v[j]).sum::<f64>() * tau;
+                for j in k + 1..n {
+                    ct[(i, j)] -= s * v[j];
+                }
+            }
+            // The reflector maps the column onto alpha·e1 exactly; store that, not the
+            // rounding residue.
+            h[(k + 1, k)] = alpha;
+            for i in k + 2..n {
+                h[(i, k)] = 0.0;
+            }
+        }
+        let mut hv = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                hv.push(h[(i, j)]);
+            }
+        }
+        let mut bv = Vec::with_capacity(n * nu);
+        for j in 0..nu {
+            for i in 0..n {
+                bv.push(bt[(i, j)]);
+            }
+        }
+        Self {
+            n,
+            nu,
+            ny,
+            h: hv,
+            b: bv,
+            c: ct,
+            d: d.to_owned(),
+        }
+    }
+
+    /// G(z) = C (zI − A)⁻¹ B + D, as a column-major `ny × nu` vector, or `None` when
+    /// `zI − A` is exactly singular.
+    pub(crate) fn transfer(&self, z: Complex64) -> Option<Vec<Complex64>> {
+        let (n, nu, ny) = (self.n, self.nu, self.ny);
+        let zero = Complex64::new(0.0, 0.0);
+        // M = zI − H (column-major) and X = B̃, eliminated in place.
+        let mut m: Vec<Complex64> = self.h.iter().map(|&x| Complex64::new(-x, 0.0)).collect();
+        for i in 0..n {
+            m[i + i * n] += z;
+        }
+        let mut x: Vec<Complex64> = self.b.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+        for k in 0..n {
+            if k + 1 < n && m[k + 1 + k * n].norm_sqr() > m[k + k * n].norm_sqr() {
+                for j in k..n {
+                    m.swap(k + j * n, k + 1 + j * n);
+                }
+                for j in 0..nu {
+                    x.swap(k + j * n, k + 1 + j * n);
+                }
+            }
+            let pivot = m[k + k * n];
+            if pivot == zero {
+                return None;
+            }
+            if k + 1 < n {
+                let l = m[k + 1 + k * n] / pivot;
+                if l != zero {
+                    for j in k + 1..n {
+                        let u = m[k + j * n];
+                        m[k + 1 + j * n] -= l * u;
+                    }
+                    for j in 0..nu {
+                        let u = x[k + j * n];
+                        x[k + 1 + j * n] -= l * u;
+                    }
+                }
+            }
+        }
+        for j in 0..nu {
+            for k in (0..n).rev() {
+                let mut s = x[k + j * n];
+                for i in k + 1..n {
+                    s -= m[k + i * n] * x[i + j * n];
+                }
+                x[k + j * n] = s / m[k + k * n];
+            }
+        }
+        let mut g = vec![zero; ny * nu];
+        for j in 0..nu {
+            for i in 0..ny {
+                let mut s = Complex64::new(self.d[(i, j)], 0.0);
+                for k in 0..n {
+                    s += x[k + j * n] * self.c[(i, k)];
+                }
+                g[i + j * ny] = s;
+            }
+        }
+        Some(g)
+    }
+
+    /// σ_max(G(z)); +∞ at an exact pole.
+    pub(crate) fn sigma_max(&self, z: Complex64) -> Result<f64> {
+        match self.transfer(z) {
+            None => Ok(f64::INFINITY),
+            Some(g) => sigma_max_of(&g, self.ny, self.nu),
+        }
+    }
+
+    /// σ_max(D), the continuous-time value at ω = ∞.
+    pub(crate) fn sigma_max_d(&self) -> Result<f64> {
+        let g: Vec<Complex64> = (0..self.nu)
+            .flat_map(|j| (0..self.ny).map(move |i| (i, j)))
+            .map(|(i, j)| Complex64::new(self.d[(i, j)], 0.0))
+            .collect();
+        sigma_max_of(&g, self.ny, self.nu)
+    }
+}
+
+/// Largest singular value of a column-major `ny × nu` complex matrix.
+pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64> {
+    if ny == 0 || nu == 0 {
+        return Ok(0.0);
+    }
+    if ny == 1 || nu == 1 {
+        // For a vector σ_max is its 2-norm; scaled to avoid overflow.
+        let scale = g.iter().map(|x| x.norm()).fold(0.0, f64::max);
+        if scale == 0.0 || !scale.is_finite() {
+            return Ok(scale);
+        }
+        let s: f64 = g.iter().map(|x| (x / scale).norm_sqr()).sum();
+        return Ok(scale * s.sqrt());
+    }
+    if g.iter().any(|x| !x.re.is_finite() || !x.im.is_finite()) {
+        return Ok(f64::INFINITY);
+    }
+    let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
+    let s = m.singular_values().map_err(|e| VerifyError::Numerical {
+        operation: "singular values of G",
+        reason: format!("{e:?}"),
+    })?;
+    Ok(s.first().copied().unwrap_or(0.0))
+}
+
+/// The point of the complex plane at which a frequency ω (rad/s) is evaluated:
+/// `jω` in continuous time, `e^{jωT}` in discrete time. `None` for ω = ±∞ in continuous
+/// time (G(j∞) = D).
+fn point(time: TimeDomain, omega: f64) -> Option<Complex64> {
+    match time {
+        TimeDomain::Continuous => omega.is_finite().then(|| Complex64::new(0.0, omega)),
+        TimeDomain::Discrete { ts } => {
+            let theta = omega * ts;
+            Some(Complex64::new(theta.cos(), theta.sin()))
+        }
+    }
+}
+
+fn check_frequency(time: TimeDomain, index: usize, omega: f64) -> Result<()> {
+    if omega.is_nan() {
+        return Err(VerifyError::InvalidFrequency {
+            index,
+            value: omega,
+            reason: "NaN is not a frequency",
+        });
+    }
+    if !omega.is_finite() && !time.is_continuous() {
+        return Err(VerifyError::InvalidFrequency {
+            index,
+            value: omega,
+            reason: "a discrete-time frequency must be finite (e^{jωT} is undefined at ∞)",
+        });
+    }
+    Ok(())
+}
+
+/// σ_max of the transfer matrix at each frequency of `frequencies` (rad/s): `G(jω)` in
+/// continuous time (ω = ±∞ gives σ_max(D)), `G(e^{jωT})` in discrete time.
+///
+/// A model without inputs or outputs gives zeros; a frequency at an exact pole gives +∞.
+/// A NaN frequency, or an infinite one in discrete time, is an
+/// [`VerifyError::InvalidFrequency`] error naming its position.
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::{StateSpace, TimeDomain};
+/// // 1/(s + 2): |G(j2)| = 1/√8.
+/// let sys = StateSpace::new(mat![[-2.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]],
+///                           TimeDomain::Continuous).unwrap();
+/// let s = s2c_verify::sigma_max_response(&sys, &[0.0, 2.0, f64::INFINITY]).unwrap();
+/// assert!((s[0] - 0.5).abs() < 1e-15);
+/// assert!((s[1] - 1.0 / 8f64.sqrt()).abs() < 1e-15);
+/// assert_eq!(s[2], 0.0);
+/// assert!(s2c_verify::sigma_max_response(&sys, &[f64::NAN]).is_err());
+/// ```
+pub fn sigma_max_response(sys: &StateSpace, frequencies: &[f64]) -> Result<Vec<f64>> {
+    for (index, &omega) in frequencies.iter().enumerate() {
+        check_frequency(sys.time(), index, omega)?;
+    }
+    if sys.nu() == 0 || sys.ny() == 0 {
+        return Ok(vec![0.0; frequencies.len()]);
+    }
+    let real = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+    frequencies
+        .iter()
+        .map(|&omega| match point(sys.time(), omega) {
+            Some(z) => real.sigma_max(z),
+            None => real.sigma_max_d(),
+        })
+        .collect()
+}
+
+/// σ_max of the transfer matrix at one frequency ω (rad/s); see [`sigma_max_response`].
+pub fn sigma_max_at(sys: &StateSpace, omega: f64) -> Result<f64> {
+    Ok(sigma_max_response(sys, &[omega])?[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use faer::mat;
+
+    /// Direct evaluation by a dense complex LU (faer), independent of the Hessenberg path.
+    fn direct(sys: &StateSpace, z: Complex64) -> Mat<faer::c64> {
+        use faer::prelude::Solve;
+        let n = sys.nx();
+        let m = Mat::<faer::c64>::from_fn(n, n, |i, j| {
+            let diag = if i == j { z } else { Complex64::new(0.0, 0.0) };
+            diag - Complex64::new(sys.a()[(i, j)], 0.0)
+        });
+        let b = Mat::<faer::c64>::from_fn(n, sys.nu(), |i, j| Complex64::new(sys.b()[(i, j)], 0.0));
+        let x = m.partial_piv_lu().solve(&b);
+        let c = Mat::<faer::c64>::from_fn(sys.ny(), n, |i, j| Complex64::new(sys.c()[(i, j)], 0.0));
+        let d = Mat::<faer::c64>::from_fn(sys.ny(), sys.nu(), |i, j| {
+            Complex64::new(sys.d()[(i, j)], 0.0)
+        });
+        &c * &x + &d
+    }
+
+    #[test]
+    fn hessenberg_matches_dense_lu() {
+        let sys = StateSpace::new(
+            mat![
+                [-1.0, 2.0, 0.5, 0.3],
+                [0.1, -3.0, 1.0, -0.7],
+                [0.4, 0.2, -0.5, 1.5],
+                [-0.9, 0.6, 0.8, -2.0]
+            ],
+            mat![[1.0, 0.0], [0.5, 1.0], [0.0, -1.0], [2.0, 0.3]],
+            mat![
+                [1.0, 0.0, 2.0, 0.1],
+                [0.0, 1.0, -1.0, 0.4],
+                [0.3, 0.3, 0.3, 0.3]
+            ],
+            mat![[0.0, 0.1], [0.2, 0.0], [0.0, 0.0]],
+            TimeDomain::Continuous,
+        )
+        .unwrap();
+        let real = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+        for &w in &[0.0, 0.3, 1.0, 7.5, 100.0] {
+            let z = Complex64::new(0.0, w);
+            let g = real.transfer(z).unwrap();
+            let e = direct(&sys, z);
+            for j in 0..2 {
+                for i in 0..3 {
+                    // Both are backward-stable solves; A is nearly singular (|G(0)| ≈ 700),
+                    // so agreement is to cond·ε relative to the largest entry.
+                    let scale = e.norm_max();
+                    assert!((g[i + j * 3] - e[(i, j)]).norm() <= 1e-12 * scale);
+                }
+            }
+            let s = e.singular_values().unwrap()[0];
+            assert_relative_eq!(real.sigma_max(z).unwrap(), s, max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn exact_pole_gives_infinity() {
+        let sys = StateSpace::new(
+            mat![[0.0, 1.0], [-4.0, 0.0]],
+            mat![[0.0], [1.0]],
+            mat![[1.0, 0.0]],
+            mat![[0.0]],
+            TimeDomain::Continuous,
+        )
+        .unwrap();
+        // Poles ±2j.
+        let s = sigma_max_response(&sys, &[2.0, -2.0]).unwrap();
+        assert!(s.iter().all(|x| x.is_infinite()));
+    }
+
+    #[test]
+    fn discrete_infinite_frequency_is_an_error() {
+        let sys = StateSpace::new(
+            mat![[0.5]],
+            mat![[1.0]],
+            mat![[1.0]],
+            mat![[0.0]],
+            TimeDomain::discrete(0.1).unwrap(),
+        )
+        .unwrap();
+        let err = sigma_max_response(&sys, &[0.0, f64::INFINITY]).unwrap_err();
+        assert!(matches!(
+            err,
+            VerifyError::InvalidFrequency { index: 1, .. }
+        ));
+        // |1/(e^{j0} − 0.5)| = 2.
+        assert_relative_eq!(sigma_max_at(&sys, 0.0).unwrap(), 2.0, max_relative = 1e-15);
+    }
+}

@@ -1,0 +1,548 @@
+//! The H∞ norm of a stable state-space model, by Hamiltonian level-set methods.
+//!
+//! For `G(s) = C (sI − A)⁻¹ B + D` with A Hurwitz (continuous time), or
+//! `G(z) = C (zI − A)⁻¹ B + D` with ρ(A) < 1 (discrete time, sample time T),
+//!
+//! ```text
+//! ‖G‖∞ = sup_ω σ_max(G(jω))          (continuous)
+//! ‖G‖∞ = sup_θ σ_max(G(e^{jθ}))      (discrete, θ = ωT ∈ [0, π])
+//! ```
+//!
+//! # The Hamiltonian test
+//!
+//! For γ > σ_max(D) let `R = DᵀD − γ²I` and `S = DDᵀ − γ²I` (both negative definite, so
+//! they are factored by Cholesky as `γ²I − DᵀD` and `γ²I − DDᵀ`) and
+//!
+//! ```text
+//!        ┌ A − B R⁻¹DᵀC        −γ B R⁻¹ Bᵀ      ┐
+//! H(γ) = │                                      │ .
+//!        └ γ Cᵀ S⁻¹ C        −(A − B R⁻¹DᵀC)ᵀ   ┘
+//! ```
+//!
+//! γ is a singular value of G(jω) if and only if jω is an eigenvalue of H(γ)
+//! (Boyd, Balakrishnan, Kabamba 1989). σ_max(G(jω)) is continuous and tends to σ_max(D)
+//! < γ as ω → ∞, so H(γ) has no imaginary-axis eigenvalue exactly when ‖G‖∞ < γ, and the
+//! imaginary eigenvalues of H(γ) bound the frequency intervals on which σ_max > γ.
+//!
+//! # Methods
+//!
+//! Both start from the lower bound `γ_lb = max σ_max(G(jω))` over the candidate
+//! frequencies ω = 0, ω = ∞ (σ_max(D)), ω = 1 and, for every pole p, |Im p| and |p|
+//! (Bruinsma–Steinbuch's starting rule, extended so that a supremum at ∞, as for
+//! (s + 1)/(s + 2), is not missed).
+//!
+//! - [`HinfMethod::TwoStep`] (default; Boyd–Balakrishnan 1990, Bruinsma–Steinbuch 1990):
+//!   test `γ = (1 + rel_tol)·γ_lb`; sort the nonnegative imaginary parts ω₁ < … < ω_k of
+//!   the imaginary eigenvalues of H(γ), evaluate σ_max at every midpoint (ω_i + ω_{i+1})/2
+//!   and take the largest as the new γ_lb. Stop when H(γ) has no imaginary eigenvalue or no
+//!   midpoint exceeds γ. Convergence is quadratic.
+//! - [`HinfMethod::Bisection`] (Boyd–Balakrishnan–Kabamba 1989): from `lo = γ_lb`, double
+//!   `hi` until the test fails, then bisect `[lo, hi]` until `hi − lo ≤ rel_tol·lo`. A level
+//!   counts as "below the norm" only when a midpoint between its crossing frequencies
+//!   has σ_max > γ, a certificate by evaluation (a spurious eigenvalue near the axis can
+//!   then never raise `lo`). Convergence is linear, one bit per iteration.
+//!
+//! In both methods the returned `value` is σ_max(G) at the returned `peak_frequency`, the
+//! largest value actually evaluated: it is a lower bound, and the last level test shows
+//! `value ≤ ‖G‖∞ ≤ value·(1 + rel_tol)`.
+//!
+//! **Imaginary-axis tolerance.** An eigenvalue λ of H(γ) is taken as imaginary when
+//! `|Re λ| ≤ imag_tol · max(|λ|, ‖A‖_F)` (default `imag_tol = 1e-6`). The test is generous
+//! on purpose: a spurious crossing only adds a midpoint evaluation, which cannot raise the
+//! bound wrongly, whereas a missed crossing could stop the iteration early.
+//!
+//! **Discrete time** uses the bilinear (Cayley) map `s = (z − 1)/(z + 1)`, which maps the
+//! unit circle onto the imaginary axis and the open unit disc onto the open left half
+//! plane, so it preserves the H∞ norm exactly. With `M = (I + A)⁻¹` (invertible because
+//! ρ(A) < 1) the continuous image is `A_c = (A − I)M`, `B_c = √2 M B`, `C_c = √2 C M`,
+//! `D_c = D − C M B` (method.md §3 with T = 2), and `G_c(jν) = G(e^{jθ})` for
+//! `ν = tan(θ/2)`. The Hamiltonian test runs on the image; every σ_max is evaluated on the
+//! original G at `z = e^{jθ}`, and θ = π (ν = ∞) and θ = 0 are candidates. The returned
+//! peak frequency is `θ/T` in rad/s, in `[0, π/T]`.
+//!
+//! **Conventions.** An unstable model (continuous: some Re λ(A) ≥ 0; discrete: some
+//! |λ(A)| ≥ 1) has `value = +∞` and `peak_frequency = NaN`: the check is on the
+//! realisation, so a hidden unstable mode also gives ∞. A model with no inputs or no
+//! outputs has norm 0 (peak frequency 0). `peak_frequency` may be `+∞` in continuous time.
+//!
+//! # References
+//! - S. Boyd, V. Balakrishnan, P. Kabamba, "A bisection method for computing the H∞ norm
+//!   of a transfer matrix and related problems", *Math. Control Signals Systems* 2, 1989.
+//! - S. Boyd, V. Balakrishnan, "A regularity result for the singular values of a transfer
+//!   matrix and a quadratically convergent algorithm for computing its L∞-norm",
+//!   *Systems & Control Letters* 15, 1990.
+//! - N. A. Bruinsma, M. Steinbuch, "A fast algorithm to compute the H∞-norm of a transfer
+//!   function matrix", *Systems & Control Letters* 14, 1990.
+//! - ControlSystems.jl, `hinfnorm` (two-step level-set implementation, read for
+//!   comparison).
+//! - method.md §3 (bilinear map) and §4 (verification) of this project.
+
+use std::f64::consts::{PI, SQRT_2};
+
+use faer::prelude::Solve;
+use faer::{Mat, MatRef, Side};
+use num_complex::Complex64;
+use s2c_lti::{StateSpace, TimeDomain};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, VerifyError};
+use crate::freq::HessenbergRealisation;
+
+/// The level-set algorithm used by [`hinf_norm`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HinfMethod {
+    /// Quadratically convergent two-step level-set method (Boyd–Balakrishnan 1990,
+    /// Bruinsma–Steinbuch 1990).
+    #[default]
+    TwoStep,
+    /// Hamiltonian bisection (Boyd–Balakrishnan–Kabamba 1989).
+    Bisection,
+}
+
+/// Options of [`hinf_norm`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HinfNormOptions {
+    /// The algorithm (default [`HinfMethod::TwoStep`]).
+    pub method: HinfMethod,
+    /// Relative tolerance: the result satisfies `value ≤ ‖G‖∞ ≤ value·(1 + rel_tol)`.
+    /// Default `1e-9`; must lie in `[1e-14, 0.1]`.
+    pub rel_tol: f64,
+    /// Imaginary-axis tolerance: λ counts as imaginary when
+    /// `|Re λ| ≤ imag_tol · max(|λ|, ‖A‖_F)`. Default `1e-6`; must lie in `(0, 0.1]`.
+    pub imag_tol: f64,
+    /// Cap on the number of Hamiltonian eigenvalue problems. Default 200; must be ≥ 1.
+    pub max_iterations: usize,
+}
+
+impl Default for HinfNormOptions {
+    fn default() -> Self {
+        Self {
+            method: HinfMethod::TwoStep,
+            rel_tol: 1e-9,
+            imag_tol: 1e-6,
+            max_iterations: 200,
+        }
+    }
+}
+
+impl HinfNormOptions {
+    /// Checks every field, naming the first one out of range.
+    pub fn validate(&self) -> Result<()> {
+        // (1 + rel_tol)·γ must differ from γ well above rounding.
+        if !(self.rel_tol.is_finite() && (1e-14..=0.1).contains(&self.rel_tol)) {
+            return Err(VerifyError::InvalidOption {
+                option: "rel_tol",
+                value: self.rel_tol,
+                expected: "finite and in [1e-14, 0.1]",
+            });
+        }
+        if !(self.imag_tol.is_finite() && self.imag_tol > 0.0 && self.imag_tol <= 0.1) {
+            return Err(VerifyError::InvalidOption {
+                option: "imag_tol",
+                value: self.imag_tol,
+                expected: "finite and in (0, 0.1]",
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(VerifyError::InvalidOption {
+                option: "max_iterations",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The result of [`hinf_norm`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HinfNorm {
+    /// ‖G‖∞: `+∞` for an unstable model, 0 without inputs or outputs.
+    pub value: f64,
+    /// A frequency ω̂ (rad/s) with σ_max(G(jω̂)) = `value` (discrete: G(e^{jω̂T}),
+    /// ω̂ ∈ [0, π/T]). May be `+∞` in continuous time; `NaN` for an unstable model.
+    pub peak_frequency: f64,
+    /// Hamiltonian eigenvalue problems solved.
+    pub iterations: usize,
+    /// The method used.
+    pub method: HinfMethod,
+}
+
+/// The H∞ norm of `sys` (see the module documentation for the method and conventions).
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::{StateSpace, TimeDomain};
+/// use s2c_verify::{hinf_norm, HinfNormOptions};
+/// // (s + 1)/(s + 2) = 1 − 1/(s + 2): the supremum 1 is reached at ω = ∞.
+/// let sys = StateSpace::new(mat![[-2.0]], mat![[1.0]], mat![[-1.0]], mat![[1.0]],
+///                           TimeDomain::Continuous).unwrap();
+/// let h = hinf_norm(&sys, &HinfNormOptions::default()).unwrap();
+/// assert!((h.value - 1.0).abs() < 1e-12);
+/// assert!(h.peak_frequency.is_infinite());
+/// ```
+pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
+    opts.validate()?;
+    let method = opts.method;
+    if sys.nu() == 0 || sys.ny() == 0 {
+        return Ok(HinfNorm {
+            value: 0.0,
+            peak_frequency: 0.0,
+            iterations: 0,
+            method,
+        });
+    }
+    let poles = eigenvalues(sys.a(), "eigenvalues of A")?;
+    let unstable = HinfNorm {
+        value: f64::INFINITY,
+        peak_frequency: f64::NAN,
+        iterations: 0,
+        method,
+    };
+    let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+    match sys.time() {
+        TimeDomain::Continuous => {
+            if poles.iter().any(|p| p.re >= 0.0) {
+                return Ok(unstable);
+            }
+            let eval = |w: f64| {
+                if w.is_finite() {
+                    original.sigma_max(Complex64::new(0.0, w))
+                } else {
+                    original.sigma_max_d()
+                }
+            };
+            let mut candidates = vec![0.0, f64::INFINITY, 1.0];
+            for p in poles.iter().filter(|p| p.im >= 0.0) {
+                candidates.push(p.im);
+                candidates.push(p.norm());
+            }
+            let ham = Hamiltonian::new(sys.a(), sys.b(), sys.c(), sys.d(), opts.imag_tol);
+            let (value, peak, iterations) = level_set(&ham, &eval, candidates, &poles, opts)?;
+            Ok(HinfNorm {
+                value,
+                peak_frequency: peak,
+                iterations,
+                method,
+            })
+        }
+        TimeDomain::Discrete { ts } => {
+            if poles.iter().any(|p| p.norm() >= 1.0) {
+                return Ok(unstable);
+            }
+            let (ac, bc, cc, dc) = bilinear_image(sys.a(), sys.b(), sys.c(), sys.d())?;
+            // ν = tan(θ/2) on the image ⇔ z = e^{jθ} on the original.
+            let theta_of = |nu: f64| {
+                if nu.is_finite() {
+                    2.0 * nu.atan()
+                } else {
+                    PI
+                }
+            };
+            let eval = |nu: f64| {
+                if nu.is_finite() {
+                    let theta = theta_of(nu);
+                    original.sigma_max(Complex64::new(theta.cos(), theta.sin()))
+                } else {
+                    original.sigma_max(Complex64::new(-1.0, 0.0))
+                }
+            };
+            let image_poles = eigenvalues(ac.as_ref(), "eigenvalues of the bilinear image")?;
+            // θ = 0, θ = π, θ = π/2, the poles' angles, and the image poles' rules.
+            let mut candidates = vec![0.0, f64::INFINITY, 1.0];
+            for p in poles.iter().filter(|p| p.im >= 0.0) {
+                let angle = p.im.atan2(p.re);
+                candidates.push(if angle < PI {
+                    (angle / 2.0).tan()
+                } else {
+                    f64::INFINITY
+                });
+            }
+            for p in image_poles.iter().filter(|p| p.im >= 0.0) {
+                candidates.push(p.im);
+                candidates.push(p.norm());
+            }
+            let ham = Hamiltonian::new(
+                ac.as_ref(),
+                bc.as_ref(),
+                cc.as_ref(),
+                dc.as_ref(),
+                opts.imag_tol,
+            );
+            let (value, nu, iterations) = level_set(&ham, &eval, candidates, &image_poles, opts)?;
+            Ok(HinfNorm {
+                value,
+                peak_frequency: theta_of(nu) / ts,
+                iterations,
+                method,
+            })
+        }
+    }
+}
+
+/// Eigenvalues by faer's general (real Schur based) solver.
+pub(crate) fn eigenvalues(a: MatRef<'_, f64>, operation: &'static str) -> Result<Vec<Complex64>> {
+    a.eigenvalues().map_err(|e| VerifyError::Numerical {
+        operation,
+        reason: format!("{e:?}"),
+    })
+}
+
+/// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
+/// `s = (z − 1)/(z + 1)`.
+type Realisation = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>);
+
+fn bilinear_image(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+) -> Result<Realisation> {
+    let n = a.nrows();
+    let eye = Mat::<f64>::identity(n, n);
+    let i_plus_a = &eye + a;
+    let m = i_plus_a.partial_piv_lu().solve(&eye);
+    if m.as_ref().norm_max().is_nan() || !m.as_ref().norm_max().is_finite() {
+        return Err(VerifyError::Numerical {
+            operation: "bilinear image (I + A)⁻¹",
+            reason: "I + A is singular".into(),
+        });
+    }
+    let ac = (a - &eye) * &m;
+    let mb = &m * b;
+    let cm = c * &m;
+    let dc = d - c * &mb;
+    let bc = mb * faer::Scale(SQRT_2);
+    let cc = cm * faer::Scale(SQRT_2);
+    Ok((ac, bc, cc, dc))
+}
+
+/// Data of the Hamiltonian H(γ) that does not depend on γ.
+struct Hamiltonian {
+    a: Mat<f64>,
+    b: Mat<f64>,
+    c: Mat<f64>,
+    d: Mat<f64>,
+    d_is_zero: bool,
+    /// ‖A‖_F, the absolute floor of the imaginary-axis test.
+    scale: f64,
+    imag_tol: f64,
+}
+
+impl Hamiltonian {
+    fn new(
+        a: MatRef<'_, f64>,
+        b: MatRef<'_, f64>,
+        c: MatRef<'_, f64>,
+        d: MatRef<'_, f64>,
+        imag_tol: f64,
+    ) -> Self {
+        Self {
+            a: a.to_owned(),
+            b: b.to_owned(),
+            c: c.to_owned(),
+            d: d.to_owned(),
+            d_is_zero: d.norm_max() == 0.0,
+            scale: a.norm_l2(),
+            imag_tol,
+        }
+    }
+
+    /// H(γ) for γ > σ_max(D).
+    fn matrix(&self, gamma: f64) -> Result<Mat<f64>> {
+        let n = self.a.nrows();
+        let (a, b, c, d) = (&self.a, &self.b, &self.c, &self.d);
+        let g2 = gamma * gamma;
+        // A_r = A + B W⁻¹DᵀC, H12 = γ B W⁻¹ Bᵀ, H21 = −γ Cᵀ V⁻¹ C with W = γ²I − DᵀD,
+        // V = γ²I − DDᵀ (R = −W, S = −V).
+        let (ar, h12, h21) = if self.d_is_zero {
+            (
+                a.clone(),
+                (b * b.transpose()) * faer::Scale(1.0 / gamma),
+                (c.transpose() * c) * faer::Scale(-1.0 / gamma),
+            )
+        } else {
+            let nu = b.ncols();
+            let ny = c.nrows();
+            let w = Mat::<f64>::identity(nu, nu) * faer::Scale(g2) - d.transpose() * d;
+            let v = Mat::<f64>::identity(ny, ny) * faer::Scale(g2) - d * d.transpose();
+            let chol = |m: &Mat<f64>, name: &'static str| {
+                m.llt(Side::Lower).map_err(|e| VerifyError::Numerical {
+                    operation: name,
+                    reason: format!("{e:?} (γ is not above σ_max(D) in floating point)"),
+                })
+            };
+            let lw = chol(&w, "Cholesky of γ²I − DᵀD")?;
+            let lv = chol(&v, "Cholesky of γ²I − DDᵀ")?;
+            let x1 = lw.solve(d.transpose() * c);
+            let x2 = lw.solve(b.transpose().to_owned());
+            let y = lv.solve(c.to_owned());
+            (
+                a + b * &x1,
+                (b * &x2) * faer::Scale(gamma),
+                (c.transpose() * &y) * faer::Scale(-gamma),
+            )
+        };
+        let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
+        for j in 0..n {
+            for i in 0..n {
+                h[(i, j)] = ar[(i, j)];
+                h[(i, n + j)] = h12[(i, j)];
+                h[(n + i, j)] = h21[(i, j)];
+                h[(n + i, n + j)] = -ar[(j, i)];
+            }
+        }
+        Ok(h)
+    }
+
+    /// The sorted, deduplicated nonnegative ω with jω an eigenvalue of H(γ).
+    fn crossings(&self, gamma: f64) -> Result<Vec<f64>> {
+        let h = self.matrix(gamma)?;
+        let eig = eigenvalues(h.as_ref(), "eigenvalues of the Hamiltonian")?;
+        let mut w: Vec<f64> = eig
+            .iter()
+            .filter(|l| l.im >= 0.0 && l.re.abs() <= self.imag_tol * l.norm().max(self.scale))
+            .map(|l| l.im)
+            .collect();
+        w.sort_by(f64::total_cmp);
+        w.dedup();
+        Ok(w)
+    }
+}
+
+/// The largest σ_max over the midpoints of consecutive crossing frequencies, with its
+/// frequency; `None` when there are fewer than two crossings.
+fn best_midpoint(
+    crossings: &[f64],
+    eval: &dyn Fn(f64) -> Result<f64>,
+) -> Result<Option<(f64, f64)>> {
+    let mut best: Option<(f64, f64)> = None;
+    for pair in crossings.windows(2) {
+        let m = 0.5 * (pair[0] + pair[1]);
+        let s = eval(m)?;
+        if best.is_none_or(|(bs, _)| s > bs) {
+            best = Some((s, m));
+        }
+    }
+    Ok(best)
+}
+
+/// Runs the chosen level-set method; returns (value, frequency, iterations) with the
+/// frequency in the units of `eval`'s argument.
+fn level_set(
+    ham: &Hamiltonian,
+    eval: &dyn Fn(f64) -> Result<f64>,
+    mut candidates: Vec<f64>,
+    poles: &[Complex64],
+    opts: &HinfNormOptions,
+) -> Result<(f64, f64, usize)> {
+    candidates.retain(|w| !w.is_nan());
+    let mut best = (0.0_f64, 0.0_f64);
+    for &w in &candidates {
+        let s = eval(w)?;
+        if s > best.0 {
+            best = (s, w);
+        }
+    }
+    if best.0 == 0.0 {
+        // A nonzero entry of G is p(s)/q(s) with deg p ≤ n, so G vanishing at more than
+        // n further distinct frequencies proves G ≡ 0.
+        let n = ham.a.nrows();
+        let base = poles.iter().map(|p| p.norm()).fold(0.0, f64::max).max(1.0);
+        for k in 0..=n + 1 {
+            let w = base * (0.37 + 1.13 * k as f64);
+            let s = eval(w)?;
+            if s > best.0 {
+                best = (s, w);
+            }
+        }
+        if best.0 == 0.0 {
+            return Ok((0.0, 0.0, 0));
+        }
+    }
+    if !best.0.is_finite() {
+        // Only reachable for a pole on the axis, which the stability test excludes.
+        return Ok((f64::INFINITY, best.1, 0));
+    }
+    match opts.method {
+        HinfMethod::TwoStep => two_step(ham, eval, best, opts),
+        HinfMethod::Bisection => bisection(ham, eval, best, opts),
+    }
+}
+
+fn two_step(
+    ham: &Hamiltonian,
+    eval: &dyn Fn(f64) -> Result<f64>,
+    mut best: (f64, f64),
+    opts: &HinfNormOptions,
+) -> Result<(f64, f64, usize)> {
+    let mut iterations = 0;
+    loop {
+        if iterations >= opts.max_iterations {
+            return Err(VerifyError::NoConvergence {
+                method: "H∞ two-step level-set iteration",
+                iterations,
+            });
+        }
+        let gamma = best.0 * (1.0 + opts.rel_tol);
+        iterations += 1;
+        let w = ham.crossings(gamma)?;
+        let Some((s, m)) = best_midpoint(&w, eval)? else {
+            break;
+        };
+        if s > best.0 {
+            best = (s, m);
+        }
+        if s <= gamma {
+            // Crossings whose midpoints all lie below γ are numerical artefacts: in exact
+            // arithmetic a crossing at γ < ‖G‖∞ bounds an interval where σ_max > γ.
+            break;
+        }
+    }
+    Ok((best.0, best.1, iterations))
+}
+
+fn bisection(
+    ham: &Hamiltonian,
+    eval: &dyn Fn(f64) -> Result<f64>,
+    mut best: (f64, f64),
+    opts: &HinfNormOptions,
+) -> Result<(f64, f64, usize)> {
+    let mut iterations = 0;
+    // γ < ‖G‖∞ is accepted only when certified by an evaluation above γ.
+    let mut below = |gamma: f64, best: &mut (f64, f64)| -> Result<bool> {
+        if iterations >= opts.max_iterations {
+            return Err(VerifyError::NoConvergence {
+                method: "H∞ Hamiltonian bisection",
+                iterations,
+            });
+        }
+        iterations += 1;
+        let w = ham.crossings(gamma)?;
+        match best_midpoint(&w, eval)? {
+            Some((s, m)) => {
+                if s > best.0 {
+                    *best = (s, m);
+                }
+                Ok(s > gamma)
+            }
+            None => Ok(false),
+        }
+    };
+    let mut lo = best.0;
+    let mut hi = 2.0 * lo;
+    while below(hi, &mut best)? {
+        lo = hi;
+        hi *= 2.0;
+    }
+    while hi - lo > opts.rel_tol * lo {
+        let mid = 0.5 * (lo + hi);
+        if below(mid, &mut best)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((best.0, best.1, iterations))
+}
