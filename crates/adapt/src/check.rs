@@ -1,0 +1,309 @@
+//! Measurements of one design and the violations they show against the requirements.
+//!
+//! For each requirement with target `t`, slack `s` and measured value `m`, the relative
+//! excess is (method.md §4)
+//!
+//! ```text
+//!   upper bound (H∞, settling time, overshoot):  r = (m − (t + s)) / t
+//!   lower bound (decay rate):                    r = ((t − s) − m) / t
+//! ```
+//!
+//! `r ≤ 0` is met. Otherwise the severity is low for `r ≤ 0.1`, medium for `r ≤ 0.5`, high
+//! for `r ≤ 2` and critical for `r > 2`. An unstable loop, a failed synthesis and a Monte
+//! Carlo trial that never settles are critical whatever `r` says.
+//!
+//! Which measured value each requirement is checked against:
+//! - `h_infinity_norm` ↔ [`Measurements::hinf_disturbance`], the paper's
+//!   disturbance-rejection metric ‖H_cl‖∞ with H_cl(s) = C1 (sI − A_cl)⁻¹ B1 (paper eq. 3,
+//!   method.md §1). It is *not* the certified level γ, nor ‖T_zw‖∞, which include the
+//!   control effort D12 K; those are reported and used by the gamma floor but not checked.
+//! - `settling_time` ↔ [`Measurements::settling_time_worst`] (worst trial, method.md §4
+//!   "Aggregation"), or ∞ when any trial did not settle.
+//! - `overshoot` ↔ [`Measurements::overshoot_worst`].
+//! - `decay_rate` ↔ `−`[`Measurements::max_re_eig`]. For a discrete loop the
+//!   orchestrator stores `ln ρ / T` in `max_re_eig`, so the decay rate is `−ln ρ / T`
+//!   (method.md §3).
+//!
+//! The check is always made against the user's **original** requirements (method.md §5);
+//! relaxations are reported, not checked ([`crate::Requirements::relaxed`]).
+//!
+//! # References
+//! - method.md §4 (verification, severity) and §5 (two layers).
+//! - S2C paper (`s2c-paper.tex`), §"TesterAgent" and Algorithm "S2C Iterative Design
+//!   Pipeline" (violations computed from Monte Carlo and frequency data).
+
+use serde::{Deserialize, Serialize};
+
+use crate::requirements::{Priority, RequirementKind, Requirements};
+
+/// Outcome of the synthesis step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum SynthesisStatus {
+    /// The solver reported an optimal point; a gain exists.
+    Optimal,
+    /// The solver stopped with reduced accuracy but returned a usable point; a gain
+    /// exists (the certificate check decides whether it is certified).
+    Inaccurate,
+    /// The LMI was reported (primal) infeasible for the current design targets.
+    Infeasible,
+    /// The solve failed for another reason (numerical trouble, iteration limit, ...).
+    Failed,
+}
+
+impl SynthesisStatus {
+    /// True when the synthesis produced a gain K that was measured.
+    pub fn has_design(self) -> bool {
+        matches!(self, SynthesisStatus::Optimal | SynthesisStatus::Inaccurate)
+    }
+}
+
+/// What the verifier measured on one design; filled by the orchestrator.
+///
+/// When [`Self::synthesis`] has no design, the numeric fields are ignored (use
+/// [`Measurements::failed`]). Infinite values are allowed where they are meaningful (an
+/// unstable loop has infinite norms); note that JSON writes ∞ and NaN as `null`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurements {
+    /// Synthesis outcome.
+    pub synthesis: SynthesisStatus,
+    /// Closed-loop stability as the verifier decided it.
+    pub stable: bool,
+    /// max Re λ(A_cl); for a discrete loop `ln ρ(A_cl) / T` (method.md §3).
+    pub max_re_eig: f64,
+    /// γ returned by synthesis (the certified level when the certificate check passed).
+    pub gamma: f64,
+    /// ‖T_zw‖∞ of the closed loop, recomputed (method.md §4).
+    pub hinf_tzw: f64,
+    /// The paper's disturbance-rejection metric ‖H_cl‖∞, H_cl = C1 (sI − A_cl)⁻¹ B1.
+    pub hinf_disturbance: f64,
+    /// Worst settling time over the trials that settled, seconds.
+    pub settling_time_worst: f64,
+    /// Median settling time, seconds (∞ when more than half did not settle).
+    pub settling_time_median: f64,
+    /// Worst overshoot over the trials, a fraction.
+    pub overshoot_worst: f64,
+    /// Median overshoot, a fraction.
+    pub overshoot_median: f64,
+    /// Number of Monte Carlo trials that never settled within the horizon.
+    pub not_settled: usize,
+}
+
+impl Measurements {
+    /// Measurements of a synthesis that produced no design: unstable, all norms and
+    /// times infinite.
+    pub fn failed(status: SynthesisStatus) -> Self {
+        Self {
+            synthesis: status,
+            stable: false,
+            max_re_eig: f64::INFINITY,
+            gamma: f64::INFINITY,
+            hinf_tzw: f64::INFINITY,
+            hinf_disturbance: f64::INFINITY,
+            settling_time_worst: f64::INFINITY,
+            settling_time_median: f64::INFINITY,
+            overshoot_worst: f64::INFINITY,
+            overshoot_median: f64::INFINITY,
+            not_settled: 0,
+        }
+    }
+
+    /// The loop counts as unstable when the verifier says so or when max Re λ is not
+    /// negative (NaN included).
+    pub fn is_unstable(&self) -> bool {
+        !self.stable || self.max_re_eig.is_nan() || self.max_re_eig >= 0.0
+    }
+}
+
+/// How bad a violation is (method.md §4). Ordered `Low < Medium < High < Critical`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Severity {
+    /// `0 < r ≤ 0.1`.
+    Low,
+    /// `0.1 < r ≤ 0.5`.
+    Medium,
+    /// `0.5 < r ≤ 2`.
+    High,
+    /// `r > 2`, unstable, failed synthesis or a never-settled trial.
+    Critical,
+}
+
+impl Severity {
+    /// Classifies a relative excess `r`: `None` when met (`r ≤ 0`); NaN is critical,
+    /// since a NaN measurement cannot show the requirement met.
+    ///
+    /// ```
+    /// use s2c_adapt::Severity;
+    /// assert_eq!(Severity::from_excess(0.0), None);
+    /// assert_eq!(Severity::from_excess(0.1), Some(Severity::Low));
+    /// assert_eq!(Severity::from_excess(0.5), Some(Severity::Medium));
+    /// assert_eq!(Severity::from_excess(2.0), Some(Severity::High));
+    /// assert_eq!(Severity::from_excess(f64::NAN), Some(Severity::Critical));
+    /// ```
+    pub fn from_excess(r: f64) -> Option<Severity> {
+        if r.is_nan() {
+            Some(Severity::Critical)
+        } else if r <= 0.0 {
+            None
+        } else if r <= 0.1 {
+            Some(Severity::Low)
+        } else if r <= 0.5 {
+            Some(Severity::Medium)
+        } else if r <= 2.0 {
+            Some(Severity::High)
+        } else {
+            Some(Severity::Critical)
+        }
+    }
+
+    /// The lowercase name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Low => "low",
+            Severity::Medium => "medium",
+            Severity::High => "high",
+            Severity::Critical => "critical",
+        }
+    }
+}
+
+/// The metric a violation is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Synthesis produced no design.
+    Synthesis,
+    /// The closed loop is unstable.
+    Stability,
+    /// The H∞ requirement, checked on ‖H_cl‖∞.
+    HInfinityNorm,
+    /// The settling-time requirement.
+    SettlingTime,
+    /// The overshoot requirement.
+    Overshoot,
+    /// The decay-rate requirement.
+    DecayRate,
+}
+
+impl Metric {
+    /// The requirement this metric checks, if any.
+    pub fn requirement(self) -> Option<RequirementKind> {
+        match self {
+            Metric::HInfinityNorm => Some(RequirementKind::HInfinityNorm),
+            Metric::SettlingTime => Some(RequirementKind::SettlingTime),
+            Metric::Overshoot => Some(RequirementKind::Overshoot),
+            Metric::DecayRate => Some(RequirementKind::DecayRate),
+            Metric::Synthesis | Metric::Stability => None,
+        }
+    }
+
+    /// The lowercase name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Metric::Synthesis => "synthesis",
+            Metric::Stability => "stability",
+            Metric::HInfinityNorm => "h_infinity_norm",
+            Metric::SettlingTime => "settling_time",
+            Metric::Overshoot => "overshoot",
+            Metric::DecayRate => "decay_rate",
+        }
+    }
+}
+
+impl From<RequirementKind> for Metric {
+    fn from(k: RequirementKind) -> Self {
+        match k {
+            RequirementKind::HInfinityNorm => Metric::HInfinityNorm,
+            RequirementKind::SettlingTime => Metric::SettlingTime,
+            RequirementKind::Overshoot => Metric::Overshoot,
+            RequirementKind::DecayRate => Metric::DecayRate,
+        }
+    }
+}
+
+/// One requirement (or stability, or synthesis) not met by a design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Violation {
+    /// What is violated.
+    pub metric: Metric,
+    /// The measured value: the metric's value for requirements (∞ for a never-settled
+    /// trial), max Re λ for [`Metric::Stability`], ∞ (no finite γ) for
+    /// [`Metric::Synthesis`].
+    pub measured: f64,
+    /// The requirement's target (0 for stability: max Re λ < 0; ∞ for synthesis).
+    pub target: f64,
+    /// The requirement's slack (0 for stability and synthesis).
+    pub slack: f64,
+    /// The relative excess `r` (∞ for stability and synthesis).
+    pub excess: f64,
+    /// Severity class.
+    pub severity: Severity,
+    /// True for settling time and overshoot, the violations that raise the gamma floor.
+    pub transient: bool,
+    /// The requirement's priority (`None` for stability and synthesis).
+    pub priority: Option<Priority>,
+}
+
+/// Checks one design against the user's original requirements (method.md §4).
+///
+/// A synthesis without a design gives a single critical [`Metric::Synthesis`] violation.
+/// Otherwise an unstable loop adds a critical [`Metric::Stability`] violation, and each
+/// requirement is checked against its metric (see the module docs). Output order is
+/// synthesis, stability, then [`RequirementKind::ALL`] order.
+pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
+    let mut out = Vec::new();
+    if !m.synthesis.has_design() {
+        out.push(Violation {
+            metric: Metric::Synthesis,
+            measured: f64::INFINITY,
+            target: f64::INFINITY,
+            slack: 0.0,
+            excess: f64::INFINITY,
+            severity: Severity::Critical,
+            transient: false,
+            priority: None,
+        });
+        return out;
+    }
+    if m.is_unstable() {
+        out.push(Violation {
+            metric: Metric::Stability,
+            measured: m.max_re_eig,
+            target: 0.0,
+            slack: 0.0,
+            excess: f64::INFINITY,
+            severity: Severity::Critical,
+            transient: false,
+            priority: None,
+        });
+    }
+    for req in requirements.iter() {
+        let kind = req.kind();
+        let measured = match kind {
+            RequirementKind::HInfinityNorm => m.hinf_disturbance,
+            RequirementKind::SettlingTime if m.not_settled > 0 => f64::INFINITY,
+            RequirementKind::SettlingTime => m.settling_time_worst,
+            RequirementKind::Overshoot => m.overshoot_worst,
+            RequirementKind::DecayRate => -m.max_re_eig,
+        };
+        let r = req.excess(measured);
+        // A never-settled trial gives measured = ∞, hence r = ∞ and a critical violation
+        // whatever the target (method.md §4).
+        let Some(severity) = Severity::from_excess(r) else {
+            continue;
+        };
+        out.push(Violation {
+            metric: kind.into(),
+            measured,
+            target: req.target(),
+            slack: req.slack(),
+            excess: r,
+            severity,
+            transient: kind.is_transient(),
+            priority: Some(req.priority()),
+        });
+    }
+    out
+}

@@ -1,0 +1,178 @@
+//! Design memory: the last 20 designs and the choice of the best one.
+//!
+//! If no design meets the requirements, the loop returns the best design (paper Algorithm
+//! "S2C Iterative Design Pipeline", `SelectBestDesign`; method.md §5). Among the stored
+//! records whose synthesis produced a gain, [`DesignMemory::best`] minimises
+//!
+//! ```text
+//!   (unstable?, number of violations, γ, iteration)      lexicographically
+//! ```
+//!
+//! i.e. fewest violations, then lowest γ, then the earliest iteration as a deterministic
+//! tie-break. Two refinements of the paper's rule: a record without a gain (failed
+//! synthesis) is never "best", since there is nothing to emit, and a stable loop is
+//! preferred over an unstable one whatever the counts. γ is compared with
+//! `f64::total_cmp`, so the order is total even for odd values.
+//!
+//! # References
+//! - method.md §5 (memory of 20, best design).
+//! - S2C paper (`s2c-paper.tex`), §"Iterative Loop" and Algorithm "S2C Iterative Design
+//!   Pipeline".
+
+use std::collections::VecDeque;
+
+use serde::Serialize;
+
+use crate::check::{check, Measurements, Violation};
+use crate::error::{AdaptError, Result};
+use crate::requirements::Requirements;
+use crate::targets::DesignTargets;
+
+/// How many designs the memory keeps (paper, method.md §5).
+pub const MEMORY_CAPACITY: usize = 20;
+
+/// One design as the loop saw it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignRecord {
+    /// Iteration that produced the design (the paper's table starts at 0).
+    pub iteration: u32,
+    /// The targets the design was synthesised with.
+    pub targets: DesignTargets,
+    /// What was measured.
+    pub measurements: Measurements,
+    /// Violations against the original requirements.
+    pub violations: Vec<Violation>,
+}
+
+impl DesignRecord {
+    /// A record whose violations are computed by [`check`] against the original
+    /// requirements.
+    pub fn checked(
+        iteration: u32,
+        targets: DesignTargets,
+        measurements: Measurements,
+        requirements: &Requirements,
+    ) -> Self {
+        let violations = check(requirements, &measurements);
+        Self {
+            iteration,
+            targets,
+            measurements,
+            violations,
+        }
+    }
+
+    /// True when synthesis produced a gain.
+    pub fn has_design(&self) -> bool {
+        self.measurements.synthesis.has_design()
+    }
+
+    /// True when the design meets every requirement.
+    pub fn meets_requirements(&self) -> bool {
+        self.has_design() && self.violations.is_empty()
+    }
+}
+
+/// A bounded history of designs, oldest first.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignMemory {
+    records: VecDeque<DesignRecord>,
+    capacity: usize,
+}
+
+impl Default for DesignMemory {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl DesignMemory {
+    /// An empty memory of [`MEMORY_CAPACITY`] records.
+    pub fn new() -> Self {
+        Self {
+            records: VecDeque::with_capacity(MEMORY_CAPACITY),
+            capacity: MEMORY_CAPACITY,
+        }
+    }
+
+    /// The number of records kept at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Adds a record, dropping the oldest when full.
+    ///
+    /// # Errors
+    /// [`AdaptError::IterationOrder`] when the record's iteration is not larger than the
+    /// last stored one (the tie-break of [`Self::best`] relies on it).
+    pub fn push(&mut self, record: DesignRecord) -> Result<()> {
+        if let Some(last) = self.records.back() {
+            if record.iteration <= last.iteration {
+                return Err(AdaptError::IterationOrder {
+                    iteration: record.iteration,
+                    last: last.iteration,
+                });
+            }
+        }
+        if self.records.len() == self.capacity {
+            self.records.pop_front();
+        }
+        self.records.push_back(record);
+        Ok(())
+    }
+
+    /// Number of stored records.
+    pub fn len(&self) -> usize {
+        self.records.len()
+    }
+
+    /// True when nothing is stored.
+    pub fn is_empty(&self) -> bool {
+        self.records.is_empty()
+    }
+
+    /// The records, oldest first.
+    pub fn iter(&self) -> impl DoubleEndedIterator<Item = &DesignRecord> + ExactSizeIterator {
+        self.records.iter()
+    }
+
+    /// The most recent record.
+    pub fn last(&self) -> Option<&DesignRecord> {
+        self.records.back()
+    }
+
+    /// The best design (see the module docs); `None` when no stored record has a gain.
+    pub fn best(&self) -> Option<&DesignRecord> {
+        self.records
+            .iter()
+            .filter(|r| r.has_design())
+            .min_by(|a, b| {
+                a.measurements
+                    .is_unstable()
+                    .cmp(&b.measurements.is_unstable())
+                    .then(a.violations.len().cmp(&b.violations.len()))
+                    .then(a.measurements.gamma.total_cmp(&b.measurements.gamma))
+                    .then(a.iteration.cmp(&b.iteration))
+            })
+    }
+
+    /// γ of the most recent design with a gain and a positive finite γ: the γ_last of the
+    /// gamma floor.
+    pub fn last_feasible_gamma(&self) -> Option<f64> {
+        self.records
+            .iter()
+            .rev()
+            .filter(|r| r.has_design())
+            .map(|r| r.measurements.gamma)
+            .find(|g| g.is_finite() && *g > 0.0)
+    }
+
+    /// How many of the most recent records in a row had no gain.
+    pub fn consecutive_failures(&self) -> usize {
+        self.records
+            .iter()
+            .rev()
+            .take_while(|r| !r.has_design())
+            .count()
+    }
+}
