@@ -129,3 +129,39 @@ pub(crate) fn guard_blas(body: impl FnOnce()) {
 pub(crate) fn dim(v: i32) -> usize {
     usize::try_from(v).unwrap_or(0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panicking_body_becomes_internal_error_not_an_abort() {
+        // The default hook prints the message; the point is that we return instead of unwinding.
+        assert_eq!(
+            guard_info(|| panic!("simulated bug")),
+            crate::INTERNAL_ERROR
+        );
+        assert_eq!(guard_info(|| -3), -3);
+        guard_blas(|| panic!("simulated bug"));
+    }
+
+    #[test]
+    fn character_arguments_are_case_insensitive() {
+        let (n, t, c, u, l) = (
+            b'n' as c_char,
+            b't' as c_char,
+            b'c' as c_char,
+            b'u' as c_char,
+            b'l' as c_char,
+        );
+        // SAFETY: pointers to live locals.
+        unsafe {
+            assert_eq!(parse_trans(read_char(&n)), Some(false));
+            assert_eq!(parse_trans(read_char(&t)), Some(true));
+            assert_eq!(parse_trans(read_char(&c)), Some(true));
+            assert_eq!(parse_uplo(read_char(&u)), Some(true));
+            assert_eq!(parse_uplo(read_char(&l)), Some(false));
+            assert_eq!(parse_uplo(read_char(core::ptr::null())), None);
+        }
+    }
+}

@@ -836,3 +836,39 @@ fn svd_illegal_arguments() {
         -5
     );
 }
+
+#[test]
+fn null_pointers_are_illegal_arguments_not_crashes() {
+    use core::ffi::c_char;
+    use core::ptr::{null, null_mut};
+    let (l, n, lda) = (b'L' as c_char, 3i32, 3i32);
+    let mut info = 0;
+    // SAFETY: the routines must check these pointers before dereferencing them.
+    unsafe {
+        s2c_lapack_faer::dpotrf_(&l, &n, null_mut(), &lda, &mut info);
+        assert_eq!(info, -3);
+        s2c_lapack_faer::dpotrf_(null(), &n, null_mut(), &lda, &mut info);
+        assert_eq!(info, -1);
+        let b = [1.0; 9];
+        s2c_lapack_faer::dpotrs_(&l, &n, &n, b.as_ptr(), &lda, null_mut(), &lda, &mut info);
+        assert_eq!(info, -6);
+        // BLAS: a null C with work to do is an illegal argument; nothing happens.
+        let (t, one, zero) = (b'N' as c_char, 1.0, 0.0);
+        s2c_lapack_faer::dgemm_(
+            &t,
+            &t,
+            &n,
+            &n,
+            &n,
+            &one,
+            b.as_ptr(),
+            &lda,
+            b.as_ptr(),
+            &lda,
+            &zero,
+            null_mut(),
+            &lda,
+        );
+        s2c_lapack_faer::dsyrk_(&l, &t, &n, &n, &one, null(), &lda, &zero, null_mut(), &lda);
+    }
+}
