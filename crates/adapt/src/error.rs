@@ -4,6 +4,10 @@
 //! targets) is an [`AdaptError`] that names the field at fault. A *proposal* that breaks a
 //! guardrail is not an error: [`crate::guard::apply`] rejects or clamps that update and
 //! reports the rule (see [`crate::guard::Rule`]), because the loop must go on.
+//!
+//! # References
+//! - The project guide (one `#[non_exhaustive]` error enum per crate, naming the field).
+//! - method.md §5 ("a synthesis failure goes to adaptation, not to an error").
 
 /// Everything that can go wrong in `s2c-adapt`.
 #[derive(Debug, thiserror::Error)]

@@ -20,7 +20,7 @@
 //!
 //! - [`requirements`]: what the user asked for (paper SpecInt JSON), fixed.
 //! - [`targets`]: the knobs γ_target, γ_min, α, x_min_eig, with change history.
-//! - [`check`]: measurements and violations with the severity of method.md §4.
+//! - [`mod@check`]: measurements and violations with the severity of method.md §4.
 //! - [`floor`]: the gamma floor of method.md §5.
 //! - [`proposal`] and [`heuristic`]: proposals and the deterministic adapter.
 //! - [`guard`]: the guardrails every proposal goes through.

@@ -117,7 +117,7 @@ impl Priority {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RequirementKind {
-    /// Disturbance rejection ‖H_cl‖∞ (upper bound); see [`crate::check`].
+    /// Disturbance rejection ‖H_cl‖∞ (upper bound); see [`mod@crate::check`].
     HInfinityNorm,
     /// Worst Monte Carlo settling time in seconds, 2 % criterion (upper bound).
     SettlingTime,
