@@ -13,16 +13,19 @@
 
 pub mod analysis;
 pub mod compleib;
+pub mod discretize;
 pub mod error;
 pub mod expm;
 pub mod json;
-#[allow(dead_code)] // helpers for the discretisation module still to come
 mod linalg;
+pub mod logm;
 pub mod model;
 
 pub use analysis::{eigenvalues, spectral_abscissa, spectral_radius};
+pub use discretize::{c2d, d2c, discrete_gain, Method, TUSTIN_MIN_RCOND};
 pub use error::{LtiError, Result};
 pub use expm::{expm, expm_into, ExpmWorkspace};
 pub use json::PlantReadOptions;
+pub use logm::logm;
 pub use model::{Plant, PlantDims, PlantMatrices, StateSpace, TimeDomain};
 pub use num_complex::Complex64;
