@@ -1,1 +1,56 @@
-fn main() {}
+//! `s2c`, the command-line tool of s2c.
+//!
+//! ```text
+//! s2c plant show    (<FILE> | --compleib NAME) [--ts T] [--json]
+//! s2c plant convert (<FILE> | --compleib NAME) --to continuous|discrete --method tustin|zoh
+//!                   [--ts T] [--prewarp W] [-o OUT.json] [--json]
+//! s2c plant list    [--json]
+//! ```
+//!
+//! Every subcommand prints readable text by default and exactly one JSON object on
+//! stdout with `--json`. Bad input exits with code 2 and a one-line `error: ...` on
+//! stderr. Subcommand groups live in their own modules (`plant`; later `synth`, `norm`,
+//! `design`), sharing plant loading (`input`), the error type and its exit codes
+//! (`error`) and output helpers (`output`).
+//!
+//! # References
+//! - method.md §1 and §3 of this project; `data/compleib/README.md` (plant schema).
+
+mod error;
+mod input;
+mod output;
+mod plant;
+
+use clap::{Parser, Subcommand};
+
+use crate::error::CliError;
+
+/// From plain-language requirements to certified H-infinity state-feedback controllers.
+#[derive(Debug, Parser)]
+#[command(name = "s2c", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Inspect, convert and list plants.
+    Plant(plant::PlantArgs),
+}
+
+fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Plant(args) => plant::run(args),
+    }
+}
+
+fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => error::exit_on_clap_error(e),
+    };
+    if let Err(e) = run(cli) {
+        error::exit_with(&e);
+    }
+}

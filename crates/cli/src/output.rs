@@ -1,0 +1,30 @@
+//! Writing results: text or exactly one JSON object on stdout, or a file.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::error::CliError;
+
+/// Writes `text` to stdout as it is.
+pub fn stdout(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .map_err(CliError::Stdout)
+}
+
+/// Writes one JSON value (an object) to stdout, pretty, with a final newline.
+pub fn json(value: &impl serde::Serialize) -> Result<(), CliError> {
+    let mut s = serde_json::to_string_pretty(value)
+        .map_err(|e| CliError::Stdout(std::io::Error::other(e)))?;
+    s.push('\n');
+    stdout(&s)
+}
+
+/// Writes `text` to a file.
+pub fn file(path: &Path, text: &str) -> Result<(), CliError> {
+    std::fs::write(path, text).map_err(|source| CliError::WriteFile {
+        path: path.display().to_string(),
+        source,
+    })
+}
