@@ -28,6 +28,7 @@
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
 
 use faer::{Mat, MatRef, Side};
+use s2c_lti::Plant;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
@@ -75,18 +76,10 @@ fn is_pd(m: MatRef<'_, f64>) -> bool {
     m.llt(Side::Lower).is_ok()
 }
 
-/// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, with the given D11.
-pub fn psi_matrix(
-    a: MatRef<'_, f64>,
-    b1: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    c1: MatRef<'_, f64>,
-    d11: MatRef<'_, f64>,
-    d12: MatRef<'_, f64>,
-    x: MatRef<'_, f64>,
-    y: MatRef<'_, f64>,
-    gamma: f64,
-) -> Mat<f64> {
+/// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, for the plant's A, B1, B, C1, D11 and
+/// D12 (the true D11, always).
+pub fn psi_matrix(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, gamma: f64) -> Mat<f64> {
+    let (a, b1, b, c1, d11, d12) = (p.a(), p.b1(), p.b(), p.c1(), p.d11(), p.d12());
     let (nx, nw, nz) = (a.nrows(), b1.ncols(), c1.nrows());
     let axby = a * x + b * y;
     let cz = c1 * x + d12 * y;
@@ -125,7 +118,7 @@ pub fn psi_matrix(
 pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
     let p = &design.synthesis_plant;
     let (x, y, gamma) = (design.x.as_ref(), design.y.as_ref(), design.gamma);
-    let psi_at = |g: f64| psi_matrix(p.a(), p.b1(), p.b(), p.c1(), p.d11(), p.d12(), x, y, g);
+    let psi_at = |g: f64| psi_matrix(p, x, y, g);
 
     let (x_min_eig, _) = sym_min_max(x);
     let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());
@@ -134,9 +127,11 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
 
     let mut reasons = Vec::new();
     if !x_pd {
-        reasons.push(format!("X is not positive definite (λ_min = {x_min_eig:.3e})"));
+        reasons.push(format!(
+            "X is not positive definite (λ_min = {x_min_eig:.3e})"
+        ));
     }
-    let gamma_certified = if !x_pd || !(gamma.is_finite() && gamma > 0.0) {
+    let gamma_certified = if !(x_pd && gamma.is_finite() && gamma > 0.0) {
         None
     } else if neg_pd(gamma) {
         Some(gamma)

@@ -18,7 +18,9 @@ pub enum LmiError {
         right: (usize, usize),
     },
     /// An LMI constraint was given a matrix expression that is not symmetric.
-    #[error("constraint {name:?} is not symmetric: entry ({row}, {col}) differs from its transpose")]
+    #[error(
+        "constraint {name:?} is not symmetric: entry ({row}, {col}) differs from its transpose"
+    )]
     NotSymmetric {
         /// Name of the constraint.
         name: String,

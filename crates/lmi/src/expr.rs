@@ -212,8 +212,7 @@ impl MatExpr {
     }
 
     fn normalised(mut self) -> Self {
-        self.terms
-            .sort_unstable_by_key(|t| (t.col, t.row, t.var));
+        self.terms.sort_unstable_by_key(|t| (t.col, t.row, t.var));
         let mut merged: Vec<Term> = Vec::with_capacity(self.terms.len());
         for t in self.terms {
             match merged.last_mut() {

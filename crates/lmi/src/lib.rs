@@ -31,6 +31,5 @@ pub mod synthesis;
 
 pub use certificate::{check_certificate, Certificate};
 pub use synthesis::{
-    hinf_state_feedback, DiscreteGain, HinfOptions, StateFeedbackDesign, Synthesis,
+    hinf_state_feedback, DiscreteGain, HinfOptions, MarginScaling, StateFeedbackDesign, Synthesis,
 };
-mod lti_compat;

@@ -26,9 +26,7 @@
 use std::time::Instant;
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -92,7 +90,7 @@ impl SolverSettings {
             });
         }
         if let Some(t) = self.time_limit {
-            if !(t > 0.0) {
+            if t.is_nan() || t <= 0.0 {
                 return Err(LmiError::InvalidOption {
                     option: "time_limit",
                     reason: format!("must be positive, got {t}"),
@@ -368,9 +366,7 @@ impl LmiProblem {
         }
         Self::check_finite("scalar constraint", e)?;
         self.check_vars(e)?;
-        let expr = e
-            .add(&MatExpr::identity(1, -bound))?
-            .scale(sign);
+        let expr = e.add(&MatExpr::identity(1, -bound))?.scale(sign);
         self.linear.push(LinearIneq { expr });
         Ok(())
     }

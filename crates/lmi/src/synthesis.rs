@@ -30,9 +30,10 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
-use serde::{Deserialize, Serialize};
 use s2c_lti::{Plant, TimeDomain};
+use serde::{Deserialize, Serialize};
 
+use crate::certificate::check_certificate;
 use crate::error::{LmiError, Result};
 use crate::expr::MatExpr;
 use crate::problem::{LmiProblem, SolveInfo, SolverSettings};
@@ -54,6 +55,18 @@ pub struct HinfOptions {
     pub x_min_eig: f64,
     /// Strict-inequality margin ε (method.md §2).
     pub strict_margin: f64,
+    /// How ε enters the bounded-real-lemma constraint.
+    pub margin_scaling: MarginScaling,
+    /// Re-solves allowed when the solver's point fails the Cholesky re-check at its own
+    /// γ (clarabel's feasibility tolerance is relative to its scaled data, so on hard
+    /// problems such as HE1, HE2 and DIS2 the point violates Ψ ≺ 0 by more than ε).
+    /// A failed check is answered first by *polishing*: the same LMI with `Y = K X` for
+    /// the returned K, an analysis problem in (X, γ) that clarabel solves accurately even
+    /// where the synthesis problem has an unbounded direction (D12 = 0). If that does not
+    /// certify, the next re-solve raises ε to three times the larger of ε and the observed
+    /// violation, and so on; the best-certified attempt is returned, and the
+    /// design records the margin used.
+    pub refinements: u32,
     /// Include D11 in Ψ. `false` is the paper's Ψ; its result is only certified when the
     /// check with the true D11 passes.
     pub include_d11: bool,
@@ -69,6 +82,8 @@ impl Default for HinfOptions {
             gamma_max: None,
             x_min_eig: 0.1,
             strict_margin: 1e-7,
+            margin_scaling: MarginScaling::WithGamma,
+            refinements: 6,
             include_d11: true,
             solver: SolverSettings::default(),
         }
@@ -98,10 +113,14 @@ impl HinfOptions {
 
     /// Checks every option, naming the bad one.
     pub fn validate(&self) -> Result<()> {
-        let bad = |option: &'static str, reason: String| Err(LmiError::InvalidOption { option, reason });
+        let bad =
+            |option: &'static str, reason: String| Err(LmiError::InvalidOption { option, reason });
         if let Some(a) = self.decay_rate {
             if !(a.is_finite() && a >= 0.0) {
-                return bad("decay_rate", format!("must be non-negative and finite, got {a}"));
+                return bad(
+                    "decay_rate",
+                    format!("must be non-negative and finite, got {a}"),
+                );
             }
         }
         for (option, g) in [("gamma_min", self.gamma_min), ("gamma_max", self.gamma_max)] {
@@ -125,11 +144,26 @@ impl HinfOptions {
         if !(self.strict_margin.is_finite() && self.strict_margin >= 0.0) {
             return bad(
                 "strict_margin",
-                format!("must be non-negative and finite, got {}", self.strict_margin),
+                format!(
+                    "must be non-negative and finite, got {}",
+                    self.strict_margin
+                ),
             );
         }
         Ok(())
     }
+}
+
+/// How the strict-inequality margin ε enters `Ψ ⪯ −margin · I`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MarginScaling {
+    /// `Ψ ⪯ −ε (1 + γ) I` (method.md §2, the default): the margin grows with γ, so it
+    /// stays meaningful at γ ≈ 1e6 (HF2D12).
+    WithGamma,
+    /// `Ψ ⪯ −ε I`, a fixed margin (what CVXPY users usually write, and what the bundled
+    /// reference values were computed with).
+    Absolute,
 }
 
 /// The discrete-time part of a design made on a Tustin image.
@@ -146,8 +180,12 @@ pub struct DiscreteGain {
 pub struct StateFeedbackDesign {
     /// The gain `K = Y X⁻¹` (for a discrete plant: the gain of its continuous image).
     pub k: Mat<f64>,
-    /// γ as the solver returned it (not yet checked; see [`crate::certificate`]).
+    /// The level of the returned point: γ as the solver returned it, or, when the
+    /// solver's point only holds slightly above it (≤ γ·(1 + 1e-3)), that certified level.
+    /// Not yet cross-checked; see [`crate::certificate`].
     pub gamma: f64,
+    /// γ exactly as the solver returned it.
+    pub gamma_solver: f64,
     /// The Lyapunov matrix X.
     pub x: Mat<f64>,
     /// Y = K X.
@@ -161,8 +199,13 @@ pub struct StateFeedbackDesign {
     pub synthesis_plant: Plant,
     /// For a discrete plant: the discrete gain.
     pub discrete: Option<DiscreteGain>,
-    /// Solver statistics.
+    /// Solver statistics of the final solve.
     pub solve: SolveInfo,
+    /// The strict margin ε of the returned attempt.
+    pub strict_margin_used: f64,
+    /// Re-solves with a larger margin that were needed (see
+    /// [`HinfOptions::refinements`]).
+    pub refinements: u32,
 }
 
 /// The outcome of [`hinf_state_feedback`]: a design, or the solver's reason for none.
@@ -204,7 +247,7 @@ impl Synthesis {
 pub fn synthesis_plant(plant: &Plant) -> Result<Plant> {
     match plant.time() {
         TimeDomain::Continuous => Ok(plant.clone()),
-        TimeDomain::Discrete { .. } => Ok(crate::lti_compat::tustin_image(plant)?),
+        TimeDomain::Discrete { .. } => Ok(plant.d2c(s2c_lti::Method::Tustin { prewarp: None })?),
     }
 }
 
@@ -247,65 +290,194 @@ fn psi_expr(
 pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
     opts.validate()?;
     let sp = synthesis_plant(plant)?;
-    let d = sp.dims();
-    let mut prob = LmiProblem::new();
-    let xv = prob.symmetric(d.nx);
-    let yv = prob.full(d.nu, d.nx);
-    let gamma = prob.scalar();
-    let (x, y) = (xv.expr(), yv.expr());
+    let mut eps = opts.strict_margin;
+    let mut refinements = 0;
+    // The best attempt so far and its rank: (LMI re-check passes, certified excess).
+    let mut best: Option<(StateFeedbackDesign, bool, f64)> = None;
+    let mut polish_gain: Option<Mat<f64>> = None;
+    let mut last_violation = 0.0_f64;
+    loop {
+        let lmi = BrlProblem::new(&sp, opts, eps, polish_gain.as_ref().map(|k| k.as_ref()))?;
+        let sol = lmi.problem.solve(&opts.solver)?;
+        let polished = polish_gain.take();
+        if !sol.info.status.has_solution() {
+            if polished.is_some() && refinements < opts.refinements {
+                // A failed polish is not a verdict on the synthesis problem: go on with
+                // a larger margin.
+                refinements += 1;
+                eps = (3.0 * eps).max(3.0 * last_violation).max(1e-9);
+                continue;
+            }
+            // A re-solve with a larger margin that fails keeps the earlier point.
+            return match best {
+                Some((design, _, _)) => finish(plant, design),
+                None => Ok(Synthesis::NoDesign(sol.info)),
+            };
+        }
+        let xm = sol.symmetric(lmi.x);
+        let (k, ym) = match (polished, lmi.y) {
+            (Some(k), _) => {
+                let y = &k * &xm;
+                (k, y)
+            }
+            (None, Some(yv)) => {
+                let y = sol.full(yv);
+                (gain_from(xm.as_ref(), y.as_ref())?, y)
+            }
+            (None, None) => unreachable!("Y is a variable unless a gain is fixed"),
+        };
+        let was_polish = lmi.y.is_none();
+        let design = StateFeedbackDesign {
+            k,
+            gamma: sol.scalar(lmi.gamma),
+            gamma_solver: sol.scalar(lmi.gamma),
+            x: xm,
+            y: ym,
+            decay_rate: opts.decay_rate,
+            include_d11: opts.include_d11,
+            synthesis_plant: sp.clone(),
+            discrete: None,
+            solve: sol.info,
+            strict_margin_used: eps,
+            refinements,
+        };
+        let cert = check_certificate(&design)?;
+        let excess = cert
+            .gamma_certified
+            .map_or(f64::INFINITY, |gc| gc / design.gamma - 1.0);
+        let passes = cert.lmi_checks_passed;
+        // The largest violation of the LMIs at the returned point, in units of ε.
+        let scale = match opts.margin_scaling {
+            MarginScaling::WithGamma => 1.0 + design.gamma.max(0.0),
+            MarginScaling::Absolute => 1.0,
+        };
+        let violation = cert
+            .psi_max_eig
+            .max(cert.decay_max_eig.unwrap_or(f64::NEG_INFINITY))
+            .max(0.0)
+            / scale;
+        if !was_polish {
+            last_violation = violation;
+        }
+        // A passing point is final: it is reported at the level it proves (`finish`).
+        let done = passes;
+        // Rank attempts by what they prove: a passing re-check first, then the lowest
+        // certified level γ_c = γ (1 + excess).
+        let certified = design.gamma * (1.0 + excess);
+        let better = best
+            .as_ref()
+            .is_none_or(|(b, p, e)| (passes, -certified) > (*p, -(b.gamma * (1.0 + *e))));
+        let next_gain = design.k.clone();
+        if better {
+            best = Some((design, passes, excess));
+        }
+        // The paper-faithful Ψ (no D11) is re-checked with the true D11, so a failure
+        // there is a property of the formulation, not of solver accuracy.
+        if done || !opts.include_d11 || refinements >= opts.refinements {
+            let (design, _, _) = best.expect("at least one attempt was recorded");
+            return finish(plant, design);
+        }
+        refinements += 1;
+        if !was_polish {
+            // First try to certify this very gain: with K fixed the LMI has no unbounded
+            // direction (plants with D12 = 0, such as NN3, drive Y to infinity), so
+            // clarabel solves it accurately, and its solution is feasible for the
+            // synthesis LMI as well.
+            polish_gain = Some(next_gain);
+            continue;
+        }
+        // Tightening the solver tolerances does not help: where this happens clarabel
+        // stalls at the same point, its error relative to the size of X and Y. A margin
+        // three times the observed violation moves the point inside the region.
+        eps = (3.0 * eps).max(3.0 * last_violation).max(1e-9);
+    }
+}
 
-    let d11 = if opts.include_d11 {
-        sp.d11().to_owned()
-    } else {
-        Mat::zeros(d.nz, d.nw)
-    };
-    let psi = psi_expr(&sp, &x, &y, &gamma, d11.as_ref())?;
-    let m = psi.shape().0;
-    // −Ψ − ε(1+γ) I ⪰ 0.
-    let eps = opts.strict_margin;
-    let lhs = psi
-        .scale(-1.0)
-        .sub(&gamma.times_identity(m).scale(eps))?
-        .add(&MatExpr::identity(m, -eps))?;
-    prob.psd("bounded-real lemma", &lhs, 0.0)?;
-    prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
-    if let Some(alpha) = opts.decay_rate {
-        let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
-        let decay = he.add(&x.scale(2.0 * alpha))?;
-        prob.nsd("decay region", &decay, eps)?;
+/// The LMI of the module docs with its variable handles.
+struct BrlProblem {
+    problem: LmiProblem,
+    x: crate::SymmetricVar,
+    /// The Y variable, or `None` when Y = K X for a fixed K.
+    y: Option<crate::FullVar>,
+    gamma: crate::Scalar,
+}
+
+impl BrlProblem {
+    /// With `fixed_gain = Some(K)` the same LMI is posed with `Y = K X`: an analysis
+    /// problem in (X, γ) for that K, whose solution is also a feasible point of the
+    /// synthesis LMI.
+    fn new(
+        sp: &Plant,
+        opts: &HinfOptions,
+        eps: f64,
+        fixed_gain: Option<MatRef<'_, f64>>,
+    ) -> Result<Self> {
+        let d = sp.dims();
+        let mut prob = LmiProblem::new();
+        let xv = prob.symmetric(d.nx);
+        let x = xv.expr();
+        let (yv, y) = match fixed_gain {
+            Some(k) => (None, x.left_mul(k)?),
+            None => {
+                let yv = prob.full(d.nu, d.nx);
+                (Some(yv), yv.expr())
+            }
+        };
+        let gamma = prob.scalar();
+
+        let d11 = if opts.include_d11 {
+            sp.d11().to_owned()
+        } else {
+            Mat::zeros(d.nz, d.nw)
+        };
+        let psi = psi_expr(sp, &x, &y, &gamma, d11.as_ref())?;
+        let m = psi.shape().0;
+        // −Ψ − ε(1+γ) I ⪰ 0, or −Ψ − ε I ⪰ 0.
+        let mut lhs = psi.scale(-1.0).add(&MatExpr::identity(m, -eps))?;
+        if opts.margin_scaling == MarginScaling::WithGamma {
+            lhs = lhs.sub(&gamma.times_identity(m).scale(eps))?;
+        }
+        prob.psd("bounded-real lemma", &lhs, 0.0)?;
+        prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
+        if let Some(alpha) = opts.decay_rate {
+            let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
+            let decay = he.add(&x.scale(2.0 * alpha))?;
+            prob.nsd("decay region", &decay, eps)?;
+        }
+        if let Some(g) = opts.gamma_min {
+            prob.scalar_ge(&gamma.expr(), g)?;
+        }
+        if let Some(g) = opts.gamma_max {
+            prob.scalar_le(&gamma.expr(), g)?;
+        }
+        prob.minimize(&gamma.expr())?;
+        Ok(Self {
+            problem: prob,
+            x: xv,
+            y: yv,
+            gamma,
+        })
     }
-    if let Some(g) = opts.gamma_min {
-        prob.scalar_ge(&gamma.expr(), g)?;
+}
+
+/// How far above the solver's γ the certified level may lie before a re-solve.
+const REFINE_TOL: f64 = 5e-7;
+
+fn finish(plant: &Plant, mut design: StateFeedbackDesign) -> Result<Synthesis> {
+    // A point that holds only slightly above the solver's γ is reported at the level it
+    // proves: (X, Y, γ_c) satisfies the LMI, as the Cholesky re-check showed.
+    if let Some(gc) = check_certificate(&design)?.gamma_certified {
+        if gc > design.gamma * (1.0 + REFINE_TOL) {
+            design.gamma = gc;
+        }
     }
-    if let Some(g) = opts.gamma_max {
-        prob.scalar_le(&gamma.expr(), g)?;
-    }
-    prob.minimize(&gamma.expr())?;
-    let sol = prob.solve(&opts.solver)?;
-    if !sol.info.status.has_solution() {
-        return Ok(Synthesis::NoDesign(sol.info));
-    }
-    let xm = sol.symmetric(xv);
-    let ym = sol.full(yv);
-    let k = gain_from(xm.as_ref(), ym.as_ref())?;
-    let discrete = match plant.time() {
-        TimeDomain::Continuous => None,
-        TimeDomain::Discrete { ts } => Some(DiscreteGain {
+    if let TimeDomain::Discrete { ts } = plant.time() {
+        design.discrete = Some(DiscreteGain {
             ts,
-            k_d: crate::lti_compat::discrete_gain(k.as_ref(), plant.b(), plant.a())?,
-        }),
-    };
-    Ok(Synthesis::Design(StateFeedbackDesign {
-        k,
-        gamma: sol.scalar(gamma),
-        x: xm,
-        y: ym,
-        decay_rate: opts.decay_rate,
-        include_d11: opts.include_d11,
-        synthesis_plant: sp,
-        discrete,
-        solve: sol.info,
-    }))
+            k_d: s2c_lti::discrete_gain(design.k.as_ref(), plant.b(), plant.a())?,
+        });
+    }
+    Ok(Synthesis::Design(design))
 }
 
 /// `K = Y X⁻¹`, through the Cholesky factor of X (X ≻ 0 by construction).

@@ -83,7 +83,10 @@ fn gamma_min_floor_is_respected() {
         gamma_min: Some(5.0),
         ..HinfOptions::default()
     };
-    let d = hinf_state_feedback(&nn4, &opts).unwrap().into_design().unwrap();
+    let d = hinf_state_feedback(&nn4, &opts)
+        .unwrap()
+        .into_design()
+        .unwrap();
     assert!(d.gamma >= 5.0 * (1.0 - 1e-7), "γ = {}", d.gamma);
 }
 

@@ -48,8 +48,8 @@ fn svec_lowering_matches_hand_computation() {
         [-1.0, 0.0, 0.0],
     ];
     let mut dense = [[0.0; 3]; 6];
-    for col in 0..a.n {
-        for k in a.colptr[col]..a.colptr[col + 1] {
+    for (col, w) in a.colptr.windows(2).enumerate() {
+        for k in w[0]..w[1] {
             dense[a.rowval[k]][col] += a.nzval[k];
         }
     }
@@ -69,7 +69,10 @@ fn max_eigenvalue_sdp() {
     let m = mat![[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 2.0]];
     let mut p = LmiProblem::new();
     let t = p.scalar();
-    let f = t.times_identity(3).sub(&MatExpr::constant(m.as_ref())).unwrap();
+    let f = t
+        .times_identity(3)
+        .sub(&MatExpr::constant(m.as_ref()))
+        .unwrap();
     p.psd("tI - M", &f, 0.0).unwrap();
     p.minimize(&t.expr()).unwrap();
     let sol = p.solve(&SolverSettings::default()).unwrap();
@@ -88,8 +91,12 @@ fn lyapunov_lmi_matches_lyapunov_equation() {
     let pv = p.symmetric(2);
     let pe = pv.expr();
     let lyap = pe.left_mul(a.transpose()).unwrap().he().unwrap();
-    p.nsd("A'P + PA + I", &lyap.add(&MatExpr::identity(2, 1.0)).unwrap(), 0.0)
-        .unwrap();
+    p.nsd(
+        "A'P + PA + I",
+        &lyap.add(&MatExpr::identity(2, 1.0)).unwrap(),
+        0.0,
+    )
+    .unwrap();
     p.psd("P", &pe, 0.0).unwrap();
     // tr(P) = P00 + P11: build it as a 1×1 expression.
     let mut tr = MatExpr::zeros(1, 1);
@@ -97,7 +104,12 @@ fn lyapunov_lmi_matches_lyapunov_equation() {
         let sel = Mat::from_fn(1, 2, |_, j| if j == i { 1.0 } else { 0.0 });
         let col = Mat::from_fn(2, 1, |j, _| if j == i { 1.0 } else { 0.0 });
         tr = tr
-            .add(&pe.left_mul(sel.as_ref()).unwrap().right_mul(col.as_ref()).unwrap())
+            .add(
+                &pe.left_mul(sel.as_ref())
+                    .unwrap()
+                    .right_mul(col.as_ref())
+                    .unwrap(),
+            )
             .unwrap();
     }
     p.minimize(&tr).unwrap();
@@ -136,8 +148,14 @@ fn iteration_limit_is_a_status() {
     let m = mat![[2.0, -1.0], [-1.0, 2.0]];
     let mut p = LmiProblem::new();
     let t = p.scalar();
-    p.psd("tI - M", &t.times_identity(2).sub(&MatExpr::constant(m.as_ref())).unwrap(), 0.0)
-        .unwrap();
+    p.psd(
+        "tI - M",
+        &t.times_identity(2)
+            .sub(&MatExpr::constant(m.as_ref()))
+            .unwrap(),
+        0.0,
+    )
+    .unwrap();
     p.minimize(&t.expr()).unwrap();
     let settings = SolverSettings {
         max_iter: 1,
@@ -152,12 +170,19 @@ fn bad_input_is_a_typed_error() {
     let mut p = LmiProblem::new();
     let x = p.symmetric(2);
     // Not symmetric.
-    let asym = x.expr().left_mul(mat![[1.0, 2.0], [0.0, 1.0]].as_ref()).unwrap();
+    let asym = x
+        .expr()
+        .left_mul(mat![[1.0, 2.0], [0.0, 1.0]].as_ref())
+        .unwrap();
     let err = p.psd("asym", &asym, 0.0).unwrap_err();
     assert!(err.to_string().contains("not symmetric"), "{err}");
     // NaN constant.
     let nan = MatExpr::identity(2, f64::NAN);
-    assert!(p.psd("nan", &nan, 0.0).unwrap_err().to_string().contains("not finite"));
+    assert!(p
+        .psd("nan", &nan, 0.0)
+        .unwrap_err()
+        .to_string()
+        .contains("not finite"));
     // Shape mismatch.
     assert!(x.expr().add(&MatExpr::zeros(3, 3)).is_err());
     // Negative margin.
