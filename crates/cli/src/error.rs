@@ -1,9 +1,11 @@
 //! The CLI's error type and its mapping to exit codes and one-line messages.
 //!
-//! Exit codes: 0 success; 2 bad input (arguments, input files, plants, numeric failures
-//! on the given input, an output file that cannot be written); 1 failure to write to
-//! stdout.
+//! Exit codes: 0 success; 2 bad input (arguments, option values, input files, plants,
+//! numeric failures on the given input, an output file that cannot be written); 1 a
+//! synthesis that returned no design (infeasible LMI or a solver failure; its JSON report
+//! is printed first) or a failure to write to stdout.
 
+use s2c_lmi::{LmiError, SolveStatus};
 use s2c_lti::LtiError;
 
 /// Everything a subcommand can fail with.
@@ -14,6 +16,16 @@ pub enum CliError {
     /// done).
     #[error("{}", lti_message(.0))]
     Lti(#[from] LtiError),
+    /// An error from the LMI library: an option out of range (named), or problem data
+    /// the solver refuses.
+    #[error("{}", lmi_message(.0))]
+    Lmi(#[from] LmiError),
+    /// The synthesis ran but returned no design; the report is already on stdout.
+    #[error("no design: the solver ended with status {status}")]
+    NoDesign {
+        /// The solver's final status.
+        status: SolveStatus,
+    },
     /// Arguments that parse but do not make sense together.
     #[error("{0}")]
     Usage(String),
@@ -35,8 +47,11 @@ impl CliError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::Lti(_) | CliError::Usage(_) | CliError::WriteFile { .. } => 2,
-            CliError::Stdout(_) => 1,
+            CliError::Lti(_)
+            | CliError::Lmi(_)
+            | CliError::Usage(_)
+            | CliError::WriteFile { .. } => 2,
+            CliError::NoDesign { .. } | CliError::Stdout(_) => 1,
         }
     }
 }
@@ -45,6 +60,25 @@ fn lti_message(e: &LtiError) -> String {
     match e {
         LtiError::MissingSampleTime { .. } => format!("{e} with --ts"),
         _ => e.to_string(),
+    }
+}
+
+/// The library names options by their field (`settling_time`); add the flag that sets it.
+fn lmi_message(e: &LmiError) -> String {
+    let flag = match e {
+        LmiError::InvalidOption { option, .. } => match *option {
+            "settling_time" => Some("--settling-time"),
+            "decay_rate" => Some("--decay-rate"),
+            "gamma_min" => Some("--gamma-min"),
+            "gamma_max" => Some("--gamma-max"),
+            "x_min_eig" => Some("--x-min-eig"),
+            _ => None,
+        },
+        _ => None,
+    };
+    match flag {
+        Some(flag) => format!("{e} (set by {flag})"),
+        None => e.to_string(),
     }
 }
 

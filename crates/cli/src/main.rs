@@ -5,21 +5,24 @@
 //! s2c plant convert (<FILE> | --compleib NAME) --to continuous|discrete --method tustin|zoh
 //!                   [--ts T] [--prewarp W] [-o OUT.json] [--json]
 //! s2c plant list    [--json]
+//! s2c synth (<FILE> | --compleib NAME) [--ts T] [--settling-time TS | --decay-rate A]
+//!           [--gamma-min G] [--gamma-max G] [--x-min-eig E] [--verify] [--json]
 //! ```
 //!
 //! Every subcommand prints readable text by default and exactly one JSON object on
 //! stdout with `--json`. Bad input exits with code 2 and a one-line `error: ...` on
-//! stderr. Subcommand groups live in their own modules (`plant`; later `synth`, `norm`,
+//! stderr. Subcommand groups live in their own modules (`plant`, `synth`; later `norm`,
 //! `design`), sharing plant loading (`input`), the error type and its exit codes
 //! (`error`) and output helpers (`output`).
 //!
 //! # References
-//! - method.md §1 and §3 of this project; `data/compleib/README.md` (plant schema).
+//! - method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
 mod error;
 mod input;
 mod output;
 mod plant;
+mod synth;
 
 use clap::{Parser, Subcommand};
 
@@ -37,11 +40,14 @@ struct Cli {
 enum Command {
     /// Inspect, convert and list plants.
     Plant(plant::PlantArgs),
+    /// Synthesise a certified H-infinity state-feedback gain u = K x (bounded-real LMI).
+    Synth(synth::SynthArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Plant(args) => plant::run(args),
+        Command::Synth(args) => synth::run(args),
     }
 }
 

@@ -1,0 +1,341 @@
+//! `s2c synth`: certified H∞ state-feedback synthesis (method.md §2–§4).
+//!
+//! Minimise γ subject to the bounded-real-lemma LMI `Ψ(X, Y, γ) ⪯ −ε(1 + γ) I`,
+//! `X ⪰ x_min I`, optionally `He(A X + B Y) + 2 α X ⪯ −ε I` and `γ_min ≤ γ ≤ γ_max`, and
+//! return `u = K x` with `K = Y X⁻¹` (s2c-lmi). The certificate is then re-checked by
+//! Cholesky at the returned (X, Y) and completed with `‖T_zw‖∞` of
+//! `(A + BK, B1, C1 + D12 K, D11)` recomputed by s2c-verify's Hamiltonian method: a
+//! design is `certified` only when both agree, `‖T_zw‖∞ ≤ γ_c (1 + 1e-8)`.
+//!
+//! A discrete plant is synthesised on its exact Tustin image; the report then also gives
+//! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
+//! (verified, not LMI-certified), and `certified` stays false (method.md §3).
+//!
+//! Exit code 0 with a design, 1 when the solver returns none (the report is printed
+//! first), 2 on bad input.
+//!
+//! # References
+//! - method.md §2 (the LMI), §3 (discrete plants through Tustin) and §4 (certificate and
+//!   verification) of this project.
+//! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use faer::MatRef;
+use s2c_lmi::{
+    check_certificate, hinf_state_feedback, Certificate, HinfOptions, SolveInfo,
+    StateFeedbackDesign, Synthesis,
+};
+use s2c_lti::{Complex64, Plant, TimeDomain};
+use s2c_verify::{hinf_norm, HinfNormOptions};
+use serde::Serialize;
+
+use crate::error::CliError;
+use crate::input::PlantSource;
+use crate::output;
+
+/// Arguments of `s2c synth`.
+#[derive(Debug, Args)]
+pub struct SynthArgs {
+    #[command(flatten)]
+    source: PlantSource,
+    /// Sample time (s) for a discrete plant file with `sample_time: null`.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    ts: Option<f64>,
+    /// Settling-time target (s): decay rate α = 3.9 / TS.
+    #[arg(
+        long,
+        value_name = "TS",
+        conflicts_with = "decay_rate",
+        allow_negative_numbers = true
+    )]
+    settling_time: Option<f64>,
+    /// Decay rate α: every closed-loop pole has Re λ ≤ −α.
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    decay_rate: Option<f64>,
+    /// Lower bound on γ.
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
+    gamma_min: Option<f64>,
+    /// Upper bound on γ (the H∞ requirement); below the optimum the LMI is infeasible.
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
+    gamma_max: Option<f64>,
+    /// X ⪰ E·I (default 0.1, as the paper).
+    #[arg(long, value_name = "E", allow_negative_numbers = true)]
+    x_min_eig: Option<f64>,
+    /// Also run the verification report of the design.
+    #[arg(long)]
+    verify: bool,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+impl SynthArgs {
+    /// The library options; a value out of range is an [`s2c_lmi::LmiError::InvalidOption`]
+    /// naming the option.
+    fn options(&self) -> Result<HinfOptions, CliError> {
+        let mut o = match self.settling_time {
+            Some(ts) => HinfOptions::from_settling_time(ts)?,
+            None => HinfOptions {
+                decay_rate: self.decay_rate,
+                ..HinfOptions::default()
+            },
+        };
+        o.gamma_min = self.gamma_min;
+        o.gamma_max = self.gamma_max;
+        if let Some(e) = self.x_min_eig {
+            o.x_min_eig = e;
+        }
+        o.validate()?;
+        Ok(o)
+    }
+}
+
+/// The certificate and the closed-loop facts of a returned design.
+struct Report {
+    cert: Certificate,
+    /// Eigenvalues of the synthesis plant's `A + B K`.
+    poles: Vec<Complex64>,
+    /// For a discrete plant: `(K_d, ρ(A_d + B_d K_d), ‖discrete T_zw‖∞)`.
+    discrete: Option<DiscreteReport>,
+}
+
+struct DiscreteReport {
+    k_d: Vec<Vec<f64>>,
+    spectral_radius: f64,
+    hinf: Option<f64>,
+}
+
+/// Re-checks the certificate and computes the closed-loop facts of `d`.
+fn report(plant: &Plant, d: &StateFeedbackDesign) -> Result<Report, CliError> {
+    let is_discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
+    let loop_c = d.synthesis_plant.closed_loop(d.k.as_ref())?;
+    let mut cert = check_certificate(d)?;
+    // A norm routine that fails leaves the design uncertified rather than discarding it.
+    cert = match hinf_norm(&loop_c, &HinfNormOptions::default()) {
+        Ok(h) => cert.with_hinf_norm(h.value, is_discrete),
+        Err(e) => {
+            let prior = cert.reason.take().unwrap_or_default();
+            cert.reason = Some(format!("{prior}: the recomputation failed: {e}"));
+            cert
+        }
+    };
+    let poles = loop_c.poles()?;
+    let discrete = match &d.discrete {
+        Some(g) => {
+            let loop_d = plant.closed_loop(g.k_d.as_ref())?;
+            Some(DiscreteReport {
+                k_d: rows(g.k_d.as_ref()),
+                spectral_radius: loop_d.spectral_radius()?,
+                hinf: hinf_norm(&loop_d, &HinfNormOptions::default())
+                    .ok()
+                    .map(|h| h.value),
+            })
+        }
+        None => None,
+    };
+    Ok(Report {
+        cert,
+        poles,
+        discrete,
+    })
+}
+
+fn rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn max_re(poles: &[Complex64]) -> f64 {
+    poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[derive(Serialize)]
+struct SynthJson {
+    plant: String,
+    status: s2c_lmi::SolveStatus,
+    /// α imposed (from `--settling-time` or `--decay-rate`).
+    decay_rate: Option<f64>,
+    gamma: Option<f64>,
+    #[serde(rename = "K")]
+    k: Option<Vec<Vec<f64>>>,
+    /// Present for discrete plants only (null without a design).
+    #[serde(rename = "K_discrete", skip_serializing_if = "Option::is_none")]
+    k_discrete: Option<Option<Vec<Vec<f64>>>>,
+    /// Of the synthesis plant's loop (for a discrete plant: its continuous image).
+    closed_loop_eigenvalues: Option<Vec<[f64; 2]>>,
+    max_re_eig: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    discrete_spectral_radius: Option<Option<f64>>,
+    /// ‖T_zw‖∞ of the discrete loop: verified, not LMI-certified (method.md §3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    discrete_hinf_norm: Option<Option<f64>>,
+    certificate: Option<Certificate>,
+    solver: SolveInfo,
+    /// With `--verify` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verification: Option<serde_json::Value>,
+}
+
+/// Runs `s2c synth`.
+pub fn run(a: SynthArgs) -> Result<(), CliError> {
+    let opts = a.options()?;
+    let plant = a.source.load(a.ts)?;
+    let is_discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
+    let synthesis = hinf_state_feedback(&plant, &opts)?;
+    let info = synthesis.info();
+    let design = match &synthesis {
+        Synthesis::Design(d) => Some((d, report(&plant, d)?)),
+        Synthesis::NoDesign(_) => None,
+    };
+    // s2c-verify has no design-level report yet; `--verify` says so instead of guessing.
+    let verification = a.verify.then_some(serde_json::Value::Null);
+
+    if a.json {
+        let disc = |f: &dyn Fn(&DiscreteReport) -> Option<f64>| {
+            is_discrete.then(|| {
+                design
+                    .as_ref()
+                    .and_then(|(_, r)| r.discrete.as_ref().and_then(f))
+            })
+        };
+        output::json(&SynthJson {
+            plant: plant.name().to_string(),
+            status: info.status,
+            decay_rate: opts.decay_rate,
+            gamma: design.as_ref().map(|(d, _)| d.gamma),
+            k: design.as_ref().map(|(d, _)| rows(d.k.as_ref())),
+            k_discrete: is_discrete.then(|| {
+                design
+                    .as_ref()
+                    .and_then(|(_, r)| r.discrete.as_ref().map(|g| g.k_d.clone()))
+            }),
+            closed_loop_eigenvalues: design
+                .as_ref()
+                .map(|(_, r)| r.poles.iter().map(|l| [l.re, l.im]).collect()),
+            max_re_eig: design.as_ref().map(|(_, r)| max_re(&r.poles)),
+            discrete_spectral_radius: disc(&|g| Some(g.spectral_radius)),
+            discrete_hinf_norm: disc(&|g| g.hinf),
+            certificate: design.as_ref().map(|(_, r)| r.cert.clone()),
+            solver: info,
+            verification,
+        })?;
+    } else {
+        output::stdout(&text(&plant, &opts, info, design.as_ref(), a.verify))?;
+    }
+    match design {
+        Some(_) => Ok(()),
+        None => Err(CliError::NoDesign {
+            status: info.status,
+        }),
+    }
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+/// Fixed notation for moderate magnitudes, scientific otherwise (HF2D12 has γ ≈ 1e6).
+fn number(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+        format!("{v:.6}")
+    } else {
+        format!("{v:.5e}")
+    }
+}
+
+fn write_rows(s: &mut String, name: &str, m: &[Vec<f64>]) {
+    let _ = writeln!(s, "  {name} =");
+    for row in m {
+        let cells: Vec<String> = row.iter().map(|&v| format!("{:>13}", number(v))).collect();
+        let _ = writeln!(s, "    [{} ]", cells.join(" "));
+    }
+}
+
+fn text(
+    plant: &Plant,
+    opts: &HinfOptions,
+    info: SolveInfo,
+    design: Option<&(&StateFeedbackDesign, Report)>,
+    verify: bool,
+) -> String {
+    let mut s = String::new();
+    let time = match plant.time() {
+        TimeDomain::Continuous => "continuous".to_string(),
+        TimeDomain::Discrete { ts } => {
+            format!("discrete, T = {ts} s; synthesised on its Tustin image")
+        }
+    };
+    let _ = writeln!(s, "H∞ state feedback for {} ({time})", plant.name());
+    if let Some(alpha) = opts.decay_rate {
+        let _ = writeln!(s, "  decay rate α = {alpha:.6} (Re λ ≤ −α)");
+    }
+    let _ = writeln!(
+        s,
+        "  status: {} ({} iterations, {:.3} s)",
+        info.status, info.iterations, info.seconds
+    );
+    let Some((d, r)) = design else {
+        let _ = writeln!(s, "  no design: the LMI is infeasible or the solver failed");
+        if verify {
+            let _ = writeln!(s, "verification report: not yet available");
+        }
+        return s;
+    };
+    let c = &r.cert;
+    let _ = writeln!(s, "  γ   = {:.10}", d.gamma);
+    match c.gamma_certified {
+        Some(gc) => {
+            let _ = writeln!(s, "  γ_c = {gc:.10} (certified level)");
+        }
+        None => {
+            let _ = writeln!(s, "  γ_c = none (the LMI re-check fails)");
+        }
+    }
+    if let Some(h) = c.hinf_recomputed {
+        let _ = writeln!(s, "  ‖T_zw‖∞ recomputed = {h:.10}");
+    }
+    let _ = writeln!(s, "  certified: {}", yes_no(c.certified));
+    if plant.time().sample_time().is_some() {
+        let _ = writeln!(
+            s,
+            "  certified on the Tustin image: {}",
+            yes_no(c.certified_image)
+        );
+    }
+    if let Some(reason) = &c.reason {
+        let _ = writeln!(s, "  reason: {reason}");
+    }
+    write_rows(&mut s, "K", &rows(d.k.as_ref()));
+    let _ = writeln!(s, "  closed-loop poles (A + B K):");
+    for l in &r.poles {
+        let _ = writeln!(
+            s,
+            "    {:+.6} {} {:.6}j",
+            l.re,
+            if l.im < 0.0 { '-' } else { '+' },
+            l.im.abs()
+        );
+    }
+    let _ = writeln!(s, "  max Re λ: {:+.6}", max_re(&r.poles));
+    if let Some(g) = &r.discrete {
+        write_rows(&mut s, "K_d (discrete gain)", &g.k_d);
+        let _ = writeln!(s, "  ρ(A_d + B_d K_d) = {:.6}", g.spectral_radius);
+        if let Some(h) = g.hinf {
+            let _ = writeln!(
+                s,
+                "  discrete ‖T_zw‖∞ = {h:.6} (verified, not LMI-certified)"
+            );
+        }
+    }
+    if verify {
+        let _ = writeln!(s, "verification report: not yet available");
+    }
+    s
+}
