@@ -9,15 +9,30 @@
 //! - [`synthesis`]: the bounded-real-lemma synthesis of method.md §2;
 //! - [`certificate`]: the independent re-check of a returned design.
 //!
-//! By default clarabel's dense linear algebra runs on `s2c-lapack-faer` (pure Rust, no
-//! native library). The `system-blas` feature leaves the BLAS/LAPACK symbols to a library
-//! the user links (for example OpenBLAS through `blas-src`/`lapack-src` features of their
-//! own).
+//! # BLAS/LAPACK
+//!
+//! By default (feature `pure-rust-lapack`) clarabel's dense linear algebra runs on
+//! `s2c-lapack-faer`: pure Rust, no native library. A project that links a system
+//! OpenBLAS anyway can switch:
+//!
+//! ```toml
+//! s2c-lmi = { version = "0.1", default-features = false, features = ["system-openblas"] }
+//! ```
+//!
+//! which needs the library installed (Debian: `libopenblas-dev`). The two features are
+//! exclusive: both define `dgemm_` and friends.
 //!
 //! # References
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
 //! - method.md §2 of this project (the synthesis LMI).
 #![warn(missing_docs)]
+
+#[cfg(all(feature = "pure-rust-lapack", feature = "system-openblas"))]
+compile_error!("features `pure-rust-lapack` and `system-openblas` are exclusive: both define the BLAS/LAPACK symbols");
+
+// Keep the system OpenBLAS linked when it provides the symbols.
+#[cfg(feature = "system-openblas")]
+extern crate openblas_src as _;
 
 pub mod error;
 pub mod expr;
