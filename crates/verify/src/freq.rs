@@ -231,12 +231,37 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     if g.iter().any(|x| !x.re.is_finite() || !x.im.is_finite()) {
         return Ok(f64::INFINITY);
     }
-    let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
-    let s = m.singular_values().map_err(|e| VerifyError::Numerical {
-        operation: "singular values of G",
-        reason: format!("{e:?}"),
-    })?;
-    Ok(s.first().copied().unwrap_or(0.0))
+    // σ_max² = λ_max of the smaller Gram matrix (GᴴG or GGᴴ), after scaling by the largest
+    // entry. λ_max of a Hermitian matrix is computed with an error of ε·‖G‖², so σ_max keeps
+    // full relative accuracy (only the small singular values, not needed here, would not).
+    let scale = g.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    if scale == 0.0 {
+        return Ok(0.0);
+    }
+    let at = |i: usize, j: usize| g[i + j * ny] / scale;
+    let m = ny.min(nu);
+    let gram = |p: usize, q: usize| -> Complex64 {
+        if nu <= ny {
+            (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
+        } else {
+            (0..nu).map(|k| at(p, k) * at(q, k).conj()).sum()
+        }
+    };
+    let lambda = if m == 2 {
+        // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation.
+        let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
+        0.5 * (a + d) + (0.5 * (a - d)).hypot(b.norm())
+    } else {
+        let k = Mat::<faer::c64>::from_fn(m, m, gram);
+        let eig =
+            k.self_adjoint_eigenvalues(faer::Side::Lower)
+                .map_err(|e| VerifyError::Numerical {
+                    operation: "largest eigenvalue of the Gram matrix of G",
+                    reason: format!("{e:?}"),
+                })?;
+        eig.last().copied().unwrap_or(0.0)
+    };
+    Ok(scale * lambda.max(0.0).sqrt())
 }
 
 /// The point of the complex plane at which a frequency ω (rad/s) is evaluated:
@@ -368,6 +393,19 @@ mod tests {
             }
             let s = e.singular_values().unwrap()[0];
             assert_relative_eq!(real.sigma_max(z).unwrap(), s, max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn sigma_max_matches_faer_svd() {
+        // 2×2, 3×4 and 5×3 complex matrices: the Gram route against faer's SVD.
+        for (ny, nu) in [(2, 2), (3, 4), (5, 3), (4, 4)] {
+            let g: Vec<Complex64> = (0..ny * nu)
+                .map(|k| Complex64::new(((k * 7) % 11) as f64 - 5.0, ((k * 3) % 5) as f64 * 0.3))
+                .collect();
+            let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
+            let s = m.singular_values().unwrap()[0];
+            assert_relative_eq!(sigma_max_of(&g, ny, nu).unwrap(), s, max_relative = 1e-14);
         }
     }
 

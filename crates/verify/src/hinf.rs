@@ -24,6 +24,23 @@
 //! < γ as ω → ∞, so H(γ) has no imaginary-axis eigenvalue exactly when ‖G‖∞ < γ, and the
 //! imaginary eigenvalues of H(γ) bound the frequency intervals on which σ_max > γ.
 //!
+//! **Near σ_max(D).** As γ ↓ σ_max(D), `γ²I − DᵀD` becomes singular, H(γ) gets entries of
+//! size 1/(γ² − σ_max(D)²) and its finite eigenvalues lose all accuracy (a crossing can
+//! vanish). When D ≠ 0 and `γ² − σ_max(D)² ≤ 10⁻²·γ²` the crossings are therefore taken
+//! from the extended pencil instead, which contains no inverse:
+//!
+//! ```text
+//!     ┌ A    0    B    0  ┐        ┌ I         ┐   unknowns (x, p, u, v):
+//! M = │ 0   −Aᵀ   0   −Cᵀ │,   E = │    I      │   λx = Ax + Bu,  λp = −Aᵀp − Cᵀv,
+//!     │ C    0    D   −γI │        │      0    │   γv = Cx + Du,  γu = Bᵀp + Dᵀv,
+//!     └ 0    Bᵀ  −γI   Dᵀ ┘        └        0  ┘
+//! ```
+//!
+//! whose finite eigenvalues are those of H(γ). Its infinite eigenvalues are deflated by an
+//! orthogonal basis Z of the left null space of the last `nu + ny` columns K of M (the
+//! trailing columns of the full QR factor of K): the 2n × 2n pencil
+//! `(Z [M₁₁; M₂₁], Z [I; 0])` has exactly the finite eigenvalues, computed by faer's QZ.
+//!
 //! # Methods
 //!
 //! Both start from the lower bound `γ_lb = max σ_max(G(jω))` over the candidate
@@ -33,9 +50,13 @@
 //!
 //! - [`HinfMethod::TwoStep`] (default; Boyd–Balakrishnan 1990, Bruinsma–Steinbuch 1990):
 //!   test `γ = (1 + rel_tol)·γ_lb`; sort the nonnegative imaginary parts ω₁ < … < ω_k of
-//!   the imaginary eigenvalues of H(γ), evaluate σ_max at every midpoint (ω_i + ω_{i+1})/2
-//!   and take the largest as the new γ_lb. Stop when H(γ) has no imaginary eigenvalue or no
-//!   midpoint exceeds γ. Convergence is quadratic.
+//!   the imaginary eigenvalues of H(γ), evaluate σ_max at a midpoint of every interval
+//!   [ω_i, ω_{i+1}] and take the largest as the new γ_lb. Stop when H(γ) has no imaginary
+//!   eigenvalue or no midpoint exceeds γ. Convergence is quadratic. The midpoint is the
+//!   geometric mean √(ω_i ω_{i+1}) (the arithmetic one if ω_i = 0), so that a wide interval
+//!   such as [1, 10⁴] is not crossed in thousands of linear steps; in discrete time it is
+//!   the midpoint of the arc, (θ_i + θ_{i+1})/2. Any point of the interval keeps the method
+//!   correct; near the peak the intervals are narrow and all midpoints coincide.
 //! - [`HinfMethod::Bisection`] (Boyd–Balakrishnan–Kabamba 1989): from `lo = γ_lb`, double
 //!   `hi` until the test fails, then bisect `[lo, hi]` until `hi − lo ≤ rel_tol·lo`. A level
 //!   counts as "below the norm" only when a midpoint between its crossing frequencies
@@ -73,6 +94,9 @@
 //!   *Systems & Control Letters* 15, 1990.
 //! - N. A. Bruinsma, M. Steinbuch, "A fast algorithm to compute the H∞-norm of a transfer
 //!   function matrix", *Systems & Control Letters* 14, 1990.
+//! - P. Benner, V. Sima, M. Voigt, "L∞-norm computation for continuous-time descriptor
+//!   systems using structured matrix pencils", *IEEE Trans. Automatic Control* 57(1), 2012
+//!   (the extended pencil, as used by SLICOT AB13DD).
 //! - ControlSystems.jl, `hinfnorm` (two-step level-set implementation, read for
 //!   comparison).
 //! - method.md §3 (bilinear map) and §4 (verification) of this project.
@@ -218,8 +242,19 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 candidates.push(p.im);
                 candidates.push(p.norm());
             }
-            let ham = Hamiltonian::new(sys.a(), sys.b(), sys.c(), sys.d(), opts.imag_tol);
-            let (value, peak, iterations) = level_set(&ham, &eval, candidates, &poles, opts)?;
+            let ham = Hamiltonian::new(
+                sys.a(),
+                sys.b(),
+                sys.c(),
+                sys.d(),
+                opts.imag_tol,
+                original.sigma_max_d()?,
+            );
+            let sampler = Sampler {
+                eval: &eval,
+                mid: mid_continuous,
+            };
+            let (value, peak, iterations) = level_set(&ham, &sampler, candidates, &poles, opts)?;
             Ok(HinfNorm {
                 value,
                 peak_frequency: peak,
@@ -263,14 +298,28 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 candidates.push(p.im);
                 candidates.push(p.norm());
             }
+            let sigma_dc = crate::freq::sigma_max_of(
+                &(0..dc.ncols())
+                    .flat_map(|j| (0..dc.nrows()).map(move |i| (i, j)))
+                    .map(|(i, j)| Complex64::new(dc[(i, j)], 0.0))
+                    .collect::<Vec<_>>(),
+                dc.nrows(),
+                dc.ncols(),
+            )?;
             let ham = Hamiltonian::new(
                 ac.as_ref(),
                 bc.as_ref(),
                 cc.as_ref(),
                 dc.as_ref(),
                 opts.imag_tol,
+                sigma_dc,
             );
-            let (value, nu, iterations) = level_set(&ham, &eval, candidates, &image_poles, opts)?;
+            let sampler = Sampler {
+                eval: &eval,
+                mid: mid_arc,
+            };
+            let (value, nu, iterations) =
+                level_set(&ham, &sampler, candidates, &image_poles, opts)?;
             Ok(HinfNorm {
                 value,
                 peak_frequency: theta_of(nu) / ts,
@@ -318,6 +367,10 @@ fn bilinear_image(
     Ok((ac, bc, cc, dc))
 }
 
+/// Below this value of `(γ² − σ_max(D)²)/γ²` the crossings come from the extended pencil
+/// instead of the explicit Hamiltonian.
+const PENCIL_SWITCH: f64 = 1e-2;
+
 /// Data of the Hamiltonian H(γ) that does not depend on γ.
 struct Hamiltonian {
     a: Mat<f64>,
@@ -325,6 +378,8 @@ struct Hamiltonian {
     c: Mat<f64>,
     d: Mat<f64>,
     d_is_zero: bool,
+    /// σ_max(D).
+    sigma_d: f64,
     /// ‖A‖_F, the absolute floor of the imaginary-axis test.
     scale: f64,
     imag_tol: f64,
@@ -337,6 +392,7 @@ impl Hamiltonian {
         c: MatRef<'_, f64>,
         d: MatRef<'_, f64>,
         imag_tol: f64,
+        sigma_d: f64,
     ) -> Self {
         Self {
             a: a.to_owned(),
@@ -344,6 +400,7 @@ impl Hamiltonian {
             c: c.to_owned(),
             d: d.to_owned(),
             d_is_zero: d.norm_max() == 0.0,
+            sigma_d,
             scale: a.norm_l2(),
             imag_tol,
         }
@@ -396,10 +453,49 @@ impl Hamiltonian {
         Ok(h)
     }
 
+    /// The finite eigenvalues of H(γ) from the extended pencil, without inverting
+    /// `γ²I − DᵀD` (see the module docs).
+    fn pencil_eigenvalues(&self, gamma: f64) -> Result<Vec<Complex64>> {
+        let (a, b, c, d) = (&self.a, &self.b, &self.c, &self.d);
+        let n = a.nrows();
+        let (nu, ny) = (b.ncols(), c.nrows());
+        let p = nu + ny;
+        let big = 2 * n + p;
+        // Rows (x, p, v-equation, u-equation), columns (x, p, u, v).
+        let m = Mat::<f64>::from_fn(big, big, |i, j| {
+            let (r, s) = (block_of(i, n, ny), block_of(j, n, nu));
+            match (r, s) {
+                ((0, i), (0, j)) => a[(i, j)],
+                ((1, i), (1, j)) => -a[(j, i)],
+                ((0, i), (2, j)) => b[(i, j)],
+                ((1, i), (3, j)) => -c[(j, i)],
+                ((2, i), (0, j)) => c[(i, j)],
+                ((2, i), (2, j)) => d[(i, j)],
+                ((2, i), (3, j)) if i == j => -gamma,
+                ((3, i), (1, j)) => b[(j, i)],
+                ((3, i), (2, j)) if i == j => -gamma,
+                ((3, i), (3, j)) => d[(j, i)],
+                _ => 0.0,
+            }
+        });
+        // Z: an orthonormal basis of the left null space of the last p columns K, from the
+        // full QR factor of K (columns p.. of Q are orthogonal to range K).
+        let k = m.as_ref().submatrix(0, 2 * n, big, p);
+        let q = k.qr().compute_Q();
+        let z = q.as_ref().submatrix(0, p, big, 2 * n).transpose();
+        let mut e = z.submatrix(0, 0, 2 * n, 2 * n).to_owned();
+        let mut h = z * m.as_ref().submatrix(0, 0, big, 2 * n);
+        generalized_eigenvalues(h.as_mut(), e.as_mut())
+    }
+
     /// The sorted, deduplicated nonnegative ω with jω an eigenvalue of H(γ).
     fn crossings(&self, gamma: f64) -> Result<Vec<f64>> {
-        let h = self.matrix(gamma)?;
-        let eig = eigenvalues(h.as_ref(), "eigenvalues of the Hamiltonian")?;
+        let eig = if self.use_pencil(gamma) {
+            self.pencil_eigenvalues(gamma)?
+        } else {
+            let h = self.matrix(gamma)?;
+            eigenvalues(h.as_ref(), "eigenvalues of the Hamiltonian")?
+        };
         let mut w: Vec<f64> = eig
             .iter()
             .filter(|l| l.im >= 0.0 && l.re.abs() <= self.imag_tol * l.norm().max(self.scale))
@@ -409,18 +505,116 @@ impl Hamiltonian {
         w.dedup();
         Ok(w)
     }
+
+    /// Whether γ is close enough to σ_max(D) for the explicit Hamiltonian to lose accuracy.
+    fn use_pencil(&self, gamma: f64) -> bool {
+        !self.d_is_zero
+            && gamma * gamma - self.sigma_d * self.sigma_d <= PENCIL_SWITCH * gamma * gamma
+    }
+}
+
+/// Block index and offset of `i` in the partition (n, n, first, rest).
+fn block_of(i: usize, n: usize, first: usize) -> (usize, usize) {
+    if i < n {
+        (0, i)
+    } else if i < 2 * n {
+        (1, i - n)
+    } else if i < 2 * n + first {
+        (2, i - 2 * n)
+    } else {
+        (3, i - 2 * n - first)
+    }
+}
+
+/// The finite generalized eigenvalues α/β of the real pencil (H, E) by faer's QZ.
+fn generalized_eigenvalues(
+    h: faer::MatMut<'_, f64>,
+    e: faer::MatMut<'_, f64>,
+) -> Result<Vec<Complex64>> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::ComputeEigenvectors;
+    use faer::linalg::gevd;
+    let n = h.nrows();
+    let mut re = faer::diag::Diag::<f64>::zeros(n);
+    let mut im = faer::diag::Diag::<f64>::zeros(n);
+    let mut beta = faer::diag::Diag::<f64>::zeros(n);
+    let par = faer::Par::Seq;
+    let mut mem = MemBuffer::new(gevd::gevd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::No,
+        par,
+        Default::default(),
+    ));
+    gevd::gevd_real(
+        h,
+        e,
+        re.as_mut(),
+        im.as_mut(),
+        beta.as_mut(),
+        None,
+        None,
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|err| VerifyError::Numerical {
+        operation: "QZ eigenvalues of the extended Hamiltonian pencil",
+        reason: format!("{err:?}"),
+    })?;
+    let (re, im, beta) = (re.column_vector(), im.column_vector(), beta.column_vector());
+    // A complex pair is stored as two consecutive entries with imaginary parts of opposite
+    // sign. Only the first member is used and the second is its conjugate: faer 0.24.4's
+    // port of LAPACK's dhgeqz stores β of the second member as b1a while scaling its α by
+    // b2a (LAPACK stores b2a), so the second quotient α/β is wrong when b1a ≠ b2a.
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        let pair = im[i] != 0.0 && i + 1 < n && im[i + 1] * im[i] < 0.0;
+        if beta[i] != 0.0 {
+            let l = Complex64::new(re[i] / beta[i], im[i] / beta[i]);
+            if l.re.is_finite() && l.im.is_finite() {
+                out.push(l);
+                if pair {
+                    out.push(l.conj());
+                }
+            }
+        }
+        i += if pair { 2 } else { 1 };
+    }
+    Ok(out)
+}
+
+/// How σ_max is evaluated at a frequency of the Hamiltonian's axis, and the point taken
+/// inside an interval between two consecutive crossings.
+struct Sampler<'a> {
+    eval: &'a dyn Fn(f64) -> Result<f64>,
+    mid: fn(f64, f64) -> f64,
+}
+
+/// Continuous time: the geometric mean of the crossings (the arithmetic one when the
+/// interval starts at 0), so that a wide interval such as [1, 10⁴] is split in log scale.
+fn mid_continuous(lo: f64, hi: f64) -> f64 {
+    if lo > 0.0 && hi.is_finite() {
+        (lo * hi).sqrt()
+    } else {
+        0.5 * (lo + hi)
+    }
+}
+
+/// Discrete time on the bilinear image: the midpoint of the arc, θ = (θ₁ + θ₂)/2, with
+/// θ = 2 atan ν.
+fn mid_arc(lo: f64, hi: f64) -> f64 {
+    (0.5 * (lo.atan() + hi.atan())).tan()
 }
 
 /// The largest σ_max over the midpoints of consecutive crossing frequencies, with its
 /// frequency; `None` when there are fewer than two crossings.
-fn best_midpoint(
-    crossings: &[f64],
-    eval: &dyn Fn(f64) -> Result<f64>,
-) -> Result<Option<(f64, f64)>> {
+fn best_midpoint(crossings: &[f64], eval: &Sampler<'_>) -> Result<Option<(f64, f64)>> {
     let mut best: Option<(f64, f64)> = None;
     for pair in crossings.windows(2) {
-        let m = 0.5 * (pair[0] + pair[1]);
-        let s = eval(m)?;
+        let m = (eval.mid)(pair[0], pair[1]);
+        let s = (eval.eval)(m)?;
         if best.is_none_or(|(bs, _)| s > bs) {
             best = Some((s, m));
         }
@@ -432,15 +626,17 @@ fn best_midpoint(
 /// frequency in the units of `eval`'s argument.
 fn level_set(
     ham: &Hamiltonian,
-    eval: &dyn Fn(f64) -> Result<f64>,
+    eval: &Sampler<'_>,
     mut candidates: Vec<f64>,
     poles: &[Complex64],
     opts: &HinfNormOptions,
 ) -> Result<(f64, f64, usize)> {
     candidates.retain(|w| !w.is_nan());
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
     let mut best = (0.0_f64, 0.0_f64);
     for &w in &candidates {
-        let s = eval(w)?;
+        let s = (eval.eval)(w)?;
         if s > best.0 {
             best = (s, w);
         }
@@ -452,7 +648,7 @@ fn level_set(
         let base = poles.iter().map(|p| p.norm()).fold(0.0, f64::max).max(1.0);
         for k in 0..=n + 1 {
             let w = base * (0.37 + 1.13 * k as f64);
-            let s = eval(w)?;
+            let s = (eval.eval)(w)?;
             if s > best.0 {
                 best = (s, w);
             }
@@ -473,7 +669,7 @@ fn level_set(
 
 fn two_step(
     ham: &Hamiltonian,
-    eval: &dyn Fn(f64) -> Result<f64>,
+    eval: &Sampler<'_>,
     mut best: (f64, f64),
     opts: &HinfNormOptions,
 ) -> Result<(f64, f64, usize)> {
@@ -505,7 +701,7 @@ fn two_step(
 
 fn bisection(
     ham: &Hamiltonian,
-    eval: &dyn Fn(f64) -> Result<f64>,
+    eval: &Sampler<'_>,
     mut best: (f64, f64),
     opts: &HinfNormOptions,
 ) -> Result<(f64, f64, usize)> {
@@ -545,4 +741,43 @@ fn bisection(
         }
     }
     Ok((best.0, best.1, iterations))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::mat;
+
+    /// The explicit Hamiltonian and the deflated extended pencil have the same eigenvalues
+    /// when γ is well above σ_max(D) (two independent constructions).
+    #[test]
+    fn pencil_matches_explicit_hamiltonian() {
+        let a = mat![[-1.0, 2.0, 0.0], [-2.0, -0.5, 1.0], [0.3, 0.0, -2.0]];
+        let b = mat![[1.0, 0.0], [0.5, 1.0], [0.0, -1.0]];
+        let c = mat![[1.0, 0.0, 2.0], [0.0, 1.0, -1.0]];
+        let d = mat![[0.2, 0.1], [0.0, 0.3]];
+        let ham = Hamiltonian::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), 1e-6, 0.36);
+        for gamma in [0.8, 1.5, 4.0] {
+            let x = eigenvalues(ham.matrix(gamma).unwrap().as_ref(), "test").unwrap();
+            let y = ham.pencil_eigenvalues(gamma).unwrap();
+            assert_eq!(x.len(), 6);
+            assert_eq!(y.len(), 6);
+            // Match each eigenvalue with its nearest counterpart (the spectra are symmetric
+            // about the imaginary axis, so sorting is not a safe pairing).
+            for list in [(&x, &y), (&y, &x)] {
+                for p in list.0 {
+                    let dist = list
+                        .1
+                        .iter()
+                        .map(|q| (p - q).norm())
+                        .fold(f64::INFINITY, f64::min);
+                    // Well-separated eigenvalues of a well-conditioned problem.
+                    assert!(
+                        dist <= 1e-10 * (1.0 + p.norm()),
+                        "γ = {gamma}: {p} unmatched"
+                    );
+                }
+            }
+        }
+    }
 }
