@@ -6,7 +6,10 @@
 //!   bisection or the two-step level-set method, with the peak frequency;
 //! - [`h2_norm`]: the H2 norm from a Lyapunov equation ([`lyapunov_continuous`],
 //!   [`lyapunov_discrete`]);
-//! - [`sigma_max_response`]: σ_max(G) on a frequency grid.
+//! - [`sigma_max_response`]: σ_max(G) on a frequency grid;
+//! - [`Discretised`], [`initial_response`], [`step_response`], [`step_metrics`]:
+//!   simulation with the exact (matrix-exponential) discretisation;
+//! - [`monte_carlo`]: the Monte Carlo transient protocol of method.md §4.
 //!
 //! # References
 //! - S. Boyd, V. Balakrishnan, P. Kabamba, *Math. Control Signals Systems* 2, 1989.
@@ -22,9 +25,19 @@ pub mod freq;
 pub mod h2;
 pub mod hinf;
 pub mod lyapunov;
+pub mod montecarlo;
+pub mod sim;
 
 pub use error::{Result, VerifyError};
 pub use freq::{sigma_max_at, sigma_max_response};
 pub use h2::h2_norm;
 pub use hinf::{hinf_norm, HinfMethod, HinfNorm, HinfNormOptions};
 pub use lyapunov::{lyapunov_continuous, lyapunov_discrete, LYAPUNOV_MAX_STATES};
+pub use montecarlo::{
+    initial_conditions, monte_carlo, monte_carlo_trials, trial_metrics, MonteCarloOptions,
+    MonteCarloReport, OvershootStats, SettlingStats, TrialMetrics,
+};
+pub use sim::{
+    initial_response, step_metrics, step_response, Discretised, Response, SimulationOptions,
+    StepMetrics, MAX_STEPS,
+};
