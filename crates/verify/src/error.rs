@@ -1,4 +1,8 @@
-//! The error type of `s2c-verify`.
+//! The error type of `s2c-verify`: one `#[non_exhaustive]` enum, [`VerifyError`], with
+//! `s2c-lti`'s errors wrapped through `#[from]`.
+//!
+//! # References
+//! - The project's developers' guide (typed errors naming the field at fault).
 
 use s2c_lti::LtiError;
 

@@ -8,7 +8,7 @@
 //! exp([[A, B], [0, 0]] dt) = [[Φ, Γ], [0, I]],   x[k+1] = Φ x[k] + Γ u[k],   y[k] = C x[k] + D u[k]
 //! ```
 //!
-//! (Φ = e^{A dt}, Γ = ∫₀^dt e^{Aτ} dτ B). One matrix exponential ([`s2c_lti::expm`]) per
+//! (Φ = e^{A dt}, Γ = ∫₀^dt e^{Aτ} dτ B). One matrix exponential ([`s2c_lti::expm()`]) per
 //! model and step gives both Φ and Γ; every step after that is a matrix–vector product. A
 //! discrete model is already in this form (Φ = A, Γ = B) and is simulated at its own
 //! sample time T, whatever `dt` says.

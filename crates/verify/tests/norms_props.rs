@@ -6,7 +6,7 @@ use common::{from_flat, hurwitz, schur};
 use faer::prelude::Solve;
 use faer::Mat;
 use proptest::prelude::*;
-use s2c_lti::{StateSpace, TimeDomain};
+use s2c_lti::{Method, StateSpace, TimeDomain};
 use s2c_verify::{hinf_norm, sigma_max_response, HinfMethod, HinfNormOptions};
 
 /// A random model: sizes, entries in [−2, 2], a stability margin (continuous) or spectral
@@ -165,6 +165,12 @@ proptest! {
     fn continuous_random_stable(case in case()) {
         let sys = build(&case, TimeDomain::Continuous);
         check(&sys, &case, f64::INFINITY)?;
+        // The Tustin map preserves the H∞ norm exactly: the discrete image (s2c-lti's c2d,
+        // T = 0.1) goes through the other code path (bilinear image, unit-circle sampling).
+        let disc = sys.c2d(Method::TUSTIN, 0.1).unwrap();
+        let hc = hinf_norm(&sys, &HinfNormOptions::default()).unwrap().value;
+        let hd = hinf_norm(&disc, &HinfNormOptions::default()).unwrap().value;
+        prop_assert!((hc - hd).abs() <= 1e-8 * hc, "continuous {hc} vs Tustin image {hd}");
     }
 
     #[test]
