@@ -16,7 +16,8 @@ use s2c::lti::{compleib, Plant, PlantMatrices, TimeDomain};
 fn random_plant(nx: usize, seed: u64) -> Plant {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (nu, nw) = (2, 2);
-    let mut r = |rows: usize, cols: usize| Mat::from_fn(rows, cols, |_, _| rng.gen_range(-1.0..1.0));
+    let mut r =
+        |rows: usize, cols: usize| Mat::from_fn(rows, cols, |_, _| rng.gen_range(-1.0..1.0));
     let a = r(nx, nx);
     let b = r(nx, nu);
     let b1 = r(nx, nw);
