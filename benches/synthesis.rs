@@ -4,6 +4,9 @@
 //! Groups: `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
 //! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = nw = 2, z = [x; u]).
 
+// criterion_group! generates undocumented functions.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
