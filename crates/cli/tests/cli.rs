@@ -1,33 +1,18 @@
 //! Integration tests of the `s2c` binary (std::process::Command).
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use s2c_lti::{compleib, Plant};
 use serde_json::Value;
 
-fn s2c(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_s2c"))
-        .args(args)
-        .output()
-        .expect("run s2c")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
+mod common;
+use common::{json_object, s2c, stderr, stdout};
 
 /// stdout must be exactly one JSON object.
 fn one_json_object(o: &Output) -> serde_json::Map<String, Value> {
     assert!(o.status.success(), "stderr: {}", stderr(o));
-    match serde_json::from_str::<Value>(&stdout(o)) {
-        Ok(Value::Object(m)) => m,
-        other => panic!("not one JSON object: {other:?}"),
-    }
+    json_object(o)
 }
 
 /// A bad-input run: exit code 2, nothing on stdout, exactly one `error:` line on stderr.

@@ -5,35 +5,13 @@
 //! and against a second algorithm (H∞ norm by Hamiltonian bisection instead of the
 //! two-step method the CLI uses), never against this binary's own earlier output.
 
-use std::process::{Command, Output};
-
 use faer::Mat;
 use s2c_lti::{compleib, spectral_abscissa, spectral_radius};
 use s2c_verify::{hinf_norm, HinfMethod, HinfNormOptions};
 use serde_json::{Map, Value};
 
-fn s2c(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_s2c"))
-        .args(args)
-        .output()
-        .expect("run s2c")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-/// stdout is exactly one JSON object (whatever the exit code).
-fn json_object(o: &Output) -> Map<String, Value> {
-    match serde_json::from_str::<Value>(&stdout(o)) {
-        Ok(Value::Object(m)) => m,
-        other => panic!("not one JSON object: {other:?}; stderr: {}", stderr(o)),
-    }
-}
+mod common;
+use common::{json_object, s2c, stderr, stdout};
 
 fn design_json(args: &[&str]) -> Map<String, Value> {
     let o = s2c(args);

@@ -1,0 +1,32 @@
+//! Helpers shared by the CLI integration tests: run the built binary and read its output.
+#![allow(dead_code)] // each test file uses a different subset
+
+use std::process::{Command, Output};
+
+use serde_json::{Map, Value};
+
+/// Runs `s2c` with `args`.
+pub fn s2c(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_s2c"))
+        .args(args)
+        .output()
+        .expect("run s2c")
+}
+
+/// stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// stdout is exactly one JSON object (whatever the exit code).
+pub fn json_object(o: &Output) -> Map<String, Value> {
+    match serde_json::from_str::<Value>(&stdout(o)) {
+        Ok(Value::Object(m)) => m,
+        other => panic!("not one JSON object: {other:?}; stderr: {}", stderr(o)),
+    }
+}
