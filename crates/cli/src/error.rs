@@ -3,10 +3,12 @@
 //! Exit codes: 0 success; 2 bad input (arguments, option values, input files, plants,
 //! numeric failures on the given input, an output file that cannot be written); 1 a
 //! synthesis that returned no design (infeasible LMI or a solver failure; its JSON report
-//! is printed first) or a failure to write to stdout.
+//! is printed first), a design whose verification report failed (also printed first), or
+//! a failure to write to stdout.
 
 use s2c_lmi::{LmiError, SolveStatus};
 use s2c_lti::LtiError;
+use s2c_verify::VerifyError;
 
 /// Everything a subcommand can fail with.
 #[derive(Debug, thiserror::Error)]
@@ -20,6 +22,23 @@ pub enum CliError {
     /// the solver refuses.
     #[error("{}", lmi_message(.0))]
     Lmi(#[from] LmiError),
+    /// An error from the verification library: an option out of range (named), or a
+    /// numerical failure on the given system.
+    #[error("{0}")]
+    Verify(#[from] VerifyError),
+    /// A gain file (`--gain K.json`) that cannot be read or does not fit the plant; the
+    /// message names the field.
+    #[error("gain file {path}: {message}")]
+    Gain {
+        /// The file.
+        path: String,
+        /// What is wrong, naming the field.
+        message: String,
+    },
+    /// A design was found but its verification report could not be computed; the
+    /// synthesis report (with the error in place of the verification) is already on stdout.
+    #[error("verification failed: {0}")]
+    VerificationFailed(String),
     /// The synthesis ran but returned no design; the report is already on stdout.
     #[error("no design: the solver ended with status {status}")]
     NoDesign {
@@ -49,9 +68,11 @@ impl CliError {
         match self {
             CliError::Lti(_)
             | CliError::Lmi(_)
+            | CliError::Verify(_)
+            | CliError::Gain { .. }
             | CliError::Usage(_)
             | CliError::WriteFile { .. } => 2,
-            CliError::NoDesign { .. } | CliError::Stdout(_) => 1,
+            CliError::NoDesign { .. } | CliError::VerificationFailed(_) | CliError::Stdout(_) => 1,
         }
     }
 }

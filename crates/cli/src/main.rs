@@ -7,19 +7,23 @@
 //! s2c plant list    [--json]
 //! s2c synth (<FILE> | --compleib NAME) [--ts T] [--settling-time TS | --decay-rate A]
 //!           [--gamma-min G] [--gamma-max G] [--x-min-eig E] [--verify] [--json]
+//! s2c norm  (<FILE> | --compleib NAME) [--ts T] [--gain K.json] [--hinf | --h2]
+//!           [--method two-step|bisection] [--json]
 //! ```
 //!
 //! Every subcommand prints readable text by default and exactly one JSON object on
 //! stdout with `--json`. Bad input exits with code 2 and a one-line `error: ...` on
-//! stderr. Subcommand groups live in their own modules (`plant`, `synth`; later `norm`,
-//! `design`), sharing plant loading (`input`), the error type and its exit codes
-//! (`error`) and output helpers (`output`).
+//! stderr. Subcommand groups live in their own modules (`plant`, `synth`, `norm`; later
+//! `design`), sharing plant loading (`input`), gain files (`gain`), the error type and its
+//! exit codes (`error`) and output helpers (`output`).
 //!
 //! # References
 //! - method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
 mod error;
+mod gain;
 mod input;
+mod norm;
 mod output;
 mod plant;
 mod synth;
@@ -42,12 +46,15 @@ enum Command {
     Plant(plant::PlantArgs),
     /// Synthesise a certified H-infinity state-feedback gain u = K x (bounded-real LMI).
     Synth(synth::SynthArgs),
+    /// H∞ and H2 norms of the w → z channel, open loop or closed with u = K x.
+    Norm(norm::NormArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Plant(args) => plant::run(args),
         Command::Synth(args) => synth::run(args),
+        Command::Norm(args) => norm::run(args),
     }
 }
 

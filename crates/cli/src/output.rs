@@ -28,3 +28,18 @@ pub fn file(path: &Path, text: &str) -> Result<(), CliError> {
         source,
     })
 }
+
+/// A float as JSON, which has no infinity: finite values are numbers, `+∞` is the string
+/// `"inf"`, `−∞` is `"-inf"` (as in shared/reference), and NaN ("not defined", such as the
+/// peak frequency of an unstable system) is `null`.
+pub fn number(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::Value::from(v)
+    } else if v.is_nan() {
+        serde_json::Value::Null
+    } else if v > 0.0 {
+        serde_json::Value::from("inf")
+    } else {
+        serde_json::Value::from("-inf")
+    }
+}

@@ -7,6 +7,10 @@
 //! `(A + BK, B1, C1 + D12 K, D11)` recomputed by s2c-verify's Hamiltonian method: a
 //! design is `certified` only when both agree, `‖T_zw‖∞ ≤ γ_c (1 + 1e-8)`.
 //!
+//! With `--verify` the design also gets s2c-verify's `VerificationReport` (stability,
+//! recomputed ‖T_zw‖∞ and the paper's ‖C1 (sI − A_cl)⁻¹ B1‖∞, H2, Monte Carlo transients
+//! over a horizon of max(20 s, 2.5·T_s) when `--settling-time T_s` is given).
+//!
 //! A discrete plant is synthesised on its exact Tustin image; the report then also gives
 //! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
 //! (verified, not LMI-certified), and `certified` stays false (method.md §3).
@@ -28,8 +32,11 @@ use s2c_lmi::{
     StateFeedbackDesign, Synthesis,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
-use s2c_verify::{hinf_norm, HinfNormOptions};
+use s2c_verify::{
+    hinf_norm, verify_design, HinfNormOptions, MonteCarloReport, VerificationReport, VerifyOptions,
+};
 use serde::Serialize;
+use serde_json::Value;
 
 use crate::error::CliError;
 use crate::input::PlantSource;
@@ -63,7 +70,9 @@ pub struct SynthArgs {
     /// X ⪰ E·I (default 0.1, as the paper).
     #[arg(long, value_name = "E", allow_negative_numbers = true)]
     x_min_eig: Option<f64>,
-    /// Also run the verification report of the design.
+    /// Also run s2c-verify's verification report of the design (stability, recomputed
+    /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
+    /// values as the string "inf").
     #[arg(long)]
     verify: bool,
     /// Print one JSON object instead of text.
@@ -174,9 +183,10 @@ struct SynthJson {
     discrete_hinf_norm: Option<Option<f64>>,
     certificate: Option<Certificate>,
     solver: SolveInfo,
-    /// With `--verify` only.
+    /// With `--verify` only: the `VerificationReport`, `{"error": ...}` if it failed, null
+    /// without a design.
     #[serde(skip_serializing_if = "Option::is_none")]
-    verification: Option<serde_json::Value>,
+    verification: Option<Value>,
 }
 
 /// Runs `s2c synth`.
@@ -190,8 +200,21 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         Synthesis::Design(d) => Some((d, report(&plant, d)?)),
         Synthesis::NoDesign(_) => None,
     };
-    // s2c-verify has no design-level report yet; `--verify` says so instead of guessing.
-    let verification = a.verify.then_some(serde_json::Value::Null);
+    let verified = match (&design, a.verify) {
+        (Some((d, _)), true) => {
+            let vo = VerifyOptions {
+                settling_requirement: a.settling_time,
+                ..VerifyOptions::default()
+            };
+            Some(verify_design(&plant, d, &vo).map_err(|e| e.to_string()))
+        }
+        _ => None,
+    };
+    let verification = a.verify.then(|| match &verified {
+        Some(Ok(r)) => verification_json(r),
+        Some(Err(e)) => serde_json::json!({ "error": e }),
+        None => Value::Null,
+    });
 
     if a.json {
         let disc = |f: &dyn Fn(&DiscreteReport) -> Option<f64>| {
@@ -223,14 +246,130 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
             verification,
         })?;
     } else {
-        output::stdout(&text(&plant, &opts, info, design.as_ref(), a.verify))?;
+        let mut s = text(&plant, &opts, info, design.as_ref());
+        if a.verify {
+            match &verified {
+                Some(Ok(r)) => verification_text(&mut s, r),
+                Some(Err(_)) => {} // the error line on stderr says it
+                None => s.push_str("verification: no design to verify\n"),
+            }
+        }
+        output::stdout(&s)?;
     }
-    match design {
-        Some(_) => Ok(()),
-        None => Err(CliError::NoDesign {
+    match (design, verified) {
+        (None, _) => Err(CliError::NoDesign {
             status: info.status,
         }),
+        (Some(_), Some(Err(e))) => Err(CliError::VerificationFailed(e)),
+        (Some(_), _) => Ok(()),
     }
+}
+
+/// The report as JSON, with the values that may be infinite (H2 of a loop with D11 ≠ 0, a
+/// peak at ω = ∞, ...) as `"inf"` instead of serde_json's silent `null`.
+fn verification_json(r: &VerificationReport) -> Value {
+    let mut v = serde_json::to_value(r).unwrap_or(Value::Null);
+    let Value::Object(m) = &mut v else {
+        return v;
+    };
+    for (key, x) in [
+        ("max_re_eig", r.max_re_eig),
+        ("decay_rate", r.decay_rate),
+        ("hinf_tzw", r.hinf_tzw),
+        ("hinf_peak_frequency", r.hinf_peak_frequency),
+        ("hinf_disturbance", r.hinf_disturbance),
+        ("h2", r.h2),
+    ] {
+        m.insert(key.into(), output::number(x));
+    }
+    if let (Some(d), Some(Value::Object(dm))) = (&r.discrete, m.get_mut("discrete")) {
+        for (key, x) in [
+            ("spectral_radius", d.spectral_radius),
+            ("hinf_tzw", d.hinf_tzw),
+            ("hinf_disturbance", d.hinf_disturbance),
+            ("decay_rate", d.decay_rate),
+        ] {
+            dm.insert(key.into(), output::number(x));
+        }
+    }
+    v
+}
+
+fn seconds(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |t| format!("{t:.2} s"))
+}
+
+fn monte_carlo_text(s: &mut String, indent: &str, mc: &MonteCarloReport) {
+    let _ = writeln!(
+        s,
+        "{indent}Monte Carlo ({} unit initial states, seed {}, {} s, dt {} s): settling median {}, max {}, not settled {}; overshoot median {:.4}, max {:.4}",
+        mc.trials,
+        mc.seed,
+        mc.horizon,
+        mc.dt,
+        seconds(mc.settling_time.median),
+        seconds(mc.settling_time.max),
+        mc.settling_time.not_settled,
+        mc.overshoot.median,
+        mc.overshoot.max
+    );
+}
+
+/// A short text summary of the verification report.
+fn verification_text(s: &mut String, r: &VerificationReport) {
+    let _ = writeln!(s, "verification (s2c-verify):");
+    let _ = writeln!(
+        s,
+        "  stable: {} (max Re λ = {:+.6}, decay rate {:.6})",
+        yes_no(r.stable),
+        r.max_re_eig,
+        r.decay_rate
+    );
+    let peak = if r.hinf_peak_frequency.is_infinite() {
+        "∞".to_string()
+    } else {
+        format!("{:.6} rad/s", r.hinf_peak_frequency)
+    };
+    let _ = writeln!(
+        s,
+        "  ‖T_zw‖∞ = {} at ω = {peak}; γ = {}",
+        number(r.hinf_tzw),
+        number(r.gamma)
+    );
+    let _ = writeln!(
+        s,
+        "  ‖C1 (sI − A_cl)⁻¹ B1‖∞ = {}",
+        number(r.hinf_disturbance)
+    );
+    let h2 = if r.h2.is_finite() {
+        number(r.h2)
+    } else {
+        "inf".to_string()
+    };
+    let _ = writeln!(s, "  ‖T_zw‖₂ = {h2}");
+    monte_carlo_text(s, "  ", &r.monte_carlo);
+    if let Some(d) = &r.discrete {
+        let _ = writeln!(
+            s,
+            "  discrete loop (T = {} s): ρ = {:.6}, stable: {}, ‖T_zw‖∞ = {} (verified, not LMI-certified), decay rate {:.6}",
+            d.ts,
+            d.spectral_radius,
+            yes_no(d.stable),
+            number(d.hinf_tzw),
+            d.decay_rate
+        );
+        monte_carlo_text(s, "    ", &d.monte_carlo);
+    }
+    let _ = writeln!(
+        s,
+        "  certified: {}{}",
+        yes_no(r.certified),
+        if r.discrete.is_some() {
+            format!(" (on the Tustin image: {})", yes_no(r.certified_image))
+        } else {
+            String::new()
+        }
+    );
 }
 
 fn yes_no(b: bool) -> &'static str {
@@ -263,7 +402,6 @@ fn text(
     opts: &HinfOptions,
     info: SolveInfo,
     design: Option<&(&StateFeedbackDesign, Report)>,
-    verify: bool,
 ) -> String {
     let mut s = String::new();
     let time = match plant.time() {
@@ -283,9 +421,6 @@ fn text(
     );
     let Some((d, r)) = design else {
         let _ = writeln!(s, "  no design: the LMI is infeasible or the solver failed");
-        if verify {
-            let _ = writeln!(s, "verification report: not yet available");
-        }
         return s;
     };
     let c = &r.cert;
@@ -333,9 +468,6 @@ fn text(
                 "  discrete ‖T_zw‖∞ = {h:.6} (verified, not LMI-certified)"
             );
         }
-    }
-    if verify {
-        let _ = writeln!(s, "verification report: not yet available");
     }
     s
 }

@@ -259,12 +259,87 @@ fn text_summary_and_verify_flag() {
     for needle in ["NN4", "status: ", "γ_c", "certified: yes", "K =", "poles"] {
         assert!(text.contains(needle), "missing {needle:?} in\n{text}");
     }
-    // s2c-verify has no design-level report yet: --verify says so.
+    assert!(!text.contains("verification"), "{text}");
+
+    // --verify: s2c-verify's report of the printed design.
     let m = design_json(&["synth", "--compleib", "NN4", "--verify", "--json"]);
-    assert!(m.contains_key("verification") && m["verification"].is_null());
-    let text = stdout(&s2c(&["synth", "--compleib", "NN4", "--verify"]));
+    let v = &m["verification"];
+    assert_eq!(v["stable"], true, "{v}");
+    assert_eq!(v["certified"], true, "{v}");
+    assert_eq!(v["certified_image"], true);
+    assert!(v["discrete"].is_null());
+    assert_eq!(v["gamma"], m["gamma"]);
+    assert_eq!(v["max_re_eig"], m["max_re_eig"]);
+    // The loop of the printed K, rebuilt here and checked with the other H∞ algorithm
+    // (bisection; both within rel_tol = 1e-9 of the truth, so 3e-9 with rounding).
+    let k = matrix(&m["K"]);
+    let nn4 = compleib::plant("NN4").unwrap();
+    let bis = HinfNormOptions {
+        method: HinfMethod::Bisection,
+        ..HinfNormOptions::default()
+    };
+    let cl = nn4.closed_loop(k.as_ref()).unwrap();
+    let h = hinf_norm(&cl, &bis).unwrap().value;
+    assert!(((f(&v["hinf_tzw"]) - h) / h).abs() < 3e-9, "{v}");
+    let dist = nn4.disturbance_channel(k.as_ref()).unwrap();
+    let hd = hinf_norm(&dist, &bis).unwrap().value;
+    assert!(((f(&v["hinf_disturbance"]) - hd) / hd).abs() < 3e-9, "{v}");
+    // hinf.json (AB13DD / scipy Lyapunov) for brl.json's NN4 gain: ‖T_zw‖∞ = 1.3066005395,
+    // H2 = 2.7383223301; our K differs from that gain at the solver-tolerance level, 1e-5.
+    assert!(((f(&v["hinf_tzw"]) - 1.306_600_539_504_389_1) / 1.3066).abs() < 1e-5);
     assert!(
-        text.contains("verification report: not yet available"),
-        "{text}"
+        ((f(&v["h2"]) - 2.738_322_330_145_037_2) / 2.7383).abs() < 1e-5,
+        "{v}"
     );
+    // Monte Carlo protocol of method.md §4: 50 trials, seed 42, 20 s, dt 0.01 s.
+    let mc = &v["monte_carlo"];
+    assert_eq!(mc["trials"], 50);
+    assert_eq!(mc["seed"], 42);
+    assert_eq!(mc["horizon"], 20.0);
+    assert_eq!(mc["settling_time"]["not_settled"], 0, "{mc}");
+    // Settling is bounded by the horizon, and every unit-norm trial decays (max Re λ < 0).
+    let ts_max = f(&mc["settling_time"]["max"]);
+    assert!(ts_max > 0.0 && ts_max < 20.0, "{mc}");
+
+    let text = stdout(&s2c(&["synth", "--compleib", "NN4", "--verify"]));
+    for needle in [
+        "verification (s2c-verify)",
+        "‖T_zw‖∞",
+        "Monte Carlo",
+        "settling",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+}
+
+#[test]
+fn verify_uses_the_settling_requirement_and_writes_inf() {
+    // --settling-time 10: method.md §4 extends the horizon to max(20 s, 2.5 · 10 s) = 25 s.
+    let m = design_json(&[
+        "synth",
+        "--compleib",
+        "NN1",
+        "--settling-time",
+        "10",
+        "--verify",
+        "--json",
+    ]);
+    let v = &m["verification"];
+    assert_eq!(v["monte_carlo"]["horizon"], 25.0, "{v}");
+    assert!(f(&v["decay_rate"]) >= 0.39 * (1.0 - 1e-6), "{v}");
+    // AC4 has D11 ≠ 0, so its loop's continuous H2 norm is infinite (hinf.json gives "inf"
+    // for both AC4 loops); JSON has no infinity, the report says "inf".
+    let m = design_json(&["synth", "--compleib", "AC4", "--verify", "--json"]);
+    assert_eq!(m["verification"]["h2"], "inf", "{}", m["verification"]);
+    assert_eq!(m["verification"]["certified"], true);
+    // A discrete plant: the report carries its own loop, verified but not LMI-certified.
+    let m = design_json(&["synth", "--compleib", "DIS5", "--verify", "--json"]);
+    let v = &m["verification"];
+    assert_eq!(v["certified"], false);
+    assert_eq!(v["certified_image"], true);
+    let d = &v["discrete"];
+    assert_eq!(d["ts"], 1.0);
+    assert_eq!(d["stable"], true);
+    assert!((f(&d["spectral_radius"]) - f(&m["discrete_spectral_radius"])).abs() < 1e-14);
+    assert!(((f(&d["hinf_tzw"]) - f(&m["discrete_hinf_norm"])) / f(&d["hinf_tzw"])).abs() < 1e-12);
 }
