@@ -114,6 +114,25 @@ impl Measurements {
     pub fn is_unstable(&self) -> bool {
         !self.stable || self.max_re_eig.is_nan() || self.max_re_eig >= 0.0
     }
+
+    /// The measured value a requirement of this kind is checked against (module docs):
+    /// ∞ for the settling time when any trial did not settle.
+    ///
+    /// ```
+    /// # use s2c_adapt::*;
+    /// let mut m = Measurements::failed(SynthesisStatus::Optimal);
+    /// m.max_re_eig = -0.3;
+    /// assert!((m.value_of(RequirementKind::DecayRate) - 0.3).abs() < 1e-15);
+    /// ```
+    pub fn value_of(&self, kind: RequirementKind) -> f64 {
+        match kind {
+            RequirementKind::HInfinityNorm => self.hinf_disturbance,
+            RequirementKind::SettlingTime if self.not_settled > 0 => f64::INFINITY,
+            RequirementKind::SettlingTime => self.settling_time_worst,
+            RequirementKind::Overshoot => self.overshoot_worst,
+            RequirementKind::DecayRate => -self.max_re_eig,
+        }
+    }
 }
 
 /// How bad a violation is (method.md §4). Ordered `Low < Medium < High < Critical`.
@@ -281,13 +300,7 @@ pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
     }
     for req in requirements.iter() {
         let kind = req.kind();
-        let measured = match kind {
-            RequirementKind::HInfinityNorm => m.hinf_disturbance,
-            RequirementKind::SettlingTime if m.not_settled > 0 => f64::INFINITY,
-            RequirementKind::SettlingTime => m.settling_time_worst,
-            RequirementKind::Overshoot => m.overshoot_worst,
-            RequirementKind::DecayRate => -m.max_re_eig,
-        };
+        let measured = m.value_of(kind);
         let r = req.excess(measured);
         // A never-settled trial gives measured = ∞, hence r = ∞ and a critical violation
         // whatever the target (method.md §4).
