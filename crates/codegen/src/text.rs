@@ -103,6 +103,11 @@ pub(crate) fn ident_stem(name: &str) -> String {
             }
         })
         .collect();
+    // One `_` per run of other characters, none at the ends.
+    while s.contains("__") {
+        s = s.replace("__", "_");
+    }
+    let mut s = s.trim_matches('_').to_string();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, 'p');
     }
@@ -147,6 +152,7 @@ mod tests {
     fn ident_stem_is_an_identifier() {
         assert_eq!(ident_stem("NN1"), "nn1");
         assert_eq!(ident_stem("9x-y"), "p9x_y");
+        assert_eq!(ident_stem("a */ b__"), "a_b");
         assert_eq!(ident_stem(""), "p");
     }
 

@@ -56,9 +56,10 @@ pub(super) fn emit(
     s.push_str("    K = (\n");
     for row in &k {
         s.push_str("        (\n");
-        // Every item ends with a comma, which a one-element tuple needs.
+        // The last item also ends with a comma, which a one-element tuple needs.
         for line in literal_lines(row, 4, "            ") {
-            let _ = writeln!(s, "{line},");
+            let sep = if line.ends_with(',') { "" } else { "," };
+            let _ = writeln!(s, "{line}{sep}");
         }
         s.push_str("        ),\n");
     }
