@@ -1,0 +1,2 @@
+//! # s2c-baselines (stub)
+#![warn(missing_docs)]
