@@ -52,6 +52,8 @@ pub(crate) fn doc_number(v: f64) -> String {
 /// which could start a C trigraph).
 pub(crate) fn comment_text(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
+    // The norm subscript reads as in the rest of the text: ‖T‖∞ -> ||T||_inf.
+    let s = s.replace("‖∞", "||_inf");
     for c in s.chars() {
         let piece: &str = match c {
             'γ' => "gamma",

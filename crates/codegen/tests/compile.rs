@@ -21,10 +21,21 @@ const CASES: [(&str, usize, usize, bool); 4] = [
     ("NN1", 1, 1, false),
     ("AC4", 2, 5, false),
     ("DIS5", 3, 4, true),
-    ("evil */ \"\"\" \\ ??/\n#define X 1 //! \u{3b3} \u{2016} \u{2066}bidi", 4, 13, false),
+    (
+        "evil */ \"\"\" \\ ??/\n#define X 1 //! \u{3b3} \u{2016} \u{2066}bidi",
+        4,
+        13,
+        false,
+    ),
 ];
 
-fn case_artifact(seed: u64, name: &str, nu: usize, nx: usize, discrete: bool) -> ControllerArtifact {
+fn case_artifact(
+    seed: u64,
+    name: &str,
+    nu: usize,
+    nx: usize,
+    discrete: bool,
+) -> ControllerArtifact {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let k = random_gain(&mut rng, nu, nx);
     if discrete {
@@ -65,7 +76,12 @@ fn extreme_gain() -> Vec<Vec<f64>> {
     vec![
         vec![1e300, -0.0, 5e-324, f64::MAX],
         vec![f64::MIN_POSITIVE, -1.2345678901234567e-200, 0.1, 1.0 / 3.0],
-        vec![-f64::MAX, 1e16, 123456789.0, 2.2250738585072009e-308],
+        vec![
+            -f64::MAX,
+            1e16,
+            123456789.0,
+            f64::from_bits(0x000f_ffff_ffff_ffff),
+        ],
         random[..4].to_vec(),
         random[4..].to_vec(),
     ]
@@ -143,8 +159,14 @@ fn rust_module_passes_its_own_test_is_no_std_and_computes_k_x() {
         // The in-file test: two tests, both pass.
         let out = rust_in_file_test(dir.path(), &module);
         let stdout = String::from_utf8_lossy(&out.stdout);
-        assert!(out.status.success(), "{name}: in-file test failed:\n{stdout}");
-        assert!(stdout.contains("test result: ok. 2 passed"), "{name}: {stdout}");
+        assert!(
+            out.status.success(),
+            "{name}: in-file test failed:\n{stdout}"
+        );
+        assert!(
+            stdout.contains("test result: ok. 2 passed"),
+            "{name}: {stdout}"
+        );
 
         // Included in a #![no_std] library: core only, no std, no alloc.
         let lib = dir.path().join("nostd.rs");
@@ -155,7 +177,14 @@ fn rust_module_passes_its_own_test_is_no_std_and_computes_k_x() {
         .expect("write lib");
         run_ok(
             Command::new(rustc())
-                .args(["--edition", "2021", "--crate-type", "rlib", "-D", "warnings"])
+                .args([
+                    "--edition",
+                    "2021",
+                    "--crate-type",
+                    "rlib",
+                    "-D",
+                    "warnings",
+                ])
                 .arg("--out-dir")
                 .arg(dir.path())
                 .arg(&lib),
@@ -183,7 +212,10 @@ fn rust_in_file_test_fails_for_a_wrong_gain() {
     let dir = TempDir::new("tamper");
     write_files(&files, dir.path()).expect("write");
     let out = rust_in_file_test(dir.path(), &dir.path().join(&files[0].name));
-    assert!(!out.status.success(), "the in-file test passed with a wrong K");
+    assert!(
+        !out.status.success(),
+        "the in-file test passed with a wrong K"
+    );
 }
 
 #[test]
@@ -198,7 +230,11 @@ fn rust_literals_read_back_exactly() {
     assert_same_bits(&k, &a.k, "Rust extreme K");
     // Its in-file column test also passes with these values.
     let out = rust_in_file_test(dir.path(), &module);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 // ---------------------------------------------------------------- C
@@ -243,7 +279,15 @@ fn c_driver(cc: &str, dir: &Path, files: &[GeneratedFile]) -> std::path::PathBuf
     let exe = dir.join("c_driver");
     run_ok(
         Command::new(cc)
-            .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-o"])
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-O2",
+                "-o",
+            ])
             .arg(&exe)
             .arg(dir.join(&source.name))
             .arg(&main),
@@ -348,7 +392,10 @@ fn python_class_computes_k_x_and_checks_the_length() {
         let bad = python_run(dir.path(), module, "badlen", "");
         assert_eq!(
             bad.lines().collect::<Vec<_>>(),
-            vec![format!("ValueError {}", nx - 1), format!("ValueError {}", nx + 1)],
+            vec![
+                format!("ValueError {}", nx - 1),
+                format!("ValueError {}", nx + 1)
+            ],
             "Python {name}: wrong lengths must raise ValueError"
         );
     }
@@ -364,6 +411,11 @@ fn python_literals_read_back_exactly() {
     let files = emit(&a, Language::Python).expect("emit");
     let dir = TempDir::new("py-extreme");
     write_files(&files, dir.path()).expect("write");
-    let k = parse_rows(&python_run(dir.path(), files[0].name.trim_end_matches(".py"), "k", ""));
+    let k = parse_rows(&python_run(
+        dir.path(),
+        files[0].name.trim_end_matches(".py"),
+        "k",
+        "",
+    ));
     assert_same_bits(&k, &a.k, "Python extreme K");
 }

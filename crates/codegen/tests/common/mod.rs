@@ -21,7 +21,7 @@ pub fn cert_continuous() -> CertificateSummary {
     CertificateSummary {
         gamma: 1.5,
         gamma_certified: 1.5015,
-        hinf_recomputed: 1.4990000000000001,
+        hinf_recomputed: 1.499,
         decay_rate: 0.25,
         max_re_eig: -0.3,
         psi_max_eig: -2.5e-7,
@@ -54,7 +54,10 @@ pub fn artifact(name: &str, k: Vec<Vec<f64>>) -> ControllerArtifact {
         cert_continuous(),
         vec![
             Pole { re: -0.3, im: 1.25 },
-            Pole { re: -0.3, im: -1.25 },
+            Pole {
+                re: -0.3,
+                im: -1.25,
+            },
         ],
         VERSION,
         DATE,
@@ -69,7 +72,10 @@ pub fn discrete_artifact(name: &str, k: Vec<Vec<f64>>) -> ControllerArtifact {
         k,
         SampleTime::Discrete { ts: 1.0 },
         cert_discrete(),
-        vec![Pole { re: 0.8123, im: 0.0 }],
+        vec![Pole {
+            re: 0.8123,
+            im: 0.0,
+        }],
         VERSION,
         DATE,
     )
@@ -183,7 +189,10 @@ pub fn parse_rows(text: &str) -> Vec<Vec<f64>> {
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             l.split_whitespace()
-                .map(|t| t.parse::<f64>().unwrap_or_else(|e| panic!("bad number `{t}`: {e}")))
+                .map(|t| {
+                    t.parse::<f64>()
+                        .unwrap_or_else(|e| panic!("bad number `{t}`: {e}"))
+                })
                 .collect()
         })
         .collect()
@@ -207,7 +216,10 @@ pub fn assert_close_rows(got: &[Vec<f64>], want: &[Vec<f64>], what: &str) {
         assert_eq!(g.len(), w.len(), "{what}: row {r} length");
         for (i, (a, b)) in g.iter().zip(w).enumerate() {
             let tol = 1e-12 * b.abs().max(1.0);
-            assert!((a - b).abs() <= tol, "{what}: x #{r}, u[{i}] = {a} but K x = {b}");
+            assert!(
+                (a - b).abs() <= tol,
+                "{what}: x #{r}, u[{i}] = {a} but K x = {b}"
+            );
         }
     }
 }
@@ -218,7 +230,11 @@ pub fn assert_same_bits(got: &[Vec<f64>], want: &[Vec<f64>], what: &str) {
     for (r, (g, w)) in got.iter().zip(want).enumerate() {
         assert_eq!(g.len(), w.len(), "{what}: row {r} length");
         for (j, (a, b)) in g.iter().zip(w).enumerate() {
-            assert_eq!(a.to_bits(), b.to_bits(), "{what}: K[{r}][{j}] read back as {a:?}, emitted {b:?}");
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "{what}: K[{r}][{j}] read back as {a:?}, emitted {b:?}"
+            );
         }
     }
 }
