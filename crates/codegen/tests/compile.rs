@@ -419,3 +419,33 @@ fn python_literals_read_back_exactly() {
     ));
     assert_same_bits(&k, &a.k, "Python extreme K");
 }
+
+#[test]
+fn rust_module_is_clippy_clean_when_clippy_is_installed() {
+    // Users include the module in their own crates; it should not add lint noise there.
+    if !have("clippy-driver") {
+        println!("SKIPPED: clippy-driver not found");
+        return;
+    }
+    let (name, nu, nx, discrete) = CASES[2];
+    let a = case_artifact(2, name, nu, nx, discrete);
+    let files = emit(&a, Language::Rust).expect("emit");
+    let dir = TempDir::new("clippy");
+    write_files(&files, dir.path()).expect("write");
+    run_ok(
+        Command::new("clippy-driver")
+            .args([
+                "--edition",
+                "2021",
+                "--test",
+                "-D",
+                "warnings",
+                "-W",
+                "clippy::pedantic",
+                "-o",
+            ])
+            .arg(dir.path().join("selftest"))
+            .arg(dir.path().join(&files[0].name)),
+        "",
+    );
+}

@@ -64,7 +64,9 @@ pub(super) fn emit(
     }
     s.push_str(
         "//!\n//! This module uses only `core` (no `std`, no `alloc`), so it can be included in a\n\
-         //! `#![no_std]` crate. Run its self-test with `rustc --edition 2021 --test <file>`.\n\n",
+         //! `#![no_std]` crate. Run its self-test with `rustc --edition 2021 --test <file>`.\n\n\
+         // Generated literals are exact shortest round-trip decimals; separators would only add noise.\n\
+         #![allow(clippy::unreadable_literal, clippy::doc_markdown)]\n\n",
     );
     let _ = writeln!(
         s,
@@ -102,6 +104,7 @@ pub(super) fn emit(
     s.push_str(
         "/// The control law u = K x (u_i = sum over j of K[i][j] x[j], summed in index order).\n\
          #[inline]\n\
+         #[must_use]\n\
          pub fn control(x: &[f64; NX]) -> [f64; NU] {\n\
          \x20   let mut u = [0.0_f64; NU];\n\
          \x20   for (ui, row) in u.iter_mut().zip(K.iter()) {\n\
@@ -138,7 +141,7 @@ pub(super) fn emit(
          \x20           x[j] = 1.0;\n\
          \x20           let u = control(&x);\n\
          \x20           for (ui, row) in u.iter().zip(K.iter()) {\n\
-         \x20               assert!(close(*ui, row[j]), \"column {}: {} != {}\", j, ui, row[j]);\n\
+         \x20               assert!(close(*ui, row[j]), \"column {j}: {ui} != {}\", row[j]);\n\
          \x20           }\n\
          \x20       }\n\
          \x20   }\n",
@@ -164,7 +167,7 @@ pub(super) fn emit(
              \x20       for (x, u_ref) in X_REF.iter().zip(U_REF.iter()) {\n\
              \x20           let u = control(x);\n\
              \x20           for (ui, ri) in u.iter().zip(u_ref.iter()) {\n\
-             \x20               assert!(close(*ui, *ri), \"{} != {}\", ui, ri);\n\
+             \x20               assert!(close(*ui, *ri), \"{ui} != {ri}\");\n\
              \x20           }\n\
              \x20       }\n\
              \x20   }\n",
