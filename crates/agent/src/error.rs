@@ -1,0 +1,147 @@
+//! The error type of `s2c-agent`.
+//!
+//! Two families of errors live here. *Input* errors ([`AgentError::Unreadable`],
+//! [`AgentError::Config`]) are the user's to fix and always name the phrase or setting at
+//! fault. *Model* errors (transport, timeout, HTTP status, oversized, invalid or
+//! schema-violating replies) come from a language model or its server; the LLM agents of
+//! this crate never pass them on but fall back to the deterministic agents and record the
+//! error's text as the fallback reason.
+//!
+//! # References
+//! - The project guide (one `#[non_exhaustive]` error enum per crate, lower errors wrapped
+//!   with `#[from]`).
+//! - method.md §7 ("text with no readable requirement is an error that quotes it").
+
+/// Everything that can go wrong in `s2c-agent`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AgentError {
+    /// The requirement text (or a phrase of it) cannot be read; nothing is guessed.
+    #[error("cannot read requirement {phrase:?}: {reason}")]
+    Unreadable {
+        /// The unparsed phrase, quoted from the input.
+        phrase: String,
+        /// What is missing or wrong.
+        reason: String,
+    },
+    /// A backend specification or configuration is invalid (unknown provider, missing API
+    /// key variable, bad URL, unreadable replay file, ...).
+    #[error("configuration error in `{setting}`: {message}")]
+    Config {
+        /// The setting at fault, e.g. `api_key_env` or the spec string.
+        setting: String,
+        /// What is wrong, with a hint where one helps.
+        message: String,
+    },
+    /// The request could not be sent or the reply not received (connection refused, reset,
+    /// DNS, TLS).
+    #[error("transport error talking to {url}: {message}")]
+    Transport {
+        /// The endpoint.
+        url: String,
+        /// The underlying error.
+        message: String,
+    },
+    /// The server did not answer within the configured time.
+    #[error("timeout after {seconds} s waiting for {url}")]
+    Timeout {
+        /// The endpoint.
+        url: String,
+        /// The configured bound, seconds.
+        seconds: f64,
+    },
+    /// The server answered with a non-success HTTP status (after any retries).
+    #[error("HTTP {status} from {url} after {attempts} attempt(s): {body}")]
+    Http {
+        /// The status code.
+        status: u16,
+        /// The endpoint.
+        url: String,
+        /// Requests sent, retries included.
+        attempts: u32,
+        /// The start of the response body (truncated).
+        body: String,
+    },
+    /// The response body exceeded the configured size limit.
+    #[error("response from {url} exceeds the limit of {limit} bytes")]
+    ResponseTooLarge {
+        /// The endpoint.
+        url: String,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// A reply (of the server, or the model's text) is not the JSON expected.
+    #[error("invalid JSON in {context}: {message}")]
+    InvalidJson {
+        /// What was being parsed, e.g. `model reply` or `OpenAI response`.
+        context: String,
+        /// The parser's message, with an excerpt where it helps.
+        message: String,
+    },
+    /// The JSON is well formed but does not have the required shape or values.
+    #[error("schema violation in {context}: {message}")]
+    Schema {
+        /// What was being validated.
+        context: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The proposal of a model breaks a guardrail of `s2c-adapt`.
+    #[error("proposal rejected by the guardrails: {0}")]
+    Guardrail(String),
+    /// A replay file has no exchange for this request.
+    #[error("replay {path}: no recorded exchange matches this request (key {key})")]
+    ReplayMiss {
+        /// The replay file.
+        path: String,
+        /// The request's cache key (SHA-256 of its canonical JSON).
+        key: String,
+    },
+    /// A file could not be read or written (cache, replay log).
+    #[error("I/O error on {path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An error of `s2c-adapt` (bad requirements, targets or iteration number).
+    #[error(transparent)]
+    Adapt(#[from] s2c_adapt::AdaptError),
+}
+
+impl AgentError {
+    /// True for errors caused by a model or its server, on which the LLM agents fall back
+    /// to the deterministic ones.
+    pub fn is_model_failure(&self) -> bool {
+        matches!(
+            self,
+            AgentError::Transport { .. }
+                | AgentError::Timeout { .. }
+                | AgentError::Http { .. }
+                | AgentError::ResponseTooLarge { .. }
+                | AgentError::InvalidJson { .. }
+                | AgentError::Schema { .. }
+                | AgentError::Guardrail(_)
+                | AgentError::ReplayMiss { .. }
+        )
+    }
+
+    pub(crate) fn config(setting: impl Into<String>, message: impl Into<String>) -> Self {
+        AgentError::Config {
+            setting: setting.into(),
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn unreadable(phrase: impl Into<String>, reason: impl Into<String>) -> Self {
+        AgentError::Unreadable {
+            phrase: phrase.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Result alias of this crate.
+pub type Result<T> = std::result::Result<T, AgentError>;

@@ -1,0 +1,44 @@
+//! # s2c-agent
+//!
+//! The SpecInt and Adapt roles of s2c as small traits, deterministic by default and
+//! pluggable with language-model backends:
+//!
+//! ```text
+//!   text ──SpecInterpreter──▶ Requirements            (RuleBasedInterpreter | LlmInterpreter<B>)
+//!   (R, T_i, V_i, memory, i) ──DesignAdvisor──▶ P_i    (HeuristicAdvisor | LlmAdvisor<B>)
+//!   messages ──ChatBackend──▶ completion + usage       (OpenAiCompatible | Anthropic | Replay)
+//! ```
+//!
+//! s2c works offline and reproducibly with no model at all ([`RuleBasedInterpreter`],
+//! [`HeuristicAdvisor`]). An LLM agent only *proposes*: its answer is validated through
+//! the `s2c-adapt` types and guardrails, and on any failure (transport, timeout, invalid
+//! JSON, schema violation, guardrail rejection) it falls back to the deterministic agent
+//! and records why, so the pipeline never fails because a model did.
+//!
+//! - [`rules`]: the rule-based requirement parser.
+//! - [`heuristic`]: the heuristic advisor.
+//! - [`traits`] and [`types`]: the traits and the data they exchange.
+//!
+//! # References
+//! - S2C paper: "From Natural Language to Certified H-infinity Controllers: Integrating
+//!   LLM Agents with LMI-Based Synthesis" (`s2c-paper.tex`), §"SpecIntAgent",
+//!   §"AdaptAgent", Appendices "Agent Prompts" and "NN1 Showcase".
+//! - method.md (this project) §5 (adaptation) and §7 (SpecInt defaults).
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod heuristic;
+pub mod rules;
+pub mod spec;
+pub mod traits;
+pub mod types;
+
+pub use error::{AgentError, Result};
+pub use heuristic::HeuristicAdvisor;
+pub use rules::{experiment_sentence, format_significant, RuleBasedInterpreter};
+pub use spec::{advisor_from_spec, backend_from_spec, interpreter_from_spec};
+pub use traits::{AdviceRequest, ChatBackend, DesignAdvisor, SpecInterpreter};
+pub use types::{
+    Advice, ChatRequest, Completion, Interpretation, Message, Metered, PlantSummary, Provenance,
+    Role, Usage,
+};

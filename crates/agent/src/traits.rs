@@ -1,0 +1,131 @@
+//! The three agent traits.
+//!
+//! ```text
+//!   SpecInterpreter:  (text, plant)                                   → Requirements + provenance
+//!   DesignAdvisor:    (R, T_i, V_i, memory, i, plant)                  → Proposal P_i
+//!   ChatBackend:      messages                                        → completion + usage
+//! ```
+//!
+//! All are `Send + Sync`, with blanket impls for `&T` and `Box<T>` (also `T: ?Sized`, so
+//! `Box<dyn SpecInterpreter>` is itself a `SpecInterpreter`).
+//!
+//! # References
+//! - S2C paper (`s2c-paper.tex`), §"SpecIntAgent", §"AdaptAgent" and Algorithm "S2C
+//!   Iterative Design Pipeline" (`SpecInt.parse_requirements`, `AdaptAgent.refine_specs`).
+//! - method.md §5 and §7.
+
+use s2c_adapt::{DesignMemory, DesignTargets, Requirements, Violation};
+
+use crate::error::AgentError;
+use crate::types::{Advice, ChatRequest, Completion, Interpretation, Metered, PlantSummary, Usage};
+
+/// Reads plain-language requirements into [`Requirements`].
+pub trait SpecInterpreter: Send + Sync {
+    /// Interprets `text` for `plant`.
+    ///
+    /// # Errors
+    /// [`AgentError::Unreadable`] quoting the phrase that cannot be read. LLM
+    /// interpreters fall back to the rule-based one on model failures, so they fail only
+    /// when that one does.
+    fn interpret(&self, text: &str, plant: &PlantSummary) -> Result<Interpretation, AgentError>;
+
+    /// A short name for reports.
+    fn name(&self) -> String {
+        "spec-interpreter".to_string()
+    }
+}
+
+/// The inputs of one adaptation step (method.md §5).
+#[derive(Debug, Clone, Copy)]
+pub struct AdviceRequest<'a> {
+    /// The user's original requirements.
+    pub requirements: &'a Requirements,
+    /// The targets of the design just checked.
+    pub targets: &'a DesignTargets,
+    /// Its violations against the original requirements.
+    pub violations: &'a [Violation],
+    /// The design memory (already holding that design).
+    pub memory: &'a DesignMemory,
+    /// The adaptation iteration, from 1.
+    pub iteration: u32,
+    /// The plant.
+    pub plant: &'a PlantSummary,
+}
+
+/// Proposes the next design targets.
+pub trait DesignAdvisor: Send + Sync {
+    /// Proposes for `request`. The proposal must still go through
+    /// `s2c_adapt::apply_with_floor`.
+    ///
+    /// # Errors
+    /// [`AgentError::Adapt`] for bad input (e.g. iteration 0). LLM advisors fall back to
+    /// the heuristic one on model failures.
+    fn advise(&self, request: &AdviceRequest<'_>) -> Result<Advice, AgentError>;
+
+    /// A short name for reports.
+    fn name(&self) -> String {
+        "design-advisor".to_string()
+    }
+}
+
+/// A chat-completion service.
+pub trait ChatBackend: Send + Sync {
+    /// Sends `request` and returns the reply.
+    ///
+    /// # Errors
+    /// Transport, timeout, HTTP, size and JSON errors of the provider.
+    fn complete(&self, request: &ChatRequest) -> Result<Completion, AgentError>;
+
+    /// The model name.
+    fn model(&self) -> String;
+
+    /// Like [`Self::complete`], but also reports the usage of a failed attempt (requests
+    /// sent, time waited). The default can only report usage on success.
+    fn complete_metered(&self, request: &ChatRequest) -> Metered {
+        let result = self.complete(request);
+        let usage = result.as_ref().map(|c| c.usage).unwrap_or_default();
+        Metered { result, usage }
+    }
+
+    /// Running totals of this backend since it was built (default: none kept).
+    fn usage(&self) -> Usage {
+        Usage::default()
+    }
+}
+
+macro_rules! forward_impls {
+    ($($ptr:ty),*) => {$(
+        impl<T: SpecInterpreter + ?Sized> SpecInterpreter for $ptr {
+            fn interpret(&self, text: &str, plant: &PlantSummary) -> Result<Interpretation, AgentError> {
+                (**self).interpret(text, plant)
+            }
+            fn name(&self) -> String {
+                (**self).name()
+            }
+        }
+        impl<T: DesignAdvisor + ?Sized> DesignAdvisor for $ptr {
+            fn advise(&self, request: &AdviceRequest<'_>) -> Result<Advice, AgentError> {
+                (**self).advise(request)
+            }
+            fn name(&self) -> String {
+                (**self).name()
+            }
+        }
+        impl<T: ChatBackend + ?Sized> ChatBackend for $ptr {
+            fn complete(&self, request: &ChatRequest) -> Result<Completion, AgentError> {
+                (**self).complete(request)
+            }
+            fn model(&self) -> String {
+                (**self).model()
+            }
+            fn complete_metered(&self, request: &ChatRequest) -> Metered {
+                (**self).complete_metered(request)
+            }
+            fn usage(&self) -> Usage {
+                (**self).usage()
+            }
+        }
+    )*};
+}
+
+forward_impls!(&T, Box<T>);

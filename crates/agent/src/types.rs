@@ -1,0 +1,303 @@
+//! Plain data shared by the agents and the backends: provenance, usage, the plant
+//! summary given to a model, the agents' outputs and the chat messages.
+//!
+//! Usage adds up componentwise, so a run's total is the sum of its calls:
+//!
+//! ```text
+//!   U_run = Σ_calls U_call,   U = (calls, cache_hits, prompt_tokens, completion_tokens, latency_s)
+//! ```
+//!
+//! # References
+//! - S2C paper (`s2c-paper.tex`), §"Experimental Setup" and Appendix "Reproducibility"
+//!   (LLM call counts logged per run; missing caching named as a cost problem).
+
+use std::fmt;
+use std::ops::{Add, AddAssign};
+use std::str::FromStr;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::error::AgentError;
+
+/// Who produced an interpretation or a proposal.
+///
+/// Displays and serialises as `rule-based` or `llm:<model>`.
+///
+/// ```
+/// use s2c_agent::Provenance;
+/// let p: Provenance = "llm:gpt-5-mini".parse().unwrap();
+/// assert_eq!(p, Provenance::Llm { model: "gpt-5-mini".into() });
+/// assert_eq!(Provenance::RuleBased.to_string(), "rule-based");
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Provenance {
+    /// The deterministic agents of this crate.
+    RuleBased,
+    /// A language model.
+    Llm {
+        /// The model name as the backend reports it.
+        model: String,
+    },
+}
+
+impl fmt::Display for Provenance {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Provenance::RuleBased => f.write_str("rule-based"),
+            Provenance::Llm { model } => write!(f, "llm:{model}"),
+        }
+    }
+}
+
+impl FromStr for Provenance {
+    type Err = AgentError;
+    fn from_str(s: &str) -> Result<Self, AgentError> {
+        if s == "rule-based" {
+            Ok(Provenance::RuleBased)
+        } else if let Some(model) = s.strip_prefix("llm:").filter(|m| !m.is_empty()) {
+            Ok(Provenance::Llm {
+                model: model.to_string(),
+            })
+        } else {
+            Err(AgentError::config(
+                "provenance",
+                format!("{s:?} is neither \"rule-based\" nor \"llm:<model>\""),
+            ))
+        }
+    }
+}
+
+impl Serialize for Provenance {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Provenance {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// Cost accounting of model calls; sums componentwise.
+///
+/// `calls` counts HTTP requests actually sent (retries included); a reply served from the
+/// on-disk cache counts as a `cache_hit` with no tokens, since it costs nothing.
+#[derive(Default, Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Usage {
+    /// HTTP requests sent (retries included).
+    pub calls: u64,
+    /// Replies served from the response cache.
+    pub cache_hits: u64,
+    /// Prompt (input) tokens as the server reported them.
+    pub prompt_tokens: u64,
+    /// Completion (output) tokens as the server reported them.
+    pub completion_tokens: u64,
+    /// Wall time spent waiting for the server, seconds (backoff sleeps included).
+    pub latency_seconds: f64,
+}
+
+impl Usage {
+    /// Total tokens.
+    pub fn total_tokens(&self) -> u64 {
+        self.prompt_tokens + self.completion_tokens
+    }
+}
+
+impl AddAssign for Usage {
+    fn add_assign(&mut self, o: Usage) {
+        self.calls += o.calls;
+        self.cache_hits += o.cache_hits;
+        self.prompt_tokens += o.prompt_tokens;
+        self.completion_tokens += o.completion_tokens;
+        self.latency_seconds += o.latency_seconds;
+    }
+}
+
+impl Add for Usage {
+    type Output = Usage;
+    fn add(mut self, o: Usage) -> Usage {
+        self += o;
+        self
+    }
+}
+
+impl std::iter::Sum for Usage {
+    fn sum<I: Iterator<Item = Usage>>(iter: I) -> Usage {
+        iter.fold(Usage::default(), Add::add)
+    }
+}
+
+/// A short description of the plant, given to a model as context.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlantSummary {
+    /// Problem name, e.g. `NN1`.
+    pub name: String,
+    /// Number of states.
+    pub nx: usize,
+    /// Number of control inputs.
+    pub nu: usize,
+    /// Number of disturbance inputs.
+    pub nw: usize,
+    /// Number of performance outputs.
+    pub nz: usize,
+    /// Sampling time for a discrete plant; `None` for a continuous one.
+    pub discrete_ts: Option<f64>,
+    /// Whether the open loop is stable.
+    pub open_loop_stable: bool,
+    /// max Re λ(A) of the (continuous image of the) open loop.
+    pub spectral_abscissa: f64,
+}
+
+impl PlantSummary {
+    /// A few lines of plain text for a prompt.
+    ///
+    /// ```
+    /// let p = s2c_agent::PlantSummary { name: "NN1".into(), nx: 3, nu: 1, nw: 1, nz: 2,
+    ///     discrete_ts: None, open_loop_stable: false, spectral_abscissa: 3.606 };
+    /// assert!(p.to_prompt_text().contains("unstable"));
+    /// ```
+    pub fn to_prompt_text(&self) -> String {
+        let time = match self.discrete_ts {
+            Some(t) => {
+                format!("discrete time, sampling period {t} s (synthesis runs on its Tustin image)")
+            }
+            None => "continuous time".to_string(),
+        };
+        let stab = if self.open_loop_stable {
+            "stable"
+        } else {
+            "unstable"
+        };
+        format!(
+            "Plant {}: {} states, {} control inputs, {} disturbance inputs, {} performance outputs; {}; open loop {} (max Re of the eigenvalues = {}).",
+            if self.name.is_empty() { "(unnamed)" } else { &self.name },
+            self.nx, self.nu, self.nw, self.nz, time, stab, self.spectral_abscissa
+        )
+    }
+}
+
+/// What a [`crate::SpecInterpreter`] returns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Interpretation {
+    /// The requirements read from the text.
+    pub requirements: s2c_adapt::Requirements,
+    /// Who produced them.
+    pub provenance: Provenance,
+    /// The model's raw reply, when a model was asked (also when its answer was not used).
+    pub raw_reply: Option<String>,
+    /// Why a model's answer was not used, when it was not.
+    pub fallback: Option<String>,
+    /// Usage of this call.
+    pub usage: Usage,
+}
+
+/// What a [`crate::DesignAdvisor`] returns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Advice {
+    /// The proposal (still to go through `s2c_adapt::apply_with_floor`).
+    pub proposal: s2c_adapt::Proposal,
+    /// Who proposed it.
+    pub proposer: Provenance,
+    /// The model's raw reply, when a model was asked.
+    pub raw_reply: Option<String>,
+    /// Why a model's answer was not used, when it was not.
+    pub fallback: Option<String>,
+    /// Usage of this call.
+    pub usage: Usage,
+}
+
+/// The author of a chat message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    /// Instructions.
+    System,
+    /// The question.
+    User,
+    /// A model's answer.
+    Assistant,
+}
+
+impl Role {
+    /// The lowercase wire name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Role::System => "system",
+            Role::User => "user",
+            Role::Assistant => "assistant",
+        }
+    }
+}
+
+/// One chat message.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Message {
+    /// Author.
+    pub role: Role,
+    /// Text.
+    pub content: String,
+}
+
+impl Message {
+    /// A system message.
+    pub fn system(content: impl Into<String>) -> Self {
+        Self {
+            role: Role::System,
+            content: content.into(),
+        }
+    }
+
+    /// A user message.
+    pub fn user(content: impl Into<String>) -> Self {
+        Self {
+            role: Role::User,
+            content: content.into(),
+        }
+    }
+}
+
+/// A chat request, independent of the provider.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChatRequest {
+    /// The conversation.
+    pub messages: Vec<Message>,
+    /// Ask for a JSON object (OpenAI `response_format`; ignored where unsupported).
+    pub json_response: bool,
+    /// Sampling temperature (default 0, as in the paper).
+    pub temperature: f64,
+    /// Completion token limit (`None`: the backend's default).
+    pub max_tokens: Option<u32>,
+}
+
+impl Default for ChatRequest {
+    fn default() -> Self {
+        Self {
+            messages: Vec::new(),
+            json_response: false,
+            temperature: 0.0,
+            max_tokens: None,
+        }
+    }
+}
+
+/// A model's answer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Completion {
+    /// The text of the reply.
+    pub text: String,
+    /// Usage of this call (retries included).
+    pub usage: Usage,
+    /// The model that answered.
+    pub model: String,
+}
+
+/// A completion result together with the usage it cost, also when it failed.
+#[derive(Debug)]
+pub struct Metered {
+    /// The completion, or why there is none.
+    pub result: Result<Completion, AgentError>,
+    /// What the attempt cost (requests sent, latency), success or not.
+    pub usage: Usage,
+}
