@@ -38,6 +38,29 @@ fn para(lines: &mut Vec<String>, text: &str) {
     lines.extend(wrap(text, WIDTH));
 }
 
+/// The certificate text every emitted file carries, one line per entry (ASCII, without
+/// comment markers), after [`ControllerArtifact::validate`]. Useful to show the same
+/// statement in a report.
+///
+/// ```
+/// # use s2c_codegen::*;
+/// # let cert = CertificateSummary {
+/// #     gamma: 1.5, gamma_certified: 1.5015, hinf_recomputed: 1.49, decay_rate: 0.0,
+/// #     max_re_eig: -0.5, psi_max_eig: -1e-7, x_min_eig: 0.2, certified: false,
+/// #     certified_image: false, discrete_spectral_radius: None, discrete_hinf: None,
+/// #     reason: Some("decay margin failed".into()),
+/// # };
+/// # let a = ControllerArtifact::new("demo", &plant_hash(b"{}"), vec![vec![-1.0]],
+/// #     SampleTime::Continuous, cert, vec![], "s2c 0.1.0", "2026-12-14")?;
+/// let lines = certificate_text(&a)?;
+/// assert_eq!(lines[0], NOT_CERTIFIED_BANNER);
+/// # Ok::<(), CodegenError>(())
+/// ```
+pub fn certificate_text(a: &ControllerArtifact) -> Result<Vec<String>, crate::CodegenError> {
+    a.validate()?;
+    Ok(certificate_lines(a))
+}
+
 /// The documentation lines (no comment markers, no trailing spaces, ASCII only).
 pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
     let c = &a.certificate;

@@ -53,7 +53,9 @@ pub mod hash;
 pub mod text;
 
 pub use artifact::{CertificateSummary, ControllerArtifact, Pole, SampleTime};
-pub use doc::{DISCRETE_STATEMENT, DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER};
+pub use doc::{
+    certificate_text, DISCRETE_STATEMENT, DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER,
+};
 pub use emit::{emit, write_files, GeneratedFile, Language};
 pub use error::CodegenError;
 pub use hash::{plant_hash, sha256};

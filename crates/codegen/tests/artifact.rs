@@ -547,6 +547,28 @@ fn sha256_matches_the_system_sha256sum() {
     }
 }
 
+#[test]
+fn plant_hash_of_the_bundled_plants_matches_sha256sum() {
+    // The real use: hash a plant file's bytes; reference: coreutils sha256sum on the file.
+    if !have("sha256sum") {
+        println!("SKIPPED: sha256sum not found");
+        return;
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/compleib");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("data/compleib") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let bytes = std::fs::read(&path).expect("read plant");
+            let out = run_ok(std::process::Command::new("sha256sum").arg(&path), "");
+            let want = out.split_whitespace().next().expect("digest");
+            assert_eq!(plant_hash(&bytes), want, "{}", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 18, "only {n} plant files found");
+}
+
 // ------------------------------------------------------------ float literals
 
 /// The literal grammar shared by Rust, Python and C99: -?D+(.D+)?(e-?D+)? with . or e.
@@ -617,7 +639,7 @@ proptest! {
             return Ok(());
         };
         let rust = &emit(&a, Language::Rust).expect("emit")[0].contents;
-        let doc_end = rust.find("/// Number of states").expect("NX doc");
+        let doc_end = rust.find("\n// Generated literals").expect("end of module doc");
         prop_assert!(rust[..doc_end].lines().all(|l| l.is_empty() || l.starts_with("//!")));
         let py = &emit(&a, Language::Python).expect("emit")[0].contents;
         // Module, class and method docstrings: three pairs of quotes, no more.

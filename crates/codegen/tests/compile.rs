@@ -318,6 +318,50 @@ fn c_files_compile_as_c99_and_compute_k_x() {
 }
 
 #[test]
+fn c_header_links_from_cpp() {
+    // The header's extern "C" block: a C++ driver links against the C object file.
+    let (Some(cc), true) = (c_compiler(), have("c++")) else {
+        println!("SKIPPED: no C and C++ compiler pair found");
+        return;
+    };
+    let (name, nu, nx, discrete) = CASES[1];
+    let a = case_artifact(1, name, nu, nx, discrete);
+    let files = emit(&a, Language::C).expect("emit");
+    let dir = TempDir::new("cpp");
+    write_files(&files, dir.path()).expect("write");
+    let obj = dir.path().join("controller.o");
+    run_ok(
+        Command::new(&cc)
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-c",
+                "-o",
+            ])
+            .arg(&obj)
+            .arg(dir.path().join(&file(&files, ".c").name)),
+        "",
+    );
+    let main = dir.path().join("driver.cpp");
+    std::fs::write(&main, C_DRIVER.replace("HEADER", &file(&files, ".h").name)).expect("write");
+    let exe = dir.path().join("cpp_driver");
+    run_ok(
+        Command::new("c++")
+            .args(["-Wall", "-Wextra", "-Werror", "-pedantic", "-o"])
+            .arg(&exe)
+            .arg(&main)
+            .arg(&obj),
+        "",
+    );
+    let xs = random_states(1, nx);
+    let got = parse_rows(&run_ok(&mut Command::new(&exe), &states_text(&xs)));
+    assert_close_rows(&got, &expected(&a, &xs), "C++ driver");
+}
+
+#[test]
 fn c_literals_read_back_exactly() {
     let Some(cc) = c_compiler() else {
         println!("SKIPPED: no C compiler (cc, gcc or $CC) found");
