@@ -28,7 +28,7 @@ pub const DECAY_SLACK: f64 = 1e-6;
 pub enum SampleTime {
     /// u(t) = K x(t).
     Continuous,
-    /// u[k] = K_d x[k] with sample time `ts` seconds.
+    /// `u[k] = K_d x[k]` with sample time `ts` seconds.
     Discrete {
         /// Sample time in seconds (finite, > 0).
         ts: f64,
@@ -244,7 +244,7 @@ impl ControllerArtifact {
         Ok(a)
     }
 
-    /// Check everything emission relies on (also run by [`crate::emit`], since the fields
+    /// Check everything emission relies on (also run by [`crate::emit()`], since the fields
     /// are public):
     /// - K is nonempty, rectangular and finite, and `nx`, `nu` match it;
     /// - the plant name, version and date are nonempty after sanitising; the hash is 64

@@ -388,6 +388,9 @@ mode = sys.argv[3]
 if mode == "k":
     for row in c.K:
         print(" ".join(repr(v) for v in row))
+elif mode == "cert":
+    cert = c.CERTIFICATE
+    print(repr(cert["gamma_certified"]), repr(cert["hinf_recomputed"]), int(cert["certified"]))
 elif mode == "badlen":
     for n in (c.NX - 1, c.NX + 1):
         try:
@@ -433,6 +436,14 @@ fn python_class_computes_k_x_and_checks_the_length() {
         assert_close_rows(&got, &expected(&a, &xs), &format!("Python {name}"));
         let k = parse_rows(&python_run(dir.path(), module, "k", ""));
         assert_same_bits(&k, &a.k, &format!("Python {name} K"));
+        let cert = parse_rows(&python_run(dir.path(), module, "cert", ""));
+        let c = &a.certificate;
+        let want = vec![vec![
+            c.gamma_certified,
+            c.hinf_recomputed,
+            f64::from(u8::from(c.certified)),
+        ]];
+        assert_same_bits(&cert, &want, &format!("Python {name} CERTIFICATE"));
         let bad = python_run(dir.path(), module, "badlen", "");
         assert_eq!(
             bad.lines().collect::<Vec<_>>(),
@@ -491,5 +502,42 @@ fn rust_module_is_clippy_clean_when_clippy_is_installed() {
             .arg(dir.path().join("selftest"))
             .arg(dir.path().join(&files[0].name)),
         "",
+    );
+}
+
+#[test]
+fn python_module_with_an_infinite_norm_imports() {
+    // An unstable, uncertified design: ||T_zw|| = inf must still be valid Python.
+    if !have("python3") {
+        println!("SKIPPED: python3 not found");
+        return;
+    }
+    let cert = CertificateSummary {
+        certified: false,
+        certified_image: false,
+        hinf_recomputed: f64::INFINITY,
+        max_re_eig: 0.5,
+        psi_max_eig: f64::NAN,
+        reason: Some("closed loop unstable".into()),
+        ..cert_continuous()
+    };
+    let a = ControllerArtifact::new(
+        "unstable",
+        &hash(),
+        vec![vec![2.0, -1.0]],
+        SampleTime::Continuous,
+        cert,
+        vec![],
+        VERSION,
+        DATE,
+    )
+    .expect("artifact");
+    let files = emit(&a, Language::Python).expect("emit");
+    let dir = TempDir::new("py-inf");
+    write_files(&files, dir.path()).expect("write");
+    let out = python_run(dir.path(), "unstable_controller", "cert", "");
+    assert_eq!(
+        out.split_whitespace().collect::<Vec<_>>(),
+        ["1.5015", "inf", "0"]
     );
 }

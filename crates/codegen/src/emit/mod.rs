@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::artifact::ControllerArtifact;
 use crate::error::CodegenError;
-use crate::text::{float_literal, ident_stem};
+use crate::text::{clean_name, float_literal, ident_stem};
 
 /// Target language of [`emit`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -112,7 +112,10 @@ pub fn emit(
     language: Language,
 ) -> Result<Vec<GeneratedFile>, CodegenError> {
     artifact.validate()?;
-    let stem = format!("{}_controller", ident_stem(&artifact.plant_name));
+    let stem = format!(
+        "{}_controller",
+        ident_stem(&clean_name(&artifact.plant_name))
+    );
     let lines = crate::doc::certificate_lines(artifact);
     Ok(match language {
         Language::Rust => vec![rust::emit(artifact, &stem, &lines)?],

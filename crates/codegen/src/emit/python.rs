@@ -10,7 +10,70 @@ use std::fmt::Write as _;
 use super::{gain_literals, literal_lines, GeneratedFile};
 use crate::artifact::{ControllerArtifact, SampleTime};
 use crate::error::CodegenError;
-use crate::text::float_literal;
+use crate::text::{clean_name, float_literal};
+
+/// A Python float expression: the exact literal, or `float("inf")` and friends.
+fn py_float(v: f64) -> String {
+    match float_literal(v) {
+        Some(s) => s,
+        None if v.is_nan() => "float(\"nan\")".to_string(),
+        None if v > 0.0 => "float(\"inf\")".to_string(),
+        None => "float(\"-inf\")".to_string(),
+    }
+}
+
+fn py_bool(b: bool) -> &'static str {
+    if b {
+        "True"
+    } else {
+        "False"
+    }
+}
+
+/// The certificate numbers as a class attribute, for programs that check them.
+fn push_certificate(s: &mut String, a: &ControllerArtifact) {
+    let c = &a.certificate;
+    s.push_str("    # The certificate in numbers (see the module docstring for what they mean).\n");
+    s.push_str("    CERTIFICATE = {\n");
+    let _ = writeln!(s, "        \"plant\": \"{}\",", clean_name(&a.plant_name));
+    let _ = writeln!(
+        s,
+        "        \"plant_hash\": \"{}\",",
+        clean_name(&a.plant_hash)
+    );
+    let _ = writeln!(s, "        \"certified\": {},", py_bool(c.certified));
+    let _ = writeln!(
+        s,
+        "        \"certified_image\": {},",
+        py_bool(c.certified_image)
+    );
+    for (key, v) in [
+        ("gamma", c.gamma),
+        ("gamma_certified", c.gamma_certified),
+        ("hinf_recomputed", c.hinf_recomputed),
+        ("decay_rate", c.decay_rate),
+        ("max_re_eig", c.max_re_eig),
+        ("psi_max_eig", c.psi_max_eig),
+        ("x_min_eig", c.x_min_eig),
+    ] {
+        let _ = writeln!(s, "        \"{key}\": {},", py_float(v));
+    }
+    if let Some(v) = c.discrete_spectral_radius {
+        let _ = writeln!(
+            s,
+            "        \"discrete_spectral_radius\": {},  # verified, not certified",
+            py_float(v)
+        );
+    }
+    if let Some(v) = c.discrete_hinf {
+        let _ = writeln!(
+            s,
+            "        \"discrete_hinf\": {},  # verified, not certified",
+            py_float(v)
+        );
+    }
+    s.push_str("    }\n");
+}
 
 pub(super) fn emit(
     a: &ControllerArtifact,
@@ -52,6 +115,7 @@ pub(super) fn emit(
             "    TS = {lit}  # sample time in seconds; K is the discrete gain K_d"
         );
     }
+    push_certificate(&mut s, a);
     s.push_str("    # Row i gives input i: u[i] = sum over j of K[i][j] * x[j].\n");
     s.push_str("    K = (\n");
     for row in &k {
