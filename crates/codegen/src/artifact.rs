@@ -10,7 +10,8 @@
 //! # References
 //! - method.md (this project) §3 (discrete plants: the Tustin image is certified, the
 //!   discrete loop only verified) and §4 (certified level γ_c, recomputed ‖T_zw‖∞ ≤
-//!   γ_c (1 + 1e-8), decay check max Re λ ≤ −α (1 − 1e-6)).
+//!   γ_c (1 + 1e-8); the decay check max Re λ ≤ −α (1 − 1e-6) is a requirement check,
+//!   reported in the text rather than enforced here).
 
 use serde::{Deserialize, Serialize};
 
@@ -19,7 +20,8 @@ use crate::text::clean_name;
 
 /// Relative slack of the certificate check ‖T_zw‖∞ ≤ γ_c (1 + 1e-8) (method.md §4).
 pub const HINF_SLACK: f64 = 1e-8;
-/// Relative slack of the decay check max Re λ ≤ −α (1 − 1e-6) (method.md §4).
+/// Relative slack of the decay check max Re λ ≤ −α (1 − 1e-6) (method.md §4), reported
+/// in the certificate text.
 pub const DECAY_SLACK: f64 = 1e-6;
 
 /// Whether the gain acts in continuous time or every `ts` seconds.
@@ -176,13 +178,6 @@ fn check_claim(c: &CertificateSummary, what: &str) -> Result<(), CodegenError> {
             c.x_min_eig
         )));
     }
-    let decays = c.max_re_eig <= -c.decay_rate * (1.0 - DECAY_SLACK);
-    if c.decay_rate > 0.0 && !decays {
-        return Err(inconsistent(format!(
-            "{what} is claimed with decay rate {} but max Re lambda = {} > -alpha (1 - {DECAY_SLACK:e})",
-            c.decay_rate, c.max_re_eig
-        )));
-    }
     Ok(())
 }
 
@@ -250,7 +245,7 @@ impl ControllerArtifact {
     /// - the plant name, version and date are nonempty after sanitising; the hash is 64
     ///   hex digits; a discrete sample time is finite and positive; poles are finite;
     /// - a claimed certificate passes its own checks (γ_c finite, ‖T_zw‖∞ ≤ γ_c (1 + 1e-8),
-    ///   max Re λ < 0 and ≤ −α (1 − 1e-6), λ_min(X) > 0);
+    ///   max Re λ < 0, λ_min(X) > 0);
     /// - a discrete design carries ρ and the discrete H∞ norm, and is not `certified`
     ///   (through Tustin only the image can be, method.md §3); a continuous one carries
     ///   neither and has `certified_image == certified`.

@@ -11,7 +11,7 @@
 //! - method.md (this project) §3 ("What certified means for a discrete plant designed
 //!   through Tustin") and §4 (certificate check).
 
-use crate::artifact::{ControllerArtifact, SampleTime, HINF_SLACK};
+use crate::artifact::{ControllerArtifact, SampleTime, DECAY_SLACK, HINF_SLACK};
 use crate::text::{clean_name, comment_text, doc_number, wrap};
 
 /// Width of wrapped paragraphs.
@@ -154,20 +154,33 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
     };
     l.push(format!("  status: {status}"));
     l.push(format!("  gamma (LMI solver): {}", doc_number(c.gamma)));
+    if c.gamma_certified.is_finite() {
+        l.push(format!(
+            "  gamma_c (certified level, Cholesky-checked): {}",
+            doc_number(c.gamma_certified)
+        ));
+    } else {
+        l.push(
+            "  gamma_c (certified level, Cholesky-checked): none (the LMI re-check did not pass)"
+                .to_string(),
+        );
+    }
+    let comparison = if c.gamma_certified.is_finite() {
+        let within = c.hinf_recomputed <= c.gamma_certified * (1.0 + HINF_SLACK);
+        format!("<= gamma_c (1 + {HINF_SLACK:e}): {}", yes_no(within))
+    } else {
+        "no certified level to compare with".to_string()
+    };
     l.push(format!(
-        "  gamma_c (certified level, Cholesky-checked): {}",
-        doc_number(c.gamma_certified)
-    ));
-    let within = c.hinf_recomputed <= c.gamma_certified * (1.0 + HINF_SLACK);
-    l.push(format!(
-        "  recomputed ||T_zw||_inf (independent): {}; <= gamma_c (1 + {HINF_SLACK:e}): {}",
-        doc_number(c.hinf_recomputed),
-        yes_no(within)
+        "  recomputed ||T_zw||_inf (independent): {}; {comparison}",
+        doc_number(c.hinf_recomputed)
     ));
     if c.decay_rate > 0.0 {
+        let met = c.max_re_eig <= -c.decay_rate * (1.0 - DECAY_SLACK);
         l.push(format!(
-            "  decay rate alpha enforced in the LMI: {} (max Re lambda <= -alpha)",
-            doc_number(c.decay_rate)
+            "  decay rate alpha enforced in the LMI: {}; max Re lambda <= -alpha (1 - {DECAY_SLACK:e}): {}",
+            doc_number(c.decay_rate),
+            yes_no(met)
         ));
     } else {
         l.push("  decay rate alpha enforced in the LMI: none (0)".to_string());

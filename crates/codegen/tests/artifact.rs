@@ -270,14 +270,6 @@ fn certificates_that_claim_too_much_are_refused() {
         },
         c,
     );
-    // Decay rate 0.25 needs max Re lambda <= -0.25 (1 - 1e-6).
-    inconsistent(
-        CertificateSummary {
-            max_re_eig: -0.2,
-            ..cert_continuous()
-        },
-        c,
-    );
     inconsistent(
         CertificateSummary {
             certified_image: false,
@@ -386,7 +378,7 @@ fn every_file_documents_the_certificate() {
             "status: CERTIFIED: ||T_zw||_inf <= gamma_c = 1.5015",
             "gamma (LMI solver): 1.5",
             "recomputed ||T_zw||_inf (independent): 1.499; <= gamma_c (1 + 1e-8): yes",
-            "decay rate alpha enforced in the LMI: 0.25",
+            "decay rate alpha enforced in the LMI: 0.25; max Re lambda <= -alpha (1 - 1e-6): yes",
             "lambda_max(Psi) = -2.5e-7, lambda_min(X) = 0.1",
             "-0.3 + 1.25i",
             "-0.3 - 1.25i",
@@ -404,6 +396,8 @@ fn uncertified_designs_say_so_first_and_never_claim_certification() {
         certified: false,
         certified_image: false,
         hinf_recomputed: 1.7,
+        max_re_eig: -0.2,
+        gamma_certified: f64::INFINITY,
         reason: Some("recomputed ‖T_zw‖∞ = 1.7 > γ_c".into()),
         ..cert_continuous()
     };
@@ -423,7 +417,22 @@ fn uncertified_designs_say_so_first_and_never_claim_certification() {
             "{}",
             f.name
         );
-        assert!(t.contains("<= gamma_c (1 + 1e-8): no"), "{}", f.name);
+        assert!(
+            t.contains("(independent): 1.7; no certified level to compare with"),
+            "{}",
+            f.name
+        );
+        // Decay 0.25 needs max Re lambda <= -0.25 (1 - 1e-6); -0.2 does not meet it.
+        assert!(
+            t.contains("max Re lambda <= -alpha (1 - 1e-6): no"),
+            "{}",
+            f.name
+        );
+        assert!(
+            t.contains("gamma_c (certified level, Cholesky-checked): none"),
+            "{}",
+            f.name
+        );
     }
     let rust = &emit(&a, Language::Rust).expect("emit")[0].contents;
     assert!(rust.contains("pub const CERTIFIED: bool = false;"));
@@ -470,6 +479,13 @@ fn discrete_designs_state_what_is_verified_not_certified() {
     };
     let b = new_cert(SampleTime::Discrete { ts: 0.5 }, cert).expect("artifact");
     for f in all_files(&b) {
+        // 9 > 1.5015 (1 + 1e-8): the text says the image's check failed.
+        assert!(
+            f.contents
+                .contains("(independent): 9.0; <= gamma_c (1 + 1e-8): no"),
+            "{}",
+            f.name
+        );
         assert!(
             f.contents.contains(DISCRETE_STATEMENT_UNCERTIFIED),
             "{}",
