@@ -18,6 +18,11 @@
 //! - [`rules`]: the rule-based requirement parser.
 //! - [`heuristic`]: the heuristic advisor.
 //! - [`traits`] and [`types`]: the traits and the data they exchange.
+//! - [`llm`]: the LLM agents, their prompts and the tolerant JSON extraction.
+//! - [`backend`] and [`replay`]: the chat backends (timeouts, bounded retries, a size
+//!   limit, an on-disk cache, usage accounting; no OpenSSL, rustls with *ring*).
+//! - [`spec`]: configuration by one spec string (`none`, `openai:gpt-5-mini`,
+//!   `ollama:qwen2.5:72b@http://127.0.0.1:11434`, `anthropic:...`, `replay:FILE`).
 //!
 //! # References
 //! - S2C paper: "From Natural Language to Certified H-infinity Controllers: Integrating
@@ -26,12 +31,20 @@
 //! - method.md (this project) §5 (adaptation) and §7 (SpecInt defaults).
 #![warn(missing_docs)]
 
+pub mod backend;
 pub mod error;
 pub mod heuristic;
+mod http;
+pub mod llm;
+pub mod replay;
 pub mod rules;
 pub mod spec;
 pub mod traits;
 pub mod types;
+
+pub use backend::{Anthropic, AnthropicConfig, OpenAiCompatible, OpenAiConfig};
+pub use llm::{LlmAdvisor, LlmInterpreter};
+pub use replay::{Exchange, Recorder, Replay, ReplayLog};
 
 pub use error::{AgentError, Result};
 pub use heuristic::HeuristicAdvisor;

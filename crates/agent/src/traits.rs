@@ -33,6 +33,11 @@ pub trait SpecInterpreter: Send + Sync {
     fn name(&self) -> String {
         "spec-interpreter".to_string()
     }
+
+    /// Model usage summed over all calls so far (zero for deterministic interpreters).
+    fn usage(&self) -> Usage {
+        Usage::default()
+    }
 }
 
 /// The inputs of one adaptation step (method.md §5).
@@ -65,6 +70,11 @@ pub trait DesignAdvisor: Send + Sync {
     /// A short name for reports.
     fn name(&self) -> String {
         "design-advisor".to_string()
+    }
+
+    /// Model usage summed over all calls so far (zero for deterministic advisors).
+    fn usage(&self) -> Usage {
+        Usage::default()
     }
 }
 
@@ -102,6 +112,9 @@ macro_rules! forward_impls {
             fn name(&self) -> String {
                 (**self).name()
             }
+            fn usage(&self) -> Usage {
+                (**self).usage()
+            }
         }
         impl<T: DesignAdvisor + ?Sized> DesignAdvisor for $ptr {
             fn advise(&self, request: &AdviceRequest<'_>) -> Result<Advice, AgentError> {
@@ -109,6 +122,9 @@ macro_rules! forward_impls {
             }
             fn name(&self) -> String {
                 (**self).name()
+            }
+            fn usage(&self) -> Usage {
+                (**self).usage()
             }
         }
         impl<T: ChatBackend + ?Sized> ChatBackend for $ptr {

@@ -1,0 +1,306 @@
+//! The HTTP core shared by the backends: timeouts, bounded retries with backoff, a
+//! response-size limit, an on-disk response cache and usage accounting.
+//!
+//! One logical request is sent at most `1 + max_retries` times. Attempt `k` (from 0)
+//! that gets HTTP 429 or 5xx is followed by a sleep of
+//!
+//! ```text
+//!   d_k = min(max_backoff, Retry-After if the server sent one, else backoff · 2^k)
+//! ```
+//!
+//! Timeouts, transport errors, other 4xx and oversized bodies are not retried. With a
+//! cache directory, a successful reply is stored under
+//!
+//! ```text
+//!   key = hex(SHA-256("s2c-agent cache v1\n" ‖ provider ‖ "\n" ‖ url ‖ "\n" ‖ body JSON))
+//! ```
+//!
+//! (the API key is never part of it), and an identical request is answered from disk
+//! without any HTTP call. SHA-256 is used because the key must be stable across Rust
+//! releases, which `std`'s `DefaultHasher` is not.
+//!
+//! # References
+//! - The S2C paper's §"Limitations" names the cost of uncached LLM calls.
+//! - RFC 9110 §10.2.3 (`Retry-After`); RFC 6585 §4 (429 Too Many Requests).
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::error::AgentError;
+use crate::types::Usage;
+
+/// Transport options common to the HTTP backends.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct HttpOptions {
+    pub timeout: Duration,
+    pub max_retries: u32,
+    pub backoff: Duration,
+    pub max_backoff: Duration,
+    pub max_response_bytes: u64,
+    pub cache_dir: Option<PathBuf>,
+}
+
+impl HttpOptions {
+    pub(crate) fn validate(&self) -> Result<(), AgentError> {
+        if self.timeout.is_zero() {
+            return Err(AgentError::config("timeout", "must be positive"));
+        }
+        if self.max_response_bytes == 0 {
+            return Err(AgentError::config("max_response_bytes", "must be positive"));
+        }
+        if self.max_retries > 20 {
+            return Err(AgentError::config(
+                "max_retries",
+                format!("{} is too many (at most 20)", self.max_retries),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A successful reply body, or where it came from.
+pub(crate) struct Reply {
+    pub body: String,
+}
+
+/// What a cache entry holds.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct CachedCompletion {
+    pub model: String,
+    pub text: String,
+    pub prompt_tokens: u64,
+    pub completion_tokens: u64,
+}
+
+pub(crate) struct HttpCore {
+    agent: ureq::Agent,
+    pub(crate) options: HttpOptions,
+    totals: Arc<Mutex<Usage>>,
+}
+
+impl std::fmt::Debug for HttpCore {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HttpCore")
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The hex SHA-256 cache key of a request.
+pub(crate) fn cache_key(provider: &str, url: &str, body: &serde_json::Value) -> String {
+    let mut h = Sha256::new();
+    h.update(b"s2c-agent cache v1\n");
+    h.update(provider.as_bytes());
+    h.update(b"\n");
+    h.update(url.as_bytes());
+    h.update(b"\n");
+    h.update(body.to_string().as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn excerpt(s: &str, n: usize) -> String {
+    let mut e: String = s.chars().take(n).collect();
+    if s.chars().count() > n {
+        e.push('…');
+    }
+    e
+}
+
+fn retry_after(resp: &ureq::http::Response<ureq::Body>) -> Option<Duration> {
+    let v = resp.headers().get("retry-after")?.to_str().ok()?;
+    let secs: f64 = v.trim().parse().ok()?;
+    (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs))
+}
+
+impl HttpCore {
+    pub(crate) fn new(options: HttpOptions) -> Result<Self, AgentError> {
+        options.validate()?;
+        // rustls with the *ring* provider: no OpenSSL, no aws-lc (which needs cmake).
+        // rustls 0.23.48 deprecates it only for lacking post-quantum key exchange, which
+        // the model APIs do not require.
+        #[allow(deprecated)]
+        let provider = Arc::new(rustls::crypto::ring::default_provider());
+        let tls = ureq::tls::TlsConfig::builder()
+            .provider(ureq::tls::TlsProvider::Rustls)
+            .unversioned_rustls_crypto_provider(provider)
+            .build();
+        let agent = ureq::Agent::config_builder()
+            .timeout_global(Some(options.timeout))
+            .http_status_as_error(false)
+            .tls_config(tls)
+            .build()
+            .new_agent();
+        Ok(Self {
+            agent,
+            options,
+            totals: Arc::new(Mutex::new(Usage::default())),
+        })
+    }
+
+    pub(crate) fn totals(&self) -> Usage {
+        self.totals.lock().map(|u| *u).unwrap_or_default()
+    }
+
+    pub(crate) fn record(&self, u: Usage) {
+        if let Ok(mut t) = self.totals.lock() {
+            *t += u;
+        }
+    }
+
+    fn cache_path(&self, key: &str) -> Option<PathBuf> {
+        self.options
+            .cache_dir
+            .as_ref()
+            .map(|d| d.join(format!("{key}.json")))
+    }
+
+    /// A cached completion for `key`, if the cache has one (unreadable entries are
+    /// treated as absent).
+    pub(crate) fn cache_get(&self, key: &str) -> Option<CachedCompletion> {
+        let path = self.cache_path(key)?;
+        let text = std::fs::read_to_string(path).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    pub(crate) fn cache_put(&self, key: &str, c: &CachedCompletion) -> Result<(), AgentError> {
+        let Some(path) = self.cache_path(key) else {
+            return Ok(());
+        };
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let io = |source| AgentError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        // Write then rename, so a concurrent reader never sees half a file.
+        let tmp = dir.join(format!("{key}.{}.tmp", std::process::id()));
+        let text = serde_json::to_string_pretty(c).unwrap_or_default();
+        std::fs::write(&tmp, text).map_err(io)?;
+        std::fs::rename(&tmp, &path).map_err(io)
+    }
+
+    /// POSTs `body` to `url` with retries; returns the body of a 2xx reply. `usage`
+    /// receives the requests sent and the time waited, success or not.
+    pub(crate) fn post(
+        &self,
+        url: &str,
+        headers: &[(&str, String)],
+        body: &serde_json::Value,
+        usage: &mut Usage,
+    ) -> Result<Reply, AgentError> {
+        let payload = body.to_string();
+        let o = &self.options;
+        let started = Instant::now();
+        let result = (|| {
+            let mut attempt: u32 = 0;
+            loop {
+                let mut req = self
+                    .agent
+                    .post(url)
+                    .header("content-type", "application/json");
+                for (k, v) in headers {
+                    req = req.header(*k, v.as_str());
+                }
+                usage.calls += 1;
+                let sent = req.send(payload.as_str());
+                let mut resp = match sent {
+                    Ok(r) => r,
+                    Err(e) => return Err(self.map_error(url, e)),
+                };
+                let status = resp.status().as_u16();
+                let wait = retry_after(&resp);
+                let text = self.read_body(url, &mut resp)?;
+                if (200..300).contains(&status) {
+                    return Ok(Reply { body: text });
+                }
+                let retryable = status == 429 || (500..600).contains(&status);
+                if !retryable || attempt >= o.max_retries {
+                    return Err(AgentError::Http {
+                        status,
+                        url: url.to_string(),
+                        attempts: attempt + 1,
+                        body: excerpt(&text, 300),
+                    });
+                }
+                let exp = o.backoff.saturating_mul(1u32 << attempt.min(16));
+                std::thread::sleep(wait.unwrap_or(exp).min(o.max_backoff));
+                attempt += 1;
+            }
+        })();
+        usage.latency_seconds += started.elapsed().as_secs_f64();
+        result
+    }
+
+    fn read_body(
+        &self,
+        url: &str,
+        resp: &mut ureq::http::Response<ureq::Body>,
+    ) -> Result<String, AgentError> {
+        let limit = self.options.max_response_bytes;
+        let too_large = || AgentError::ResponseTooLarge {
+            url: url.to_string(),
+            limit,
+        };
+        // A declared length over the limit is refused before reading.
+        if resp.body().content_length().is_some_and(|n| n > limit) {
+            return Err(too_large());
+        }
+        let mut buf = Vec::new();
+        let reader = resp.body_mut().as_reader();
+        match reader.take(limit + 1).read_to_end(&mut buf) {
+            Ok(_) => {}
+            Err(e) => return Err(self.map_io(url, e)),
+        }
+        if buf.len() as u64 > limit {
+            return Err(too_large());
+        }
+        String::from_utf8(buf).map_err(|e| AgentError::InvalidJson {
+            context: format!("response of {url}"),
+            message: format!("not UTF-8: {e}"),
+        })
+    }
+
+    fn map_io(&self, url: &str, e: std::io::Error) -> AgentError {
+        use std::io::ErrorKind;
+        // ureq reports its own errors through io::Error when reading a body.
+        let inner = e
+            .get_ref()
+            .and_then(|i| i.downcast_ref::<ureq::Error>())
+            .map(|u| format!("{u}"));
+        match e.kind() {
+            ErrorKind::TimedOut | ErrorKind::WouldBlock => self.timeout(url),
+            _ if inner.as_deref().is_some_and(|s| s.starts_with("timeout")) => self.timeout(url),
+            _ => AgentError::Transport {
+                url: url.to_string(),
+                message: inner.unwrap_or_else(|| e.to_string()),
+            },
+        }
+    }
+
+    fn timeout(&self, url: &str) -> AgentError {
+        AgentError::Timeout {
+            url: url.to_string(),
+            seconds: self.options.timeout.as_secs_f64(),
+        }
+    }
+
+    fn map_error(&self, url: &str, e: ureq::Error) -> AgentError {
+        match e {
+            ureq::Error::Timeout(_) => self.timeout(url),
+            ureq::Error::BodyExceedsLimit(_) => AgentError::ResponseTooLarge {
+                url: url.to_string(),
+                limit: self.options.max_response_bytes,
+            },
+            ureq::Error::Io(io) => self.map_io(url, io),
+            other => AgentError::Transport {
+                url: url.to_string(),
+                message: other.to_string(),
+            },
+        }
+    }
+}

@@ -1,0 +1,425 @@
+//! The LLM agents: [`LlmInterpreter`] and [`LlmAdvisor`], with their prompts and the
+//! tolerant JSON extraction.
+//!
+//! Each call is
+//!
+//! ```text
+//!   reply  = backend(prompt(input))
+//!   value  = first JSON object in reply          (code fences and text around it are skipped)
+//!   output = validate(value)                     (s2c-adapt types; for a proposal also the guardrails)
+//!   on any failure: output = deterministic(input), fallback = the failure's message
+//! ```
+//!
+//! so a model can only improve on the deterministic agents, never break the pipeline.
+//! A proposal counts as rejected when `s2c_adapt::apply_with_floor` would reject any of
+//! its items (a non-positive or non-finite value, a lowered gamma floor, an inactive knob,
+//! a forbidden relaxation, ...); magnitude limits only clamp, as for the heuristic.
+//!
+//! The prompts restate, in our words, the content of the paper's SpecIntAgent and
+//! AdaptAgent prompts (output JSON shape, interpretation rules, adaptation strategy,
+//! iteration bands), with s2c's own defaults (method.md §7) and guardrails (method.md §5),
+//! and each states the JSON schema it expects.
+//!
+//! # References
+//! - S2C paper (`s2c-paper.tex`), Appendix "Agent Prompts" (SpecIntAgent, AdaptAgent).
+//! - method.md §5 (guardrails, two layers) and §7 (defaults).
+
+use std::sync::Mutex;
+
+use s2c_adapt::{apply_with_floor, Band, Proposal, Requirements};
+use serde_json::Value;
+
+use crate::error::AgentError;
+use crate::heuristic::HeuristicAdvisor;
+use crate::rules::RuleBasedInterpreter;
+use crate::traits::{AdviceRequest, ChatBackend, DesignAdvisor, SpecInterpreter};
+use crate::types::{Advice, ChatRequest, Interpretation, Message, PlantSummary, Provenance, Usage};
+
+/// Finds the JSON object in a model's reply: the whole text, else the first fenced code
+/// block that parses, else the first `{` from which an object parses.
+///
+/// ```
+/// let v = s2c_agent::llm::extract_json("Sure:\n```json\n{\"a\": 1}\n```\nDone.")?;
+/// assert_eq!(v["a"], 1);
+/// # Ok::<(), s2c_agent::AgentError>(())
+/// ```
+///
+/// # Errors
+/// [`AgentError::InvalidJson`] with an excerpt of the reply.
+pub fn extract_json(text: &str) -> Result<Value, AgentError> {
+    let obj = |s: &str| match serde_json::from_str::<Value>(s.trim()) {
+        Ok(v @ Value::Object(_)) => Some(v),
+        _ => None,
+    };
+    if let Some(v) = obj(text) {
+        return Ok(v);
+    }
+    // Fenced blocks: ```json ... ``` or ``` ... ```.
+    let mut rest = text;
+    while let Some(a) = rest.find("```") {
+        let after = &rest[a + 3..];
+        let body_start = after.find('\n').map_or(0, |n| n + 1);
+        let body = &after[body_start..];
+        let Some(b) = body.find("```") else { break };
+        if let Some(v) = obj(&body[..b]) {
+            return Ok(v);
+        }
+        rest = &body[b + 3..];
+    }
+    for (i, _) in text.match_indices('{') {
+        let mut it = serde_json::Deserializer::from_str(&text[i..]).into_iter::<Value>();
+        if let Some(Ok(v @ Value::Object(_))) = it.next() {
+            return Ok(v);
+        }
+    }
+    let mut e: String = text.chars().take(120).collect();
+    if text.chars().count() > 120 {
+        e.push('…');
+    }
+    Err(AgentError::InvalidJson {
+        context: "model reply".into(),
+        message: format!("no JSON object found in {e:?}"),
+    })
+}
+
+/// The SpecInt system prompt.
+pub const SPECINT_SYSTEM_PROMPT: &str = r#"You are a control engineer who turns plain-language requirements into numeric specifications for H-infinity state-feedback synthesis.
+
+Answer with a single JSON object and nothing else. Its keys are some of the four below; leave a key out when the text does not ask for it. Each value is an object {"target": <number>, "priority": "critical" | "high" | "medium" | "low", "slack": <number>}.
+  "h_infinity_norm": upper bound on the disturbance-rejection norm ||C1 (sI - A - B2 K)^-1 B1||_inf (no unit)
+  "settling_time":   upper bound on the worst 2 % settling time, in seconds
+  "overshoot":       upper bound on the worst overshoot, as a fraction (0.10 means 10 %)
+  "decay_rate":      lower bound on -max Re(eig(A + B2 K)), in 1/s
+A requirement is met when value <= target + slack (decay_rate: value >= target - slack).
+
+How to read the text:
+- A stated number always wins over a descriptive word: "fast settling (target 16 s)" means 16 s.
+- Convert units: ms and min to seconds, percentages to fractions. An overshoot tolerance given in percent is in points (5 % means 0.05).
+- "tolerance", "slack" and "±" set the slack: "16 seconds with 2 s tolerance" is target 16, slack 2.
+- Only when no number is given: "fast" means a settling time of 2-3 s (target 2, slack 1); "smooth" means an overshoot of 5-10 % (target 0.05, slack 0.05); "strongly reject disturbances" means an H-infinity norm of 1.5-2.0 (target 1.5, slack 0.5).
+- Priority: the one the text states ("high priority", "critical", "low priority", ...). When it states none: high for h_infinity_norm and overshoot, medium for settling_time and decay_rate.
+- Slack: when the text gives none: 10 % of the target for h_infinity_norm, 0 for settling_time and decay_rate, 0.05 for overshoot.
+- Never invent a requirement the text does not contain. If no requirement can be read, answer {}."#;
+
+/// The Adapt system prompt.
+pub const ADAPT_SYSTEM_PROMPT: &str = r#"You refine the design targets of an iterative H-infinity state-feedback design after each verification, so that the next design meets the user's requirements.
+
+The user's requirements are fixed. You move the design targets of the LMI synthesis:
+  gamma_target: upper bound on the certified H-infinity level gamma
+  gamma_min:    the gamma floor, a lower bound on gamma; raising it trades disturbance rejection for calmer transients. It never decreases and stays at most 0.9 gamma_target.
+  alpha:        decay rate of the LMI region Re(eig) < -alpha; larger is faster but tends to more overshoot
+  x_min_eig:    lower bound on the eigenvalues of the Lyapunov matrix X (conditioning)
+
+Strategy:
+- Overshoot too high: trade speed for damping by lowering alpha (not below the decay-rate requirement's target - slack); a settling-time requirement may be relaxed by 15-20 % where its priority allows; the gamma floor may rise a little.
+- Settling time too long or decay rate too low: raise alpha.
+- Poor disturbance rejection: tighten gamma_target by 10-15 %; time-domain requirements may need relaxing.
+- Infeasible or failed synthesis: relax gamma_target by 20-30 % first, then the lowest-priority target.
+- Step size by iteration: 1-3 small (5-10 %), focus on the highest-priority violation; 4-7 medium (10-20 %), trade off conflicting requirements; 8 and later large (20-40 %), feasibility over optimality.
+- Recommend stopping when every requirement is met, when the last designs brought no improvement, or when the remaining violation is a limitation of the synthesis method.
+
+Guardrails (a proposal that breaks one is discarded): every value positive and finite; a knob changes by at most 10 % in iterations 1-3, 20 % in 4-7, 40 % from 8 on (larger steps are clamped); gamma_min never decreases; gamma_target and gamma_min only exist with an h_infinity_norm requirement, alpha only when it is positive; a critical requirement is never relaxed; in total a high-priority requirement may be relaxed by at most 10 %, medium 25 %, low 50 %.
+
+Answer with a single JSON object and nothing else, of this shape:
+{"target_updates": [{"field": "gamma_target" | "gamma_min" | "alpha" | "x_min_eig", "value": <number>, "reason": <string>}],
+ "requirement_relaxations": [{"requirement": "h_infinity_norm" | "settling_time" | "overshoot" | "decay_rate", "target": <number>, "reason": <string>}],
+ "stop": null | "requirements_met" | "no_improvement" | "nothing_to_adjust" | "iteration_limit" | "limitation_identified",
+ "rationale": <string>}"#;
+
+/// The messages of a SpecInt request.
+pub fn specint_messages(text: &str, plant: &PlantSummary) -> Vec<Message> {
+    vec![
+        Message::system(SPECINT_SYSTEM_PROMPT),
+        Message::user(format!(
+            "{}\n\nRequirements:\n{}\n\nReturn the JSON object.",
+            plant.to_prompt_text(),
+            text.trim()
+        )),
+    ]
+}
+
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        "inf".into()
+    }
+}
+
+/// The messages of an Adapt request.
+///
+/// # Errors
+/// [`AgentError::Adapt`] for iteration 0.
+pub fn adapt_messages(r: &AdviceRequest<'_>) -> Result<Vec<Message>, AgentError> {
+    let band = Band::of(r.iteration)?;
+    let (lo, hi) = band.step_range();
+    let mut u = format!(
+        "Iteration {} (steps of {:.0}-{:.0} %, at most {:.0} % per knob).\n{}\n\n",
+        r.iteration,
+        lo * 100.0,
+        hi * 100.0,
+        band.max_change() * 100.0,
+        r.plant.to_prompt_text()
+    );
+    u.push_str("Requirements (fixed):\n");
+    for q in r.requirements.iter() {
+        u.push_str(&format!(
+            "  - {}: target {}, slack {}, priority {}\n",
+            q.kind(),
+            num(q.target()),
+            num(q.slack()),
+            q.priority().as_str()
+        ));
+    }
+    let t = r.targets;
+    u.push_str(&format!(
+        "Current design targets: gamma_target = {}, gamma_min = {}, alpha = {}, x_min_eig = {}\n",
+        t.gamma_target().map_or("none".to_string(), num),
+        num(t.gamma_min()),
+        num(t.alpha()),
+        num(t.x_min_eig())
+    ));
+    for rel in t.relaxations() {
+        u.push_str(&format!(
+            "  (relaxed earlier: {} {} -> {})\n",
+            rel.requirement,
+            num(rel.old),
+            num(rel.new)
+        ));
+    }
+    u.push_str("Violations of the last design:\n");
+    if r.violations.is_empty() {
+        u.push_str("  none\n");
+    }
+    for v in r.violations {
+        u.push_str(&format!(
+            "  - {}: measured {}, target {} + slack {}, relative excess {}, severity {}, priority {}\n",
+            v.metric.as_str(),
+            num(v.measured),
+            num(v.target),
+            num(v.slack),
+            num(v.excess),
+            v.severity.as_str(),
+            v.priority.map_or("-", |p| p.as_str())
+        ));
+    }
+    u.push_str("Design history (oldest first):\n");
+    for d in r.memory.iter() {
+        let m = &d.measurements;
+        if d.has_design() {
+            u.push_str(&format!(
+                "  - iteration {}: gamma {}, ||H_cl|| {}, max Re eig {}, overshoot {}, settling {} s, violations {}\n",
+                d.iteration,
+                num(m.gamma),
+                num(m.hinf_disturbance),
+                num(m.max_re_eig),
+                num(m.overshoot_worst),
+                num(m.settling_time_worst),
+                d.violations.len()
+            ));
+        } else {
+            u.push_str(&format!(
+                "  - iteration {}: synthesis failed ({:?})\n",
+                d.iteration, m.synthesis
+            ));
+        }
+    }
+    u.push_str("\nReturn the JSON object.");
+    Ok(vec![Message::system(ADAPT_SYSTEM_PROMPT), Message::user(u)])
+}
+
+fn schema(context: &str, e: impl std::fmt::Display) -> AgentError {
+    AgentError::Schema {
+        context: context.into(),
+        message: e.to_string(),
+    }
+}
+
+/// Reads requirements from a model's reply.
+///
+/// # Errors
+/// [`AgentError::InvalidJson`] or [`AgentError::Schema`].
+pub fn parse_requirements_reply(text: &str) -> Result<Requirements, AgentError> {
+    let v = extract_json(text)?;
+    Requirements::from_value(&v).map_err(|e| schema("model reply (requirements)", e))
+}
+
+/// Reads a proposal from a model's reply and checks it against the guardrails.
+///
+/// # Errors
+/// [`AgentError::InvalidJson`], [`AgentError::Schema`], or [`AgentError::Guardrail`]
+/// listing the rules broken; [`AgentError::Adapt`] for bad request input.
+pub fn parse_proposal_reply(text: &str, r: &AdviceRequest<'_>) -> Result<Proposal, AgentError> {
+    let v = extract_json(text)?;
+    let p: Proposal = serde_json::from_value(v).map_err(|e| schema("model reply (proposal)", e))?;
+    let applied = apply_with_floor(
+        r.targets,
+        &p,
+        r.requirements,
+        r.violations,
+        r.memory.last_feasible_gamma(),
+        r.iteration,
+    )?;
+    if !applied.rejected.is_empty() {
+        let why: Vec<String> = applied
+            .rejected
+            .iter()
+            .map(|x| format!("{} ({})", x.rule, x.detail))
+            .collect();
+        return Err(AgentError::Guardrail(why.join("; ")));
+    }
+    Ok(p)
+}
+
+fn add(totals: &Mutex<Usage>, u: Usage) {
+    if let Ok(mut t) = totals.lock() {
+        *t += u;
+    }
+}
+
+/// A SpecInt agent that asks a model and falls back to the [`RuleBasedInterpreter`].
+#[derive(Debug)]
+pub struct LlmInterpreter<B: ChatBackend> {
+    backend: B,
+    /// The deterministic interpreter used on fallback.
+    pub fallback: RuleBasedInterpreter,
+    /// Completion token limit sent with each request (`None`: the backend's default).
+    pub max_tokens: Option<u32>,
+    totals: Mutex<Usage>,
+}
+
+impl<B: ChatBackend> LlmInterpreter<B> {
+    /// An interpreter over `backend`.
+    pub fn new(backend: B) -> Self {
+        Self {
+            backend,
+            fallback: RuleBasedInterpreter,
+            max_tokens: None,
+            totals: Mutex::new(Usage::default()),
+        }
+    }
+
+    /// The backend.
+    pub fn backend(&self) -> &B {
+        &self.backend
+    }
+
+    /// The request sent for `text`.
+    pub fn request(&self, text: &str, plant: &PlantSummary) -> ChatRequest {
+        ChatRequest {
+            messages: specint_messages(text, plant),
+            json_response: true,
+            temperature: 0.0,
+            max_tokens: self.max_tokens,
+        }
+    }
+}
+
+impl<B: ChatBackend> SpecInterpreter for LlmInterpreter<B> {
+    fn interpret(&self, text: &str, plant: &PlantSummary) -> Result<Interpretation, AgentError> {
+        let m = self.backend.complete_metered(&self.request(text, plant));
+        add(&self.totals, m.usage);
+        let mut raw = None;
+        let outcome = m.result.and_then(|c| {
+            raw = Some(c.text.clone());
+            parse_requirements_reply(&c.text).map(|r| (r, c.model))
+        });
+        match outcome {
+            Ok((requirements, model)) => Ok(Interpretation {
+                requirements,
+                provenance: Provenance::Llm { model },
+                raw_reply: raw,
+                fallback: None,
+                usage: m.usage,
+            }),
+            Err(e) => {
+                let mut out = self.fallback.interpret(text, plant)?;
+                out.raw_reply = raw;
+                out.fallback = Some(format!("{e}; used the rule-based interpreter"));
+                out.usage = m.usage;
+                Ok(out)
+            }
+        }
+    }
+
+    fn name(&self) -> String {
+        format!("llm:{}", self.backend.model())
+    }
+
+    fn usage(&self) -> Usage {
+        self.totals.lock().map(|u| *u).unwrap_or_default()
+    }
+}
+
+/// An Adapt agent that asks a model and falls back to the [`HeuristicAdvisor`].
+#[derive(Debug)]
+pub struct LlmAdvisor<B: ChatBackend> {
+    backend: B,
+    /// The deterministic advisor used on fallback.
+    pub fallback: HeuristicAdvisor,
+    /// Completion token limit sent with each request.
+    pub max_tokens: Option<u32>,
+    totals: Mutex<Usage>,
+}
+
+impl<B: ChatBackend> LlmAdvisor<B> {
+    /// An advisor over `backend`.
+    pub fn new(backend: B) -> Self {
+        Self {
+            backend,
+            fallback: HeuristicAdvisor::default(),
+            max_tokens: None,
+            totals: Mutex::new(Usage::default()),
+        }
+    }
+
+    /// The backend.
+    pub fn backend(&self) -> &B {
+        &self.backend
+    }
+}
+
+impl<B: ChatBackend> DesignAdvisor for LlmAdvisor<B> {
+    fn advise(&self, r: &AdviceRequest<'_>) -> Result<Advice, AgentError> {
+        // Bad input (iteration 0) is an error whoever advises.
+        let messages = adapt_messages(r)?;
+        let req = ChatRequest {
+            messages,
+            json_response: true,
+            temperature: 0.0,
+            max_tokens: self.max_tokens,
+        };
+        let m = self.backend.complete_metered(&req);
+        add(&self.totals, m.usage);
+        let mut raw = None;
+        let outcome = m.result.and_then(|c| {
+            raw = Some(c.text.clone());
+            parse_proposal_reply(&c.text, r).map(|p| (p, c.model))
+        });
+        match outcome {
+            Ok((proposal, model)) => Ok(Advice {
+                proposal,
+                proposer: Provenance::Llm { model },
+                raw_reply: raw,
+                fallback: None,
+                usage: m.usage,
+            }),
+            Err(AgentError::Adapt(e)) => Err(AgentError::Adapt(e)),
+            Err(e) => {
+                let mut out = self.fallback.advise(r)?;
+                out.raw_reply = raw;
+                out.fallback = Some(format!("{e}; used the heuristic advisor"));
+                out.usage = m.usage;
+                Ok(out)
+            }
+        }
+    }
+
+    fn name(&self) -> String {
+        format!("llm:{}", self.backend.model())
+    }
+
+    fn usage(&self) -> Usage {
+        self.totals.lock().map(|u| *u).unwrap_or_default()
+    }
+}
