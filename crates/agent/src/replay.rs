@@ -54,6 +54,9 @@ pub struct Exchange {
 pub struct ReplayLog {
     /// Must be [`REPLAY_FORMAT`].
     pub format: String,
+    /// Where the exchanges come from (free text).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// The exchanges, in recording order.
     pub exchanges: Vec<Exchange>,
 }
@@ -62,6 +65,7 @@ impl Default for ReplayLog {
     fn default() -> Self {
         Self {
             format: REPLAY_FORMAT.into(),
+            note: None,
             exchanges: Vec::new(),
         }
     }
