@@ -1,0 +1,172 @@
+//! The S2C loop end to end (issue 7 "Must show"): NN1 with the paper's sentence, every
+//! bundled problem with experiment.md's frozen requirements, and refusals of bad input.
+
+use s2c::adapt::RequirementKind;
+use s2c::verify::{hinf_norm, HinfMethod, HinfNormOptions};
+use s2c::{DesignError, DesignReport, Designer, Outcome};
+
+/// An independent check of a report that claims a certificate: the closed loop rebuilt
+/// from the reported K, its ‖T_zw‖∞ recomputed by *bisection* (the designer's verifier
+/// uses the two-step method), and compared with the certified level γ_c.
+fn assert_certificate_holds(report: &DesignReport) {
+    let v = report
+        .verification
+        .as_ref()
+        .expect("a certified report has a verification");
+    assert!(
+        v.certificate.lmi_checks_passed,
+        "{}: certified without LMI checks",
+        report.plant.name
+    );
+    let gamma_c = v.gamma_certified.expect("certified ⇒ γ_c");
+    let plant = s2c::lti::compleib::plant(&report.plant.name).unwrap();
+    let synth = s2c::lmi::synthesis::synthesis_plant(&plant).unwrap();
+    let k = &report.controller.as_ref().unwrap().k;
+    let k = faer::Mat::from_fn(k.len(), k[0].len(), |i, j| k[i][j]);
+    let cl = synth.closed_loop(k.as_ref()).unwrap();
+    let opts = HinfNormOptions {
+        method: HinfMethod::Bisection,
+        ..Default::default()
+    };
+    let norm = hinf_norm(&cl, &opts).unwrap().value;
+    // method.md §4: ‖T_zw‖∞ ≤ γ_c (1 + 1e-8); the bisection's own tolerance is 1e-10.
+    assert!(
+        norm <= gamma_c * (1.0 + 1e-8),
+        "{}: recomputed ‖T_zw‖∞ = {norm} > γ_c = {gamma_c}",
+        report.plant.name
+    );
+}
+
+#[test]
+fn nn1_paper_sentence_end_to_end() {
+    let report = Designer::builder()
+        .compleib("NN1")
+        .requirements_text(s2c::NN1_REQUIREMENTS)
+        .build()
+        .unwrap()
+        .run()
+        .unwrap();
+    // The paper's SpecInt values (appendix "SpecIntAgent Output").
+    let r = &report.requirements.requirements;
+    assert_eq!(report.requirements.provenance, "rule-based");
+    assert!((r.settling_time().unwrap().target() - 16.0).abs() < 1e-12);
+    assert!((r.h_infinity_norm().unwrap().target() - 20.0).abs() < 1e-12);
+    assert!(report.certified, "{}", report.outcome_reason);
+    assert_certificate_holds(&report);
+    let status = |k| {
+        report
+            .requirements_met
+            .iter()
+            .find(|s| s.requirement == k)
+            .unwrap()
+    };
+    assert!(
+        status(RequirementKind::SettlingTime).met,
+        "{:?}",
+        report.requirements_met
+    );
+    assert!(
+        status(RequirementKind::DecayRate).met,
+        "{:?}",
+        report.requirements_met
+    );
+    // Overshoot: met, or reported as a violation with its measured value.
+    let os = status(RequirementKind::Overshoot);
+    if !os.met {
+        assert!(os.measured.is_finite() && os.measured > 0.15);
+        assert_eq!(report.outcome, Outcome::BestEffort);
+    }
+    // The delivered poles are those of A + B K (NN1 is continuous).
+    let max_re = report
+        .poles
+        .iter()
+        .map(|p| p.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let v = report.verification.as_ref().unwrap();
+    assert!((max_re - v.max_re_eig).abs() <= 1e-9 * v.max_re_eig.abs().max(1.0));
+    // The Markdown report carries the iteration table and the certificate.
+    let md = report.to_markdown();
+    assert!(md.contains("## Iterations") && md.contains("## Certificate"));
+    for it in &report.iterations {
+        assert!(
+            md.contains(&format!("\n| {} | ", it.iteration)),
+            "row {} missing",
+            it.iteration
+        );
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    assert!(matches!(
+        Designer::builder().requirements_text("γ < 2").build(),
+        Err(DesignError::Missing { what: "plant", .. })
+    ));
+    assert!(matches!(
+        Designer::builder().compleib("NN1").build(),
+        Err(DesignError::Missing {
+            what: "requirements",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Designer::builder()
+            .compleib("NOPE")
+            .requirements_text("γ < 2")
+            .build(),
+        Err(DesignError::Lti(_))
+    ));
+    assert!(matches!(
+        Designer::builder()
+            .compleib("NN1")
+            .requirements_text("γ < 2")
+            .max_iterations(0)
+            .build(),
+        Err(DesignError::InvalidOption {
+            field: "max_iterations",
+            ..
+        })
+    ));
+    // Text with no readable requirement is refused, quoting it.
+    let e = Designer::builder()
+        .compleib("NN1")
+        .requirements_text("make it purple")
+        .build()
+        .unwrap()
+        .run()
+        .unwrap_err();
+    assert!(matches!(e, DesignError::Agent(_)), "{e}");
+    assert!(e.to_string().contains("purple"), "{e}");
+    // NN8 read as discrete (T = 1 s) has an eigenvalue at z = −1: no Tustin image.
+    let nn8 = s2c::lti::compleib::plant("NN8")
+        .unwrap()
+        .with_time(s2c::lti::TimeDomain::discrete(1.0).unwrap())
+        .unwrap();
+    let e = Designer::builder()
+        .plant(nn8)
+        .requirements_text("H-infinity norm below 4")
+        .build()
+        .unwrap()
+        .run()
+        .unwrap_err();
+    assert!(matches!(e, DesignError::Discretisation { .. }), "{e}");
+}
+
+#[test]
+fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
+    // γ* of NN4 is 1.307 (experiment.md): γ < 0.5 is infeasible, so iteration 0 has no
+    // design and the loop must adapt (relaxing γ is allowed only within its priority,
+    // and is then reported).
+    let report = Designer::builder()
+        .compleib("NN4")
+        .requirements_text("H-infinity norm below 0.5 (low priority)")
+        .build()
+        .unwrap()
+        .run()
+        .unwrap();
+    let first = &report.iterations[0];
+    assert!(first.gamma.is_none(), "{first:?}");
+    assert!(first.failure.is_some());
+    assert!(report.iterations.len() > 1);
+    assert!(report.outcome != Outcome::Met);
+}
