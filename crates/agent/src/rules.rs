@@ -13,7 +13,7 @@
 //!
 //! from the numbers, units, comparison words and priority words of that piece:
 //!
-//! - **Numbers**: `16`, `0.25`, `1.2e+05`, `1.2×10^5`, `120,000`, `−0.5`; ranges `2–3 s`,
+//! - **Numbers**: `16`, `0.25`, "ten percent", "three seconds", `1.2e+05`, `1.2×10^5`, `120,000`, `−0.5`; ranges `2–3 s`,
 //!   `2 to 3 s`, `between 2 and 3 s` mean target 2 with slack 1 (anything in the range is
 //!   accepted); `16 ± 2 s`, "with 2 s tolerance", "tolerance of 2 s", "2 s slack" set the
 //!   slack.
@@ -24,7 +24,7 @@
 //!   H∞ in absolute units or `dB` (γ = 10^(dB/20)); decay rate in `1/s`, `s^-1`,
 //!   `rad/s` or bare.
 //! - **Metrics**: "H-infinity norm", "H∞", "γ", "gamma", "disturbance rejection";
-//!   "settling time", "settle"; "overshoot"; "decay rate", "α", "alpha", "convergence
+//!   "settling time", "settle", "T_s"; "overshoot", "OS"; "decay rate", "α", "alpha", "convergence
 //!   rate", and pole locations ("poles left of −0.5", "Re λ < −0.5", read as a decay rate
 //!   of 0.5).
 //! - **Comparisons** are checked against the metric's direction: "settling time above
@@ -40,6 +40,9 @@
 //! - **Defaults** (method.md §7) for a missing priority or slack come from
 //!   [`Requirement::new`]: H∞ high / 10 % of the target, settling time medium / 0,
 //!   overshoot high / 0.05, decay rate medium / 0.
+//!
+//! LaTeX as in the paper's source (`$\alpha \geq 0.25$`, `10\%`) reads like the
+//! Unicode form.
 //!
 //! Nothing is guessed: a piece that names a metric but has no usable number, several
 //! candidate numbers, a wrong unit or direction, a metric s2c cannot check (bandwidth,
@@ -352,6 +355,42 @@ fn tokenize(text: &str) -> Vec<Tok> {
             i = j;
             continue;
         }
+        // LaTeX, as in the paper's source: $\alpha \geq 0.25$, 10\%.
+        if c == '\\' {
+            let mut j = i + 1;
+            let mut name = String::new();
+            while j < n && chars[j].1.is_ascii_alphabetic() {
+                name.push(chars[j].1);
+                j += 1;
+            }
+            let t = match name.as_str() {
+                "" if at(j) == Some('%') => {
+                    j += 1;
+                    Some(T::Sym('%'))
+                }
+                "geq" | "ge" | "geqslant" => Some(T::Sym('≥')),
+                "leq" | "le" | "leqslant" => Some(T::Sym('≤')),
+                "lt" => Some(T::Sym('<')),
+                "gt" => Some(T::Sym('>')),
+                "pm" => Some(T::Sym('±')),
+                "alpha" => Some(T::Word("α".into())),
+                "gamma" => Some(T::Word("γ".into())),
+                "lambda" => Some(T::Word("λ".into())),
+                "zeta" => Some(T::Word("ζ".into())),
+                "infty" => Some(T::Word("∞".into())),
+                _ => None,
+            };
+            if let Some(t) = t {
+                out.push(Tok {
+                    t,
+                    start,
+                    end: pos(j),
+                });
+            }
+            // Other commands (\textit, \,) carry no meaning here.
+            i = j.max(i + 1);
+            continue;
+        }
         // Symbols, with the two-character forms folded.
         let next = at(i + 1);
         let next2 = at(i + 2);
@@ -375,7 +414,72 @@ fn tokenize(text: &str) -> Vec<Tok> {
         });
         i += len;
     }
+    // Number words, only where a unit follows ("ten percent", "three seconds").
+    for k in 0..out.len() {
+        let unit_next = out.get(k + 1).is_some_and(|t| {
+            t.is_sym('%')
+                || t.word().is_some_and(|w| {
+                    matches!(
+                        w,
+                        "percent"
+                            | "per"
+                            | "s"
+                            | "sec"
+                            | "secs"
+                            | "second"
+                            | "seconds"
+                            | "ms"
+                            | "millisecond"
+                            | "milliseconds"
+                            | "min"
+                            | "minute"
+                            | "minutes"
+                    )
+                })
+        });
+        if !unit_next {
+            continue;
+        }
+        if let Some(v) = out[k].word().and_then(number_word) {
+            out[k].t = T::Num(v);
+        }
+    }
     out
+}
+
+fn number_word(w: &str) -> Option<f64> {
+    const SMALL: [&str; 21] = [
+        "zero",
+        "one",
+        "two",
+        "three",
+        "four",
+        "five",
+        "six",
+        "seven",
+        "eight",
+        "nine",
+        "ten",
+        "eleven",
+        "twelve",
+        "thirteen",
+        "fourteen",
+        "fifteen",
+        "sixteen",
+        "seventeen",
+        "eighteen",
+        "nineteen",
+        "twenty",
+    ];
+    const TENS: [&str; 8] = [
+        "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety", "hundred",
+    ];
+    if let Some(i) = SMALL.iter().position(|x| *x == w) {
+        return Some(i as f64);
+    }
+    TENS.iter()
+        .position(|x| *x == w)
+        .map(|i| 30.0 + 10.0 * i as f64)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -509,8 +613,10 @@ const PATTERNS: &[Pattern] = &[
     p(&["settles"], TS),
     p(&["settled"], TS),
     p(&["t_s"], TS),
+    p(&["ts"], TS),
     // Overshoot.
     p(&["overshoot"], OS),
+    p(&["os"], OS),
     p(&["overshoots"], OS),
     p(&["over", "shoot"], OS),
     // Decay rate.
@@ -682,7 +788,7 @@ fn find_mentions(toks: &[Tok], a: usize, b: usize) -> Vec<Mention> {
     for i in 0..out.len().saturating_sub(1) {
         if out[i].qual == Some(Qual::Fast)
             && out[i + 1].kind != TS
-            && out[i + 1].first <= out[i].last + 2
+            && out[i + 1].first == out[i].last + 1
         {
             keep[i] = false;
         }
@@ -706,17 +812,34 @@ struct Segment {
     toks: Vec<usize>,
 }
 
+fn is_list_marker(t: &Tok) -> bool {
+    match &t.t {
+        T::Num(v) => v.fract() == 0.0 && (0.0..100.0).contains(v),
+        T::Word(w) => w.chars().count() == 1,
+        T::Sym(_) => false,
+    }
+}
+
 fn clause_ranges(toks: &[Tok]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut depth = 0usize;
     let mut start = 0;
     for (i, t) in toks.iter().enumerate() {
         let sep = match t.t {
-            T::Sym('(' | '[' | '{') => {
+            T::Sym('(' | '[') => {
                 depth += 1;
                 false
             }
-            T::Sym(')' | ']' | '}') => {
+            T::Sym(')' | ']') if depth == 0 && i > 0 && is_list_marker(&toks[i - 1]) => {
+                // "1) overshoot below 10% 2) settling time below 5 s": an unmatched ")"
+                // after a small integer or a letter ends the item before it.
+                if start + 1 < i {
+                    out.push((start, i - 1));
+                }
+                start = i + 1;
+                continue;
+            }
+            T::Sym(')' | ']') => {
                 depth = depth.saturating_sub(1);
                 false
             }

@@ -325,6 +325,27 @@ fn phrasing_variants() {
     }
 }
 
+/// The NN1 sentence as it stands in the paper's LaTeX source (s2c-paper.tex, line 361).
+#[test]
+fn nn1_latex_source_reads_like_the_unicode_sentence() {
+    let latex = r"\textit{``Design a robust H-infinity controller for the NN1 system with the following requirements: Minimize overshoot (target less than 10\%, high priority); Fast settling time (target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than 20); Ensure adequate stability margins with decay rate $\alpha \geq 0.25$.''}";
+    assert_eq!(parse(latex).unwrap(), parse(NN1).unwrap());
+}
+
+#[test]
+fn number_words_and_abbreviations() {
+    let r = parse("overshoot under ten percent; settling within three seconds").unwrap();
+    assert_relative_eq!(get(&r, RequirementKind::Overshoot).0, 0.1);
+    assert_relative_eq!(get(&r, RequirementKind::SettlingTime).0, 3.0);
+    let r = parse("OS < 5%, Ts < 2 s, Hinf norm < 4.5").unwrap();
+    assert_relative_eq!(get(&r, RequirementKind::Overshoot).0, 0.05);
+    assert_relative_eq!(get(&r, RequirementKind::SettlingTime).0, 2.0);
+    assert_relative_eq!(get(&r, RequirementKind::HInfinityNorm).0, 4.5);
+    // A number word without a unit is not a number ("the one with ...").
+    let (_, reason) = unreadable("settling time of the one design");
+    assert!(reason.contains("no number"), "{reason}");
+}
+
 #[test]
 fn several_requirements_in_one_clause_and_word_order() {
     let r = parse("settling time under 3 s and overshoot below 5%, with H∞ norm < 4").unwrap();
@@ -338,6 +359,18 @@ fn several_requirements_in_one_clause_and_word_order() {
     assert_eq!(ts.2, Priority::High);
     let r = parse("High priority: decay rate at least 0.3").unwrap();
     assert_eq!(get(&r, RequirementKind::DecayRate).2, Priority::High);
+    let r = parse("1) overshoot below 10% 2) settling time below 5 s").unwrap();
+    assert_relative_eq!(get(&r, RequirementKind::Overshoot).0, 0.1);
+    assert_relative_eq!(get(&r, RequirementKind::SettlingTime).0, 5.0);
+    let r = parse("- overshoot below 10%\n- settling time below 5 s\n- γ < 2").unwrap();
+    assert_eq!(r.iter().count(), 3);
+    // Two qualitative words: the paper's rules for both.
+    let r = parse("fast and smooth").unwrap();
+    assert_relative_eq!(get(&r, RequirementKind::SettlingTime).0, 2.0);
+    assert_relative_eq!(get(&r, RequirementKind::Overshoot).0, 0.05);
+    // "fast" before another metric qualifies that metric, not the settling time.
+    let r = parse("fast decay rate of at least 2").unwrap();
+    assert!(r.get(RequirementKind::SettlingTime).is_none());
     // Explicit numbers win over a qualitative word elsewhere in the text.
     let r = parse("Fast response. Settling time below 7 s.").unwrap();
     assert_relative_eq!(get(&r, RequirementKind::SettlingTime).0, 7.0);
@@ -400,6 +433,26 @@ fn preamble_words_alone_are_not_requirements() {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// The template sentence gives back the numbers it prints, for any magnitudes
+    /// (reference: the printed 4-significant-digit decimal, parsed by Rust's `f64` parser).
+    #[test]
+    fn template_round_trip(t in 0.01f64..500.0, g_exp in -3i32..7, g_m in 1.0f64..9.99,
+                           a in 0.001f64..50.0) {
+        let g = g_m * 10f64.powi(g_exp);
+        let tol = 0.125 * t;
+        let text = experiment_sentence("X", t, tol, g, a);
+        let r = parse(&text).unwrap();
+        let printed = |x: f64| s2c_agent::format_significant(x, 4).parse::<f64>().unwrap();
+        prop_assert_eq!(get(&r, RequirementKind::SettlingTime).0.to_bits(), printed(t).to_bits());
+        prop_assert_eq!(get(&r, RequirementKind::SettlingTime).1.to_bits(), printed(tol).to_bits());
+        prop_assert_eq!(get(&r, RequirementKind::HInfinityNorm).0.to_bits(), printed(g).to_bits());
+        prop_assert_eq!(get(&r, RequirementKind::DecayRate).0.to_bits(), printed(a).to_bits());
+        // Four significant digits: the printed value is within 5e-4 relative of x.
+        for x in [t, tol, g, a] {
+            prop_assert!((printed(x) - x).abs() <= 5e-4 * x, "{} → {}", x, printed(x));
+        }
+    }
 
     /// Junk never panics; it parses or gives an error.
     #[test]
