@@ -21,6 +21,9 @@ pub mod care;
 pub mod error;
 mod linalg;
 pub mod lqr;
+pub mod margins;
+pub mod nelder_mead;
+pub mod pid;
 
 pub use care::{
     bass_gain, care, care_newton_kleinman, care_residual, care_with, CareMethod, CareOptions,
@@ -28,3 +31,6 @@ pub use care::{
 };
 pub use error::{BaselineError, Result};
 pub use lqr::{lqr_h2, lqr_h2_with, LqrDesign};
+pub use margins::{loop_margins, LoopMargins};
+pub use nelder_mead::{nelder_mead, NelderMeadOptions, NelderMeadResult};
+pub use pid::{pid_closed_loop, pid_itae, tune_pid, PidDesign, PidGains, PidLoop, PidOptions};

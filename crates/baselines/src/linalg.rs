@@ -135,20 +135,3 @@ pub(crate) fn min_eigenvalue(matrix: &'static str, m: MatRef<'_, f64>) -> Result
         })?;
     Ok(ev.iter().copied().fold(f64::INFINITY, f64::min))
 }
-
-/// `[[a, b], [c, d]]`.
-pub(crate) fn block2(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    c: MatRef<'_, f64>,
-    d: MatRef<'_, f64>,
-) -> Mat<f64> {
-    let (r1, c1) = (a.nrows(), a.ncols());
-    let (r2, c2) = (c.nrows(), b.ncols());
-    let mut out = Mat::zeros(r1 + r2, c1 + c2);
-    out.as_mut().submatrix_mut(0, 0, r1, c1).copy_from(a);
-    out.as_mut().submatrix_mut(0, c1, r1, c2).copy_from(b);
-    out.as_mut().submatrix_mut(r1, 0, r2, c1).copy_from(c);
-    out.as_mut().submatrix_mut(r1, c1, r2, c2).copy_from(d);
-    out
-}
