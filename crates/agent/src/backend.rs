@@ -206,7 +206,9 @@ fn run(
         usage.prompt_tokens += c.prompt_tokens;
         usage.completion_tokens += c.completion_tokens;
         if let Some(k) = &key {
-            core.cache_put(k, &c)?;
+            // The directory was checked when the backend was built; a later write
+            // failure (disk full) must not cost the answer, it only loses the entry.
+            let _ = core.cache_put(k, &c);
         }
         Ok(Completion {
             text: c.text,

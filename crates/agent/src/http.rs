@@ -120,6 +120,12 @@ fn retry_after(resp: &ureq::http::Response<ureq::Body>) -> Option<Duration> {
 impl HttpCore {
     pub(crate) fn new(options: HttpOptions) -> Result<Self, AgentError> {
         options.validate()?;
+        if let Some(dir) = &options.cache_dir {
+            std::fs::create_dir_all(dir).map_err(|source| AgentError::Io {
+                path: dir.display().to_string(),
+                source,
+            })?;
+        }
         // rustls with the *ring* provider: no OpenSSL, no aws-lc (which needs cmake).
         // rustls 0.23.48 deprecates it only for lacking post-quantum key exchange, which
         // the model APIs do not require.

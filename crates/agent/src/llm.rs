@@ -248,10 +248,12 @@ pub fn parse_requirements_reply(text: &str) -> Result<Requirements, AgentError> 
 ///
 /// # Errors
 /// [`AgentError::InvalidJson`], [`AgentError::Schema`], or [`AgentError::Guardrail`]
-/// listing the rules broken; [`AgentError::Adapt`] for bad request input.
+/// listing the rules broken.
 pub fn parse_proposal_reply(text: &str, r: &AdviceRequest<'_>) -> Result<Proposal, AgentError> {
     let v = extract_json(text)?;
     let p: Proposal = serde_json::from_value(v).map_err(|e| schema("model reply (proposal)", e))?;
+    // An error here can only come from the request's input (which the heuristic then
+    // reports) or from what the proposal did to the targets: either way, not this answer.
     let applied = apply_with_floor(
         r.targets,
         &p,
@@ -259,7 +261,8 @@ pub fn parse_proposal_reply(text: &str, r: &AdviceRequest<'_>) -> Result<Proposa
         r.violations,
         r.memory.last_feasible_gamma(),
         r.iteration,
-    )?;
+    )
+    .map_err(|e| AgentError::Guardrail(format!("applying the proposal failed: {e}")))?;
     if !applied.rejected.is_empty() {
         let why: Vec<String> = applied
             .rejected
@@ -404,7 +407,6 @@ impl<B: ChatBackend> DesignAdvisor for LlmAdvisor<B> {
                 fallback: None,
                 usage: m.usage,
             }),
-            Err(AgentError::Adapt(e)) => Err(AgentError::Adapt(e)),
             Err(e) => {
                 let mut out = self.fallback.advise(r)?;
                 out.raw_reply = raw;

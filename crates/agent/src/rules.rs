@@ -1529,7 +1529,7 @@ fn parse_requirements(text: &str) -> Result<Requirements, AgentError> {
             [one, rest @ ..] => {
                 if let Some(other) = rest.iter().find(|f| f.requirement != one.requirement) {
                     return Err(AgentError::unreadable(
-                        format!("{}\" and \"{}", one.phrase, other.phrase),
+                        format!("{}; {}", one.phrase, other.phrase),
                         format!("two different {} requirements", kind.name()),
                     ));
                 }

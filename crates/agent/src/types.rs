@@ -179,7 +179,7 @@ impl PlantSummary {
 }
 
 /// What a [`crate::SpecInterpreter`] returns.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Interpretation {
     /// The requirements read from the text.
     pub requirements: s2c_adapt::Requirements,
@@ -194,7 +194,7 @@ pub struct Interpretation {
 }
 
 /// What a [`crate::DesignAdvisor`] returns.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Advice {
     /// The proposal (still to go through `s2c_adapt::apply_with_floor`).
     pub proposal: s2c_adapt::Proposal,

@@ -676,3 +676,53 @@ fn advisor_bad_iteration_is_an_error_not_a_fallback() {
     assert!(matches!(agent.advise(&r), Err(AgentError::Adapt(_))));
     assert_eq!(server.hits(), 0);
 }
+
+#[test]
+fn advisor_clamped_proposal_is_accepted_but_a_lowered_floor_is_not() {
+    let st = Nn1State::new();
+    let alpha = st.targets.alpha();
+    // +25 % on α in iteration 1 is clamped to +10 % by the guardrails: still accepted,
+    // as the heuristic's own steps would be (the Designer applies the clamp).
+    let big = format!(
+        r#"{{"target_updates": [{{"field": "alpha", "value": {}, "reason": "faster"}}], "rationale": "r"}}"#,
+        alpha * 1.25
+    );
+    // γ_min proposed below the current floor 18 (the paper's iteration-1 floor): rejected.
+    let low = r#"{"target_updates": [{"field": "gamma_min", "value": 10.0}], "rationale": "r"}"#;
+    let server = TestServer::start(move |k, _| {
+        let text = if k == 0 { big.clone() } else { low.to_string() };
+        Reply::json(200, &openai_reply("m", &text, 3, 4))
+    });
+    let agent = LlmAdvisor::new(OpenAiCompatible::new(openai(&server)).unwrap());
+    let out = agent.advise(&st.request()).unwrap();
+    assert_eq!(out.fallback, None);
+    approx::assert_relative_eq!(
+        out.proposal.target_updates[0].value,
+        alpha * 1.25,
+        max_relative = 1e-12
+    );
+    let floored = DesignTargets::new(Some(20.0), 18.0, alpha, 0.1).unwrap();
+    let mut r = st.request();
+    r.targets = &floored;
+    let out = agent.advise(&r).unwrap();
+    let why = out.fallback.unwrap();
+    assert!(why.contains("gamma_floor"), "{why}");
+    assert_eq!(out.proposer, Provenance::RuleBased);
+    assert_eq!(agent.usage().calls, 2);
+    assert_eq!(agent.usage().completion_tokens, 8);
+}
+
+#[test]
+fn unusable_cache_directory_is_reported_when_building() {
+    let dir = temp_dir("cache-bad");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let server = TestServer::start(|_, _| Reply::status(500, "{}"));
+    let mut c = openai(&server);
+    c.cache_dir = Some(file.join("sub"));
+    match OpenAiCompatible::new(c) {
+        Err(AgentError::Io { path, .. }) => assert!(path.ends_with("sub"), "{path}"),
+        other => panic!("expected an I/O error, got {other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
