@@ -107,7 +107,7 @@ fn nonsense_replay_gives_the_deterministic_design() {
             .iter()
             .filter(|it| it.proposer.is_some())
             .count() as u64;
-        assert!(r.usage.calls >= 1 + advice_steps, "{:?}", r.usage);
+        assert!(r.usage.calls > advice_steps, "{:?}", r.usage);
         assert!(r.usage.prompt_tokens >= 100 * r.usage.calls);
     }
     assert_eq!(deterministic.usage, Usage::default());
