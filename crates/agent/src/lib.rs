@@ -15,6 +15,17 @@
 //! JSON, schema violation, guardrail rejection) it falls back to the deterministic agent
 //! and records why, so the pipeline never fails because a model did.
 //!
+//! ```
+//! use s2c_agent::{interpreter_from_spec, PlantSummary};
+//! // "none": no model, the rule-based interpreter (an LLM spec such as
+//! // "ollama:qwen2.5:72b" would ask the model first and fall back to it).
+//! let specint = interpreter_from_spec("none")?;
+//! let out = specint.interpret("settle within 3 s, overshoot below 5 %", &PlantSummary::default())?;
+//! assert_eq!(out.provenance.to_string(), "rule-based");
+//! assert_eq!(out.requirements.iter().count(), 2);
+//! # Ok::<(), s2c_agent::AgentError>(())
+//! ```
+//!
 //! - [`rules`]: the rule-based requirement parser.
 //! - [`heuristic`]: the heuristic advisor.
 //! - [`traits`] and [`types`]: the traits and the data they exchange.

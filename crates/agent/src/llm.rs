@@ -36,7 +36,7 @@ use crate::traits::{AdviceRequest, ChatBackend, DesignAdvisor, SpecInterpreter};
 use crate::types::{Advice, ChatRequest, Interpretation, Message, PlantSummary, Provenance, Usage};
 
 /// Finds the JSON object in a model's reply: the whole text, else the first fenced code
-/// block that parses, else the first `{` from which an object parses.
+/// block that parses, else the first `{` (of the first 64) from which an object parses.
 ///
 /// ```
 /// let v = s2c_agent::llm::extract_json("Sure:\n```json\n{\"a\": 1}\n```\nDone.")?;
@@ -66,7 +66,8 @@ pub fn extract_json(text: &str) -> Result<Value, AgentError> {
         }
         rest = &body[b + 3..];
     }
-    for (i, _) in text.match_indices('{') {
+    // Bounded: a huge reply full of unclosed braces must not take quadratic time.
+    for (i, _) in text.match_indices('{').take(64) {
         let mut it = serde_json::Deserializer::from_str(&text[i..]).into_iter::<Value>();
         if let Some(Ok(v @ Value::Object(_))) = it.next() {
             return Ok(v);
@@ -192,13 +193,20 @@ pub fn adapt_messages(r: &AdviceRequest<'_>) -> Result<Vec<Message>, AgentError>
         u.push_str("  none\n");
     }
     for v in r.violations {
+        let bound = if v.metric == s2c_adapt::Metric::DecayRate {
+            format!("at least {} - slack {}", num(v.target), num(v.slack))
+        } else {
+            format!("at most {} + slack {}", num(v.target), num(v.slack))
+        };
+        let excess = if v.excess.is_finite() {
+            crate::rules::format_significant(v.excess, 3)
+        } else {
+            "inf".into()
+        };
         u.push_str(&format!(
-            "  - {}: measured {}, target {} + slack {}, relative excess {}, severity {}, priority {}\n",
+            "  - {}: measured {}, required {bound}, relative excess {excess}, severity {}, priority {}\n",
             v.metric.as_str(),
             num(v.measured),
-            num(v.target),
-            num(v.slack),
-            num(v.excess),
             v.severity.as_str(),
             v.priority.map_or("-", |p| p.as_str())
         ));
