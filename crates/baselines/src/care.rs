@@ -58,7 +58,8 @@
 //!
 //! [`care_newton_kleinman`] iterates from a stabilising `K₀`: solve
 //! `(A + BK_i)ᵀX_i + X_i(A + BK_i) + Q + S K_i + K_iᵀSᵀ + K_iᵀ R K_i = 0`, set
-//! `K_{i+1} = −R⁻¹(BᵀX_i + Sᵀ)`, until `‖X_i − X_{i−1}‖_F ≤ tol ‖X_i‖_F`. Every iterate
+//! `K_{i+1} = −R⁻¹(BᵀX_i + Sᵀ)`, until `‖X_i − X_{i−1}‖_F ≤ tol ‖X_i‖_F` or, below 1e-8,
+//! the relative step no longer halves (rounding level). Every iterate
 //! is stabilising and X_i decreases monotonically to the stabilising solution
 //! (Kleinman 1968). [`bass_gain`] supplies a stabilising `K₀` for a controllable pair
 //! (Bass's algorithm). It is independent of the sign method and used to cross-check it.
@@ -583,16 +584,32 @@ pub fn care_newton_kleinman(
         return Err(BaselineError::InitialGainNotStabilising { abscissa: alpha });
     }
     let mut x_prev: Option<Mat<f64>> = None;
+    let mut prev_step = f64::INFINITY;
     for it in 1..=opts.max_iterations {
         let sk = &p.s * &k;
         let qk = symmetrise((&p.q + &sk + sk.transpose() + k.transpose() * &p.r * &k).as_ref());
         let x = symmetrise(s2c_verify::lyapunov_continuous(acl.transpose(), qk.as_ref())?.as_ref());
         k = p.gain(x.as_ref());
         acl = p.closed_loop(k.as_ref());
-        let done = match &x_prev {
-            Some(xp) => fro((&x - xp).as_ref()) <= opts.tol * fro(x.as_ref()),
-            None => false,
+        let alpha = abscissa(acl.as_ref())?;
+        if !(alpha < 0.0) {
+            // In exact arithmetic every iterate stabilises; from a far start (a huge K₀)
+            // rounding can break that.
+            return Err(BaselineError::NoStabilisingSolution {
+                reason: format!(
+                    "Newton-Kleinman iterate {it} lost stability (spectral abscissa \
+                     {alpha:.6e}) through rounding; start from a smaller stabilising gain"
+                ),
+            });
+        }
+        // Converged at `tol`, or stalled at rounding level: quadratic convergence halves
+        // the step at least, so a small step that no longer halves is noise.
+        let step = match &x_prev {
+            Some(xp) => fro((&x - xp).as_ref()) / fro(x.as_ref()),
+            None => f64::INFINITY,
         };
+        let done = step <= opts.tol || (step < 1e-8 && step > 0.5 * prev_step);
+        prev_step = step;
         if done || (x_prev.is_some() && fro(x.as_ref()) == 0.0) {
             let (_, rel) = p.residual(x.as_ref());
             return finish(
