@@ -16,6 +16,8 @@
 //! - experiment.md and method.md of this project.
 //! - See each module's references.
 #![warn(missing_docs)]
+// `!(x < y)` is used on purpose: it is true for NaN, so a NaN never passes a check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod care;
 pub mod error;

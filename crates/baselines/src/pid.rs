@@ -228,7 +228,7 @@ impl PidOptions {
                 return bad(option, v, "finite");
             }
         }
-        Ok(steps(self.horizon, self.dt)?)
+        steps(self.horizon, self.dt)
     }
 }
 
@@ -297,6 +297,9 @@ pub struct PidLoop {
     pub loop_gain: StateSpace,
 }
 
+/// `(A_cl, B_cl, F_x, F_k, F_w)` of the module docs.
+type ClosedParts = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>);
+
 /// The plant's pieces the loop needs (continuous; checked once).
 struct Pieces {
     plant: Plant,
@@ -327,7 +330,7 @@ impl Pieces {
     }
 
     /// `(A_cl, B_cl, F_x, F_k, F_w)`.
-    fn closed(&self, g: &PidGains) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>)> {
+    fn closed(&self, g: &PidGains) -> Result<ClosedParts> {
         let p = &self.plant;
         let dm = p.dims();
         let (n, nw) = (dm.nx, dm.nw);
