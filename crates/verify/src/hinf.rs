@@ -423,10 +423,15 @@ fn hessenberg_in_place(h: &mut [f64], n: usize) {
     }
 }
 
-/// √(a² + b² + c²) scaled by the largest magnitude against overflow; libm's `hypot` is
-/// several times slower and this is the inner loop of the QR sweep.
+/// √(a² + b² + c²), scaled by the largest magnitude only where the squares could overflow
+/// or underflow; libm's `hypot` is several times slower and this is the inner loop of the
+/// QR sweep.
 fn norm3(a: f64, b: f64, c: f64) -> f64 {
     let m = a.abs().max(b.abs()).max(c.abs());
+    if (1e-150..1e150).contains(&m) {
+        // The squares neither overflow nor underflow: no scaling (divisions are slow).
+        return (a * a + b * b + c * c).sqrt();
+    }
     if m == 0.0 || !m.is_finite() {
         return m;
     }
