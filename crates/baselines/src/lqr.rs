@@ -45,6 +45,8 @@ pub struct LqrDesign {
     pub care: CareSolution,
     /// For a discrete plant, the discrete gain `K_d` (method.md §3); `None` otherwise.
     pub discrete_k: Option<Mat<f64>>,
+    /// For a discrete plant, the spectral radius `ρ(A_d + B_d K_d)` of the discrete loop.
+    pub discrete_spectral_radius: Option<f64>,
     /// The continuous plant the gain was designed on.
     pub design_plant: Plant,
     /// `max Re λ(A + B K)` on the design plant.
@@ -87,6 +89,12 @@ pub fn lqr_h2_with(plant: &Plant, opts: &CareOptions) -> Result<LqrDesign> {
     } else {
         Some(plant.discrete_gain(k.as_ref())?)
     };
+    let discrete_spectral_radius = match &discrete_k {
+        Some(kd) => Some(s2c_lti::spectral_radius(
+            (plant.a() + plant.b() * kd).as_ref(),
+        )?),
+        None => None,
+    };
     let cl = design_plant.closed_loop(k.as_ref())?;
     let hinf_tzw = hinf_norm(&cl, &HinfNormOptions::default())?.value;
     Ok(LqrDesign {
@@ -94,6 +102,7 @@ pub fn lqr_h2_with(plant: &Plant, opts: &CareOptions) -> Result<LqrDesign> {
         k,
         care,
         discrete_k,
+        discrete_spectral_radius,
         design_plant,
         hinf_tzw,
     })

@@ -272,6 +272,8 @@ pub struct PidDesign {
     /// For a discrete plant, the Tustin image of `closed_loop` (the discrete plant with
     /// the Tustin-discretised PID).
     pub discrete_closed_loop: Option<StateSpace>,
+    /// For a discrete plant, the spectral radius of `discrete_closed_loop`.
+    pub discrete_spectral_radius: Option<f64>,
     /// Whether the closed loop is asymptotically stable.
     pub stable: bool,
     /// `max Re λ(A_cl)`.
@@ -606,7 +608,12 @@ pub fn tune_pid(plant: &Plant, options: &PidOptions) -> Result<PidDesign> {
         TimeDomain::Continuous => None,
         TimeDomain::Discrete { ts } => Some(s2c_lti::c2d(&lp.tzw, Method::TUSTIN, ts)?),
     };
+    let discrete_spectral_radius = match &discrete_closed_loop {
+        Some(d) => Some(d.spectral_radius()?),
+        None => None,
+    };
     Ok(PidDesign {
+        discrete_spectral_radius,
         gains,
         itae,
         objective,

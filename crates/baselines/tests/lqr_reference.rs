@@ -100,4 +100,10 @@ fn dis5_discrete_gain_places_the_tustin_image_of_the_loop() {
         assert!((a - b).norm() < 1e-9, "{a} vs {b}");
     }
     assert!(mu.iter().all(|z| z.norm() < 1.0));
+    let rho = mu.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    approx::assert_relative_eq!(
+        d.discrete_spectral_radius.unwrap(),
+        rho,
+        max_relative = 1e-12
+    );
 }

@@ -171,6 +171,8 @@ fn discrete_plant_works_on_its_tustin_image() {
     let dl = d.discrete_closed_loop.as_ref().unwrap();
     assert_eq!(dl.time(), TimeDomain::discrete(1.0).unwrap());
     assert_eq!(dl.spectral_radius().unwrap() < 1.0, d.stable);
+    // Tustin maps λ to (1 + λ/2)/(1 − λ/2): ρ < 1 exactly when max Re λ < 0.
+    assert!(d.discrete_spectral_radius.unwrap() < 1.0);
     assert!(d.stable);
     // Tustin preserves the H∞ norm: the discrete loop's norm equals the continuous one
     // (1e-6 relative: two level-set computations at rel_tol 1e-9 on an ill-scaled loop).
