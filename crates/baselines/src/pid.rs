@@ -119,6 +119,16 @@ impl PidGains {
     }
 
     /// `(A_K, B_K, C_K, D_K)` of the module docs, as a continuous model.
+    ///
+    /// ```
+    /// use s2c_baselines::PidGains;
+    /// use s2c_lti::Complex64;
+    /// let g = PidGains { kp: 2.0, ki: 1.0, kd: 0.5, n: 10.0 };
+    /// let s = Complex64::new(0.0, 1.0);
+    /// let c = g.controller().unwrap().evaluate(s).unwrap()[(0, 0)];
+    /// let want = 2.0 + 1.0 / s + 0.5 * 10.0 * s / (s + 10.0);
+    /// assert!((c - want).norm() < 1e-12);
+    /// ```
     pub fn controller(&self) -> Result<StateSpace> {
         self.check()?;
         let n = self.n;
@@ -421,6 +431,15 @@ impl Pieces {
 
 /// The closed loop of `plant` (its Tustin image if discrete) with the PID `gains`, as
 /// the module docs define it.
+///
+/// ```
+/// use s2c_baselines::{pid_closed_loop, PidGains};
+/// let nn4 = s2c_lti::compleib::plant("NN4").unwrap();
+/// let g = PidGains { kp: -0.3, ki: -0.1, kd: 0.1, n: 10.0 };
+/// let lp = pid_closed_loop(&nn4, &g).unwrap();
+/// assert_eq!(lp.tzw.nx(), 4 + 2); // plant states, integrator, derivative filter
+/// assert!(lp.tzw.is_stable().unwrap());
+/// ```
 pub fn pid_closed_loop(plant: &Plant, gains: &PidGains) -> Result<PidLoop> {
     Pieces::new(plant)?.build(gains)
 }
