@@ -70,6 +70,11 @@ pub struct DesignerOptions {
     pub monte_carlo: MonteCarloOptions,
     /// H∞ norm settings of the verifier.
     pub hinf: HinfNormOptions,
+    /// When the LMI has no solution with γ ≤ γ_target, solve it again without that
+    /// bound, so that the iteration still yields a design (γ_target is a design target;
+    /// the H∞ requirement is checked on the measured norm). `false` is the paper's loop,
+    /// where such an iteration is a synthesis failure. On by default.
+    pub resolve_without_gamma_bound: bool,
     /// Synthesis options. The loop overwrites `gamma_max`, `gamma_min`, `decay_rate`
     /// and `x_min_eig` with the design targets of each iteration; the rest (margin,
     /// refinements, D11, solver settings) is used as given.
@@ -81,6 +86,7 @@ impl Default for DesignerOptions {
         Self {
             max_iterations: 10,
             gamma_floor: true,
+            resolve_without_gamma_bound: true,
             monte_carlo: MonteCarloOptions::default(),
             hinf: HinfNormOptions::default(),
             synthesis: HinfOptions::default(),
@@ -310,7 +316,28 @@ impl Designer {
             // Synthesis.
             let t = Instant::now();
             let opts = synthesis_options(&self.options.synthesis, &targets);
-            let synthesis = hinf_state_feedback(plant, &opts);
+            let mut synthesis = hinf_state_feedback(plant, &opts);
+            let mut note = None;
+            if self.options.resolve_without_gamma_bound {
+                if let (Ok(Synthesis::NoDesign(info)), Some(g)) = (&synthesis, opts.gamma_max) {
+                    if info.status == SolveStatus::PrimalInfeasible {
+                        // γ_target is a design target: when no γ ≤ γ_target exists in this
+                        // decay region, the best γ there still gives a design to measure.
+                        let free = HinfOptions {
+                            gamma_max: None,
+                            ..opts.clone()
+                        };
+                        let retry = hinf_state_feedback(plant, &free);
+                        if let Ok(Synthesis::Design(d)) = &retry {
+                            note = Some(format!(
+                                "no γ ≤ γ_target = {g} in this decay region; re-solved without the bound (γ = {:.6})",
+                                d.gamma
+                            ));
+                            synthesis = retry;
+                        }
+                    }
+                }
+            }
             let synthesis_seconds = t.elapsed().as_secs_f64();
             timing.synthesis += synthesis_seconds;
 
@@ -355,6 +382,7 @@ impl Designer {
                 requirements,
             ))?;
             let mut row = iteration_row(it, &targets, &m, failure, verified.as_ref());
+            row.note = note;
             row.synthesis_seconds = synthesis_seconds;
             row.verification_seconds = verification_seconds;
             row.violations = violations.clone();
@@ -614,6 +642,7 @@ fn iteration_row(
         targets: TargetsUsed::of(targets),
         synthesis: m.synthesis,
         failure,
+        note: None,
         gamma: v.map(|v| v.report.gamma),
         gamma_certified: v.and_then(|v| v.report.gamma_certified),
         decay_rate: some(-m.max_re_eig),

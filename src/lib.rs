@@ -11,7 +11,10 @@
 //! - [`verify`]: norms, simulation and Monte Carlo metrics (Tester);
 //! - [`adapt`]: requirements, design targets and guardrails (Adapt, deterministic core);
 //! - [`agent`]: the SpecInt and Adapt roles behind traits, with optional LLM backends;
-//! - [`codegen`]: Rust, Python and C controllers carrying their certificate (CodeGen).
+//! - [`codegen`]: Rust, Python and C controllers carrying their certificate (CodeGen);
+//! - [`baselines`]: CARE, LQR–H2 and PID, the experiment's comparison methods.
+//!
+//! [`experiment`] reruns the paper's experiment (experiment.md) over six methods.
 //!
 //! ```
 //! let report = s2c::Designer::builder()
@@ -33,6 +36,7 @@
 pub mod artifact;
 pub mod designer;
 pub mod error;
+pub mod experiment;
 pub mod report;
 
 pub use artifact::controller_artifact;
@@ -42,6 +46,7 @@ pub use report::{DesignReport, IterationRecord, Outcome};
 
 pub use s2c_adapt as adapt;
 pub use s2c_agent as agent;
+pub use s2c_baselines as baselines;
 pub use s2c_codegen as codegen;
 pub use s2c_lmi as lmi;
 pub use s2c_lti as lti;

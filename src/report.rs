@@ -117,6 +117,9 @@ pub struct IterationRecord {
     pub synthesis: SynthesisStatus,
     /// Why the synthesis or verification failed, if it did.
     pub failure: Option<String>,
+    /// What the synthesis step did beyond the plain solve (a re-solve without the γ
+    /// bound), if anything.
+    pub note: Option<String>,
     /// The LMI's γ.
     pub gamma: Option<f64>,
     /// The certified level γ_c.

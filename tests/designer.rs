@@ -2,6 +2,7 @@
 //! bundled problem with experiment.md's frozen requirements, and refusals of bad input.
 
 use s2c::adapt::RequirementKind;
+use s2c::experiment::{experiment_plant, frozen_row, parsed_requirements, TimeReading};
 use s2c::verify::{hinf_norm, HinfMethod, HinfNormOptions};
 use s2c::{DesignError, DesignReport, Designer, Outcome};
 
@@ -97,6 +98,52 @@ fn nn1_paper_sentence_end_to_end() {
 }
 
 #[test]
+fn every_bundled_problem_runs_and_never_overclaims() {
+    for name in s2c::lti::compleib::names() {
+        let plant = experiment_plant(name, TimeReading::AsStated).unwrap();
+        let row = frozen_row(name, TimeReading::AsStated).unwrap().unwrap();
+        let summary = s2c::designer::plant_summary(&plant).unwrap();
+        let req = parsed_requirements(&row, &summary).unwrap();
+        let report = Designer::builder()
+            .plant(plant)
+            .requirements(req)
+            .build()
+            .unwrap()
+            .run()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!report.iterations.is_empty());
+        assert!(report.iterations.len() <= 10);
+        if report.certified {
+            assert_certificate_holds(&report);
+        }
+        if *name == "DIS5" {
+            // method.md §3: a Tustin design is never `certified`, only its image.
+            assert!(!report.certified);
+            let d = report
+                .verification
+                .as_ref()
+                .unwrap()
+                .discrete
+                .as_ref()
+                .unwrap();
+            assert!(d.spectral_radius < 1.0);
+        }
+        if report.outcome == Outcome::Met {
+            assert!(report.requirements_met.iter().all(|s| s.met), "{name}");
+        }
+        // Relaxations, if any, are reported with old and new values and never change
+        // the check: requirements_met is against the original targets.
+        for (s, q) in report
+            .requirements_met
+            .iter()
+            .zip(report.requirements.requirements.iter())
+        {
+            assert!((s.target - q.target()).abs() <= 1e-15 * q.target().abs());
+        }
+    }
+}
+
+#[test]
 fn bad_input_is_a_typed_error() {
     assert!(matches!(
         Designer::builder().requirements_text("γ < 2").build(),
@@ -154,19 +201,47 @@ fn bad_input_is_a_typed_error() {
 
 #[test]
 fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
-    // γ* of NN4 is 1.307 (experiment.md): γ < 0.5 is infeasible, so iteration 0 has no
-    // design and the loop must adapt (relaxing γ is allowed only within its priority,
-    // and is then reported).
-    let report = Designer::builder()
+    // γ* of NN4 is 1.307 (experiment.md): γ < 0.5 is infeasible.
+    let text = "H-infinity norm below 0.5 (low priority)";
+    // The paper's loop: iteration 0 has no design, and the loop adapts.
+    let paper = Designer::builder()
         .compleib("NN4")
-        .requirements_text("H-infinity norm below 0.5 (low priority)")
+        .requirements_text(text)
+        .options(s2c::DesignerOptions {
+            resolve_without_gamma_bound: false,
+            ..Default::default()
+        })
         .build()
         .unwrap()
         .run()
         .unwrap();
-    let first = &report.iterations[0];
+    let first = &paper.iterations[0];
     assert!(first.gamma.is_none(), "{first:?}");
     assert!(first.failure.is_some());
-    assert!(report.iterations.len() > 1);
-    assert!(report.outcome != Outcome::Met);
+    assert!(paper.iterations.len() > 1);
+    assert!(paper.outcome != Outcome::Met);
+    // The default loop re-solves without the γ bound, so iteration 0 has a design at
+    // γ* (experiment.md: 1.307), and the H∞ requirement is reported as violated.
+    let ours = Designer::builder()
+        .compleib("NN4")
+        .requirements_text(text)
+        .build()
+        .unwrap()
+        .run()
+        .unwrap();
+    let first = &ours.iterations[0];
+    assert!(first
+        .note
+        .as_deref()
+        .unwrap()
+        .contains("re-solved without the bound"));
+    let g = first.gamma_certified.unwrap();
+    assert!((g / 1.307 - 1.0).abs() < 1e-3, "γ_c = {g}");
+    let h = ours
+        .requirements_met
+        .iter()
+        .find(|q| q.requirement == RequirementKind::HInfinityNorm)
+        .unwrap();
+    assert!(!h.met && h.measured > 0.55);
+    assert_eq!(ours.outcome, Outcome::BestEffort);
 }

@@ -483,7 +483,26 @@ impl HeuristicAdapter {
                     notes.push(u.reason.clone());
                     updates.push(u);
                 }
-                AlphaMove::Blocked(n) => notes.push(n),
+                AlphaMove::Blocked(n) => {
+                    notes.push(n);
+                    // The LMI's α is a design target: below the decay-rate requirement it
+                    // may still move, because the requirement itself stays checked against
+                    // its original value and is reported as violated if missed. A
+                    // stabilising best-effort design is worth more than none.
+                    let a = ctx.targets.alpha();
+                    if a > 0.0 {
+                        let new = a * (1.0 - s);
+                        let reason = format!(
+                            "no design even at the decay-rate bound: α {a} → {new} below it (the decay-rate requirement stays checked and will be reported if missed)"
+                        );
+                        notes.push(reason.clone());
+                        updates.push(TargetUpdate {
+                            field: TargetField::Alpha,
+                            value: new,
+                            reason,
+                        });
+                    }
+                }
             }
         }
         if c >= 3 || updates.is_empty() {

@@ -212,6 +212,27 @@ fn poor_disturbance_rejection_tightens_gamma() {
 }
 
 #[test]
+fn infeasible_at_the_decay_bound_moves_the_design_alpha_below_it_but_not_the_requirement() {
+    // AC5 (experiment.md): the decay region at α_req = 1.054 has no solution. With α
+    // at the decay-rate bound, the second failure in a row lowers the *design* α below
+    // it; the requirement keeps its value and stays checked.
+    let req = Requirements::from_json(
+        r#"{"h_infinity_norm": {"target": 1.2e5}, "decay_rate": {"target": 1.054}}"#,
+    )
+    .unwrap();
+    let t = DesignTargets::from_requirements(&req);
+    assert_relative_eq!(t.alpha(), 1.054, max_relative = 1e-12);
+    let fail = Measurements::failed(SynthesisStatus::Infeasible);
+    let i = 2;
+    let lim = Band::of(i).unwrap().max_change();
+    let o = run(&req, &t, std::slice::from_ref(&fail), fail.clone(), i);
+    assert_relative_eq!(ratio(&o, TargetField::Alpha), 1.0 - lim, max_relative = 1e-12);
+    assert!(o.after.alpha() < req.decay_rate().unwrap().bound());
+    assert!(o.after.relaxations().is_empty());
+    assert!(o.p.requirement_relaxations.is_empty());
+}
+
+#[test]
 fn infeasible_synthesis_relaxes_gamma_first_then_alpha_then_x() {
     let req = nn1_no_decay();
     let t = DesignTargets::from_requirements(&req);

@@ -1,0 +1,43 @@
+//! Regenerates `docs/results.md`: the paper's experiment on the bundled COMPleib data
+//! (experiment.md), both time readings, plus the HF2D table.
+//!
+//! ```text
+//! cargo run --release --example paper_table            # writes docs/results.md
+//! cargo run --release --example paper_table -- OUT.md  # elsewhere
+//! ```
+//! The same as `s2c bench-suite --all-bundled --markdown docs/results.md`.
+
+use s2c::experiment::{
+    results_markdown, run_suite, Method, SuiteSpec, TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
+};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "docs/results.md".to_string());
+    let spec = SuiteSpec {
+        problems: PAPER_PROBLEMS
+            .iter()
+            .chain(HF2D_PROBLEMS.iter())
+            .map(|s| s.to_string())
+            .collect(),
+        readings: vec![TimeReading::AsStated, TimeReading::Paper],
+        methods: Method::ALL.to_vec(),
+        options: Default::default(),
+    };
+    let results = run_suite(&spec, &|r| {
+        eprintln!(
+            "{} {} {}: {:.2} s",
+            r.reading.as_str(),
+            r.problem,
+            r.method.as_str(),
+            r.wall_seconds
+        )
+    })?;
+    std::fs::write(
+        &out,
+        results_markdown(&results, &s2c::experiment::machine_description()),
+    )?;
+    eprintln!("wrote {out} ({:.1} s)", results.wall_seconds);
+    Ok(())
+}

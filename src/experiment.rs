@@ -1,0 +1,1274 @@
+//! The paper's experiment, rerun as `../shared/docs/experiment.md` fixes it: six methods
+//! on the COMPleib problems, five medians, under two readings of time.
+//!
+//! For each problem p with frozen requirements (γ_req, T_req, α_req) and each method m:
+//!
+//! ```text
+//!   success_m    = frac_p [ the loop is stabilising ]
+//!   conv≤6_m     = frac_p [ every ORIGINAL requirement met within 6 iterations ]
+//!   ‖H_cl‖ ratio = median_p ‖C1 (sI − A_cl)⁻¹ B1‖∞ / the same for BRL
+//!   γ/γ_req      = median_p γ_c / γ_req          (‖T_zw‖∞ for LQR–H2 and PID)
+//!   DecaySat     = median_p α_achieved / α_req   (−max Re λ; −ln ρ / T when discrete)
+//! ```
+//!
+//! A method that gives no controller, or an unstable one, counts as not successful, with
+//! ‖H_cl‖ = γ = ∞ and DecaySat = 0 in the medians. Each (problem, method) run is
+//! deterministic (seeded Monte Carlo, no clock in any decision), so the results do not
+//! depend on the number of threads.
+//!
+//! # References
+//! - `experiment.md` and method.md §3–§6 of this project.
+//! - S2C paper (`s2c-paper.tex`), §"Experiments" (Table of medians over 14 problems).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use s2c_adapt::{check, Measurements, RequirementKind, Requirements, SynthesisStatus};
+use s2c_agent::{PlantSummary, RuleBasedInterpreter, SpecInterpreter};
+use s2c_lmi::{hinf_state_feedback, HinfOptions, Synthesis};
+use s2c_lti::{Plant, StateSpace, TimeDomain};
+use s2c_verify::{
+    hinf_norm, monte_carlo, verify_design, HinfNormOptions, MonteCarloOptions, MonteCarloReport,
+    VerifyOptions,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::designer::{measurements, plant_summary, Designer};
+use crate::error::{DesignError, Result};
+
+/// The paper's 14 problems, in its order.
+pub const PAPER_PROBLEMS: [&str; 14] = [
+    "NN2", "AC5", "REA2", "NN1", "NN3", "NN4", "NN8", "HE1", "HE2", "DIS2", "DIS5", "AC4", "AC15",
+    "AC17",
+];
+
+/// The four HF2D problems of the extra table.
+pub const HF2D_PROBLEMS: [&str; 4] = ["HF2D12", "HF2D13", "HF2D14", "HF2D18"];
+
+/// Problems that the *paper* reading treats as discrete with T = 1 s.
+pub const PAPER_DISCRETE: [&str; 4] = ["NN2", "AC5", "NN8", "DIS5"];
+
+/// How to read the time domain of the problems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeReading {
+    /// As COMPleib states: only DIS5 is discrete (T = 1 s).
+    AsStated,
+    /// As the paper: NN2, AC5, NN8 and DIS5 are discrete with T = 1 s.
+    Paper,
+}
+
+impl TimeReading {
+    /// `as-stated` or `paper`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TimeReading::AsStated => "as-stated",
+            TimeReading::Paper => "paper",
+        }
+    }
+}
+
+impl std::str::FromStr for TimeReading {
+    type Err = DesignError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "as-stated" => Ok(TimeReading::AsStated),
+            "paper" => Ok(TimeReading::Paper),
+            _ => Err(DesignError::InvalidOption {
+                field: "time_reading",
+                value: s.to_string(),
+                reason: "expected as-stated or paper",
+            }),
+        }
+    }
+}
+
+/// The six methods of the experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Single-shot γ minimisation with γ ≤ γ_req.
+    Brl,
+    /// BRL plus the decay region α = α_req.
+    BrlAlpha,
+    /// The S2C loop without the gamma floor.
+    S2cNoFloor,
+    /// The S2C loop with the gamma floor.
+    S2cFull,
+    /// CARE with Q = C1ᵀC1, R = I.
+    LqrH2,
+    /// SISO PID y₁ → u₁ tuned on ITAE by Nelder–Mead.
+    Pid,
+}
+
+impl Method {
+    /// All methods, in the paper's table order.
+    pub const ALL: [Method; 6] = [
+        Method::Brl,
+        Method::BrlAlpha,
+        Method::S2cNoFloor,
+        Method::S2cFull,
+        Method::LqrH2,
+        Method::Pid,
+    ];
+
+    /// The name used on the command line and in tables.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Brl => "brl",
+            Method::BrlAlpha => "brl-alpha",
+            Method::S2cNoFloor => "s2c-no-floor",
+            Method::S2cFull => "s2c-full",
+            Method::LqrH2 => "lqr-h2",
+            Method::Pid => "pid",
+        }
+    }
+
+    /// The name in the paper's table.
+    pub fn paper_name(self) -> &'static str {
+        match self {
+            Method::Brl => "BRL",
+            Method::BrlAlpha => "BRL+α",
+            Method::S2cNoFloor => "S2C (no floor)",
+            Method::S2cFull => "S2C (full)",
+            Method::LqrH2 => "LQR–H2",
+            Method::Pid => "PID",
+        }
+    }
+
+    /// The LMI methods, whose γ is the certified level.
+    pub fn is_lmi(self) -> bool {
+        !matches!(self, Method::LqrH2 | Method::Pid)
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = DesignError;
+    fn from_str(s: &str) -> Result<Self> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.as_str() == s)
+            .ok_or(DesignError::InvalidOption {
+                field: "method",
+                value: s.to_string(),
+                reason: "expected brl, brl-alpha, s2c-no-floor, s2c-full, lqr-h2 or pid",
+            })
+    }
+}
+
+/// One row of experiment.md's frozen requirement table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrozenRow {
+    /// Problem name.
+    pub problem: &'static str,
+    /// γ* of plain BRL.
+    pub gamma_star: f64,
+    /// α_BRL = −max Re λ of the BRL loop.
+    pub alpha_brl: f64,
+    /// γ_req.
+    pub gamma_req: f64,
+    /// T_req, s.
+    pub t_req: f64,
+    /// Settling slack, s.
+    pub tol: f64,
+    /// α_req = 3.9 / T_req.
+    pub alpha_req: f64,
+}
+
+const fn row(
+    problem: &'static str,
+    gamma_star: f64,
+    alpha_brl: f64,
+    gamma_req: f64,
+    t_req: f64,
+    tol: f64,
+    alpha_req: f64,
+) -> FrozenRow {
+    FrozenRow {
+        problem,
+        gamma_star,
+        alpha_brl,
+        gamma_req,
+        t_req,
+        tol,
+        alpha_req,
+    }
+}
+
+/// The frozen table of experiment.md, *as-stated* reading (copied as printed there; it
+/// was computed once with CVXPY + Clarabel and must not be recomputed).
+pub const FROZEN_AS_STATED: [FrozenRow; 18] = [
+    row("NN2", 1.531, 1.218, 2.2, 2.6, 0.325, 1.5),
+    row("AC5", 8.411e4, 0.8513, 1.2e5, 3.7, 0.4625, 1.054),
+    row("REA2", 0.5736, 4.092, 0.81, 0.76, 0.095, 5.132),
+    row("NN1", 14.32, 0.1982, 20.0, 16.0, 2.0, 0.25),
+    row("NN3", 5.512, 1.547, 7.8, 2.0, 0.25, 1.95),
+    row("NN4", 1.307, 1.109, 1.9, 2.8, 0.35, 1.393),
+    row("NN8", 2.502, 1.161, 3.6, 2.7, 0.3375, 1.444),
+    row("HE1", 0.07454, 0.2979, 0.11, 10.0, 1.25, 0.39),
+    row("HE2", 2.576, 0.9745, 3.7, 3.2, 0.4, 1.219),
+    row("DIS2", 0.9761, 1.675, 1.4, 1.9, 0.2375, 2.053),
+    row("DIS5", 1.66, 0.06749, 2.4, 46.0, 5.75, 0.08478),
+    row("AC4", 0.6622, 7.725, 0.93, 0.4, 0.05, 9.75),
+    row("AC15", 18.02, 0.4627, 26.0, 6.7, 0.8375, 0.5821),
+    row("AC17", 6.612, 0.7339, 9.3, 4.3, 0.5375, 0.907),
+    row("HF2D12", 1.038e6, 0.9647, 1.5e6, 3.2, 0.4, 1.219),
+    row("HF2D13", 1.015e5, 1.77, 1.5e5, 1.8, 0.225, 2.167),
+    row("HF2D14", 5.271e5, 2.204, 7.4e5, 1.4, 0.175, 2.786),
+    row("HF2D18", 93.15, 0.1796, 140.0, 17.0, 2.125, 0.2294),
+];
+
+/// The rows that change under the *paper* reading (NN8 has none: its Tustin map is
+/// singular).
+pub const FROZEN_PAPER: [FrozenRow; 3] = [
+    row("NN2", 1.68, 2.084, 2.4, 1.5, 0.1875, 2.6),
+    row("AC5", 29.65, 0.06168, 42.0, 51.0, 6.375, 0.07647),
+    row("DIS5", 1.66, 0.06749, 2.4, 46.0, 5.75, 0.08478),
+];
+
+/// The frozen requirements of a problem under a reading; `Ok(None)` for NN8 under the
+/// paper reading, where the table has no row (Tustin undefined).
+///
+/// # Errors
+/// [`DesignError::InvalidOption`] for a problem outside the table.
+pub fn frozen_row(problem: &str, reading: TimeReading) -> Result<Option<FrozenRow>> {
+    if reading == TimeReading::Paper {
+        if problem == "NN8" {
+            return Ok(None);
+        }
+        if let Some(r) = FROZEN_PAPER.iter().find(|r| r.problem == problem) {
+            return Ok(Some(*r));
+        }
+    }
+    FROZEN_AS_STATED
+        .iter()
+        .find(|r| r.problem == problem)
+        .copied()
+        .map(Some)
+        .ok_or(DesignError::InvalidOption {
+            field: "problem",
+            value: problem.to_string(),
+            reason: "not in experiment.md's frozen table",
+        })
+}
+
+/// `x` with up to 4 significant digits, as experiment.md prints numbers in sentences.
+pub fn four_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let e = x.abs().log10().floor() as i32;
+    let scale = 10f64.powi(3 - e);
+    let r = (x * scale).round() / scale;
+    format!("{r}")
+}
+
+/// The requirement sentence of a problem: the paper's own for NN1, else experiment.md's
+/// template with the frozen numbers.
+pub fn requirement_sentence(r: &FrozenRow) -> String {
+    if r.problem == "NN1" {
+        return crate::NN1_REQUIREMENTS.to_string();
+    }
+    format!(
+        "Design a robust H-infinity controller for the {} system with the following requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time (target {} seconds with {}s tolerance); Good disturbance rejection (H-infinity norm less than {}); Ensure adequate stability margins with decay rate α ≥ {}.",
+        r.problem,
+        four_digits(r.t_req),
+        four_digits(r.tol),
+        four_digits(r.gamma_req),
+        four_digits(r.alpha_req)
+    )
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b.abs().max(1e-300)
+}
+
+/// Parses the problem's sentence with the rule-based SpecInt and checks it against the
+/// frozen row (experiment.md: the run stops with an error if they differ).
+///
+/// # Errors
+/// [`DesignError::Agent`] if the sentence cannot be read; [`DesignError::InvalidOption`]
+/// naming the field when a parsed value differs from the table.
+pub fn parsed_requirements(r: &FrozenRow, plant: &PlantSummary) -> Result<Requirements> {
+    let text = requirement_sentence(r);
+    let parsed = RuleBasedInterpreter.interpret(&text, plant)?.requirements;
+    let want = [
+        (
+            RequirementKind::HInfinityNorm,
+            r.gamma_req,
+            0.1 * r.gamma_req,
+        ),
+        (RequirementKind::SettlingTime, r.t_req, r.tol),
+        (RequirementKind::Overshoot, 0.1, 0.05),
+        (RequirementKind::DecayRate, r.alpha_req, 0.0),
+    ];
+    for (kind, target, slack) in want {
+        // NN1 keeps the paper's own slack of 2 on γ < 20, which is also 10 %.
+        let got = parsed.get(kind).ok_or(DesignError::InvalidOption {
+            field: "requirement",
+            value: format!("{} missing", kind.name()),
+            reason: "the sentence did not produce every frozen requirement",
+        })?;
+        if !close(got.target(), four(target)) || !close(got.slack(), four(slack)) {
+            return Err(DesignError::InvalidOption {
+                field: "requirement",
+                value: format!(
+                    "{} {}: parsed target {} slack {}, frozen {} slack {}",
+                    r.problem,
+                    kind.name(),
+                    got.target(),
+                    got.slack(),
+                    target,
+                    slack
+                ),
+                reason: "SpecInt's reading differs from experiment.md's frozen table",
+            });
+        }
+    }
+    Ok(parsed)
+}
+
+fn four(x: f64) -> f64 {
+    four_digits(x).parse().unwrap_or(x)
+}
+
+/// The plant of a problem under a reading (*paper*: NN2, AC5, NN8 discrete, T = 1 s).
+///
+/// # Errors
+/// [`DesignError::Lti`] for an unknown name.
+pub fn experiment_plant(problem: &str, reading: TimeReading) -> Result<Plant> {
+    let p = s2c_lti::compleib::plant(problem)?;
+    if reading == TimeReading::Paper
+        && PAPER_DISCRETE.contains(&problem)
+        && p.time().is_continuous()
+    {
+        return Ok(p.with_time(TimeDomain::discrete(1.0)?)?);
+    }
+    Ok(p)
+}
+
+/// Settings shared by every method.
+#[derive(Debug, Clone)]
+pub struct ExperimentOptions {
+    /// Monte Carlo (50 trials, dt 0.01 s, seed 42; horizon max(20 s, 2.5 T_req)).
+    pub monte_carlo: MonteCarloOptions,
+    /// H∞ norm options.
+    pub hinf: HinfNormOptions,
+    /// Iterations of the S2C loop (10).
+    pub max_iterations: u32,
+    /// "Converged within" this many iterations (6).
+    pub convergence_iterations: u32,
+}
+
+impl Default for ExperimentOptions {
+    fn default() -> Self {
+        Self {
+            monte_carlo: MonteCarloOptions::default(),
+            hinf: HinfNormOptions::default(),
+            max_iterations: 10,
+            convergence_iterations: 6,
+        }
+    }
+}
+
+/// The result of one method on one problem.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodResult {
+    /// Problem name.
+    pub problem: String,
+    /// Time reading.
+    pub reading: TimeReading,
+    /// Method.
+    pub method: Method,
+    /// A stabilising controller was found.
+    pub success: bool,
+    /// Every original requirement met within the convergence budget.
+    pub converged: bool,
+    /// The same with overshoot not counted.
+    pub converged_without_overshoot: bool,
+    /// Iterations used until every requirement was met (`None`: never).
+    pub iterations_to_converge: Option<u32>,
+    /// Iterations until every requirement but overshoot was met.
+    pub iterations_to_converge_without_overshoot: Option<u32>,
+    /// Iterations run (1 for the single-shot methods).
+    pub iterations: u32,
+    /// ‖H_cl‖∞ (discrete-time norm for a discrete plant).
+    pub hinf_cl: f64,
+    /// ‖H_cl‖∞ divided by BRL's on the same problem.
+    pub hinf_cl_vs_brl: Option<f64>,
+    /// γ_c for LMI methods, the recomputed ‖T_zw‖∞ otherwise.
+    pub gamma: f64,
+    /// γ / γ_req.
+    pub gamma_ratio: f64,
+    /// Achieved decay rate.
+    pub decay_rate: f64,
+    /// Decay rate / α_req.
+    pub decay_sat: f64,
+    /// Worst Monte Carlo settling time (`None` if a trial never settled).
+    pub settling_worst: Option<f64>,
+    /// Median Monte Carlo settling time.
+    pub settling_median: Option<f64>,
+    /// Trials that never settled.
+    pub not_settled: usize,
+    /// Worst Monte Carlo overshoot (fraction).
+    pub overshoot_worst: f64,
+    /// Median Monte Carlo overshoot.
+    pub overshoot_median: f64,
+    /// Certified (LMI methods on a continuous plant; never for a Tustin design).
+    pub certified: bool,
+    /// Certificate of the synthesis plant (the Tustin image for a discrete plant).
+    pub certified_image: bool,
+    /// Requirement relaxations the loop reported.
+    pub relaxations: usize,
+    /// Output-feedback margins, for PID.
+    pub pid: Option<PidExtras>,
+    /// Why the method produced nothing, when it did not.
+    pub note: Option<String>,
+    /// Wall time, s (the only non-deterministic field).
+    pub wall_seconds: f64,
+}
+
+/// What the Tester reports for an output-feedback design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PidExtras {
+    /// Proportional gain.
+    pub kp: f64,
+    /// Integral gain.
+    pub ki: f64,
+    /// Derivative gain.
+    pub kd: f64,
+    /// M_s = ‖S‖∞.
+    pub sensitivity_peak: f64,
+    /// M_t = ‖T‖∞.
+    pub complementary_peak: f64,
+    /// Gain margin (may be ∞).
+    pub gain_margin: f64,
+    /// Phase margin, degrees.
+    pub phase_margin_deg: f64,
+}
+
+fn failed(problem: &str, reading: TimeReading, method: Method, note: String) -> MethodResult {
+    MethodResult {
+        problem: problem.to_string(),
+        reading,
+        method,
+        success: false,
+        converged: false,
+        converged_without_overshoot: false,
+        iterations_to_converge: None,
+        iterations_to_converge_without_overshoot: None,
+        iterations: 0,
+        hinf_cl: f64::INFINITY,
+        hinf_cl_vs_brl: None,
+        gamma: f64::INFINITY,
+        gamma_ratio: f64::INFINITY,
+        decay_rate: f64::NEG_INFINITY,
+        decay_sat: 0.0,
+        settling_worst: None,
+        settling_median: None,
+        not_settled: 0,
+        overshoot_worst: f64::INFINITY,
+        overshoot_median: f64::INFINITY,
+        certified: false,
+        certified_image: false,
+        relaxations: 0,
+        pid: None,
+        note: Some(note),
+        wall_seconds: 0.0,
+    }
+}
+
+/// Fills the metric fields of a result from one design's measurements.
+fn fill(
+    res: &mut MethodResult,
+    row: &FrozenRow,
+    m: &Measurements,
+    gamma: f64,
+    requirements: &Requirements,
+) {
+    res.success = !m.is_unstable();
+    res.hinf_cl = m.hinf_disturbance;
+    res.gamma = gamma;
+    res.gamma_ratio = gamma / row.gamma_req;
+    res.decay_rate = -m.max_re_eig;
+    res.decay_sat = if res.success {
+        res.decay_rate / row.alpha_req
+    } else {
+        0.0
+    };
+    res.settling_worst =
+        (m.not_settled == 0 && m.settling_time_worst.is_finite()).then_some(m.settling_time_worst);
+    res.settling_median = m
+        .settling_time_median
+        .is_finite()
+        .then_some(m.settling_time_median);
+    res.not_settled = m.not_settled;
+    // Transient metrics of an unstable loop are meaningless (they measure the horizon).
+    if res.success {
+        res.overshoot_worst = m.overshoot_worst;
+        res.overshoot_median = m.overshoot_median;
+    } else {
+        res.settling_worst = None;
+        res.settling_median = None;
+    }
+    let v = check(requirements, m);
+    let met = v.is_empty();
+    let met_no_os = v
+        .iter()
+        .all(|v| v.metric.requirement() == Some(RequirementKind::Overshoot));
+    res.iterations = 1;
+    res.iterations_to_converge = met.then_some(1);
+    res.iterations_to_converge_without_overshoot = met_no_os.then_some(1);
+    res.converged = met;
+    res.converged_without_overshoot = met_no_os;
+}
+
+/// Runs one method on one problem (experiment.md "Methods").
+///
+/// # Errors
+/// Only for a sentence that SpecInt reads differently from the frozen table. Method
+/// failures (infeasible LMI, singular Tustin map, failed CARE) are results, not errors.
+pub fn run_one(
+    problem: &str,
+    reading: TimeReading,
+    method: Method,
+    opts: &ExperimentOptions,
+) -> Result<MethodResult> {
+    let t = Instant::now();
+    let mut res = run_inner(problem, reading, method, opts)?;
+    res.wall_seconds = t.elapsed().as_secs_f64();
+    Ok(res)
+}
+
+fn run_inner(
+    problem: &str,
+    reading: TimeReading,
+    method: Method,
+    opts: &ExperimentOptions,
+) -> Result<MethodResult> {
+    let plant = experiment_plant(problem, reading)?;
+    let Some(row) = frozen_row(problem, reading)? else {
+        let reason = match s2c_lmi::synthesis::synthesis_plant(&plant) {
+            Err(e) => format!("D2C failure: {e}"),
+            Ok(_) => "no frozen requirements under this reading".into(),
+        };
+        return Ok(failed(problem, reading, method, reason));
+    };
+    let summary = plant_summary(&plant)?;
+    let requirements = parsed_requirements(&row, &summary)?;
+    let verify = VerifyOptions {
+        hinf: opts.hinf,
+        monte_carlo: opts.monte_carlo,
+        settling_requirement: Some(row.t_req),
+    };
+    let mut res = failed(problem, reading, method, String::new());
+    res.note = None;
+    match method {
+        Method::Brl | Method::BrlAlpha => {
+            let o = HinfOptions {
+                gamma_max: Some(row.gamma_req),
+                decay_rate: (method == Method::BrlAlpha).then_some(row.alpha_req),
+                ..HinfOptions::default()
+            };
+            match hinf_state_feedback(&plant, &o) {
+                Err(e) => res.note = Some(format!("synthesis error: {e}")),
+                Ok(Synthesis::NoDesign(info)) => {
+                    res.note = Some(format!("no design: solver status {:?}", info.status))
+                }
+                Ok(Synthesis::Design(d)) => {
+                    let r = verify_design(&plant, &d, &verify)?;
+                    let m = measurements(SynthesisStatus::Optimal, &r);
+                    let gamma = r.gamma_certified.unwrap_or(f64::INFINITY);
+                    fill(&mut res, &row, &m, gamma, &requirements);
+                    res.certified = r.certified;
+                    res.certified_image = r.certified_image;
+                }
+            }
+        }
+        Method::S2cNoFloor | Method::S2cFull => {
+            let report = Designer::builder()
+                .plant(plant.clone())
+                .requirements(requirements.clone())
+                .gamma_floor(method == Method::S2cFull)
+                .max_iterations(opts.max_iterations)
+                .options(crate::DesignerOptions {
+                    max_iterations: opts.max_iterations,
+                    gamma_floor: method == Method::S2cFull,
+                    resolve_without_gamma_bound: true,
+                    monte_carlo: opts.monte_carlo,
+                    hinf: opts.hinf,
+                    synthesis: HinfOptions::default(),
+                })
+                .build()?
+                .run()?;
+            res.iterations = report.iterations.len() as u32;
+            res.relaxations = report.relaxations.len();
+            if let (Some(i), Some(v)) = (report.chosen_iteration, &report.verification) {
+                let m = measurements(SynthesisStatus::Optimal, v);
+                let gamma = v.gamma_certified.unwrap_or(f64::INFINITY);
+                fill(&mut res, &row, &m, gamma, &requirements);
+                let _ = i;
+                res.certified = report.certified;
+                res.certified_image = report.certified_image;
+            } else {
+                res.note = Some(report.outcome_reason.clone());
+            }
+            let first = |skip_os: bool| {
+                report
+                    .iterations
+                    .iter()
+                    .position(|it| {
+                        it.violations.iter().all(|v| {
+                            skip_os && v.metric.requirement() == Some(RequirementKind::Overshoot)
+                        })
+                    })
+                    .map(|p| p as u32 + 1)
+            };
+            res.iterations_to_converge = first(false);
+            res.iterations_to_converge_without_overshoot = first(true);
+            res.converged = res
+                .iterations_to_converge
+                .is_some_and(|n| n <= opts.convergence_iterations);
+            res.converged_without_overshoot = res
+                .iterations_to_converge_without_overshoot
+                .is_some_and(|n| n <= opts.convergence_iterations);
+        }
+        Method::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
+            Err(e) => res.note = Some(format!("LQR–H2 failed: {e}")),
+            Ok(d) => {
+                let synth = s2c_lmi::synthesis::synthesis_plant(&plant)?;
+                let m = state_feedback_measurements(
+                    &plant,
+                    &synth,
+                    d.k.as_ref(),
+                    d.discrete_k.as_ref().map(|k| k.as_ref()),
+                    &verify,
+                )?;
+                let gamma = m.hinf_tzw;
+                fill(&mut res, &row, &m, gamma, &requirements);
+            }
+        },
+        Method::Pid => {
+            match s2c_baselines::tune_pid(&plant, &s2c_baselines::PidOptions::default()) {
+                Err(e) => res.note = Some(format!("PID failed: {e}")),
+                Ok(d) => {
+                    // A discrete plant is measured on its own loop (the Tustin-discretised
+                    // PID), as for every other method.
+                    let cl = d.discrete_closed_loop.as_ref().unwrap_or(&d.closed_loop);
+                    let m = loop_measurements(cl, d.hinf_disturbance, &verify)?;
+                    fill(&mut res, &row, &m, m.hinf_tzw, &requirements);
+                    res.pid = Some(PidExtras {
+                        kp: d.gains.kp,
+                        ki: d.gains.ki,
+                        kd: d.gains.kd,
+                        sensitivity_peak: d.margins.sensitivity_peak,
+                        complementary_peak: d.margins.complementary_peak,
+                        gain_margin: d.margins.gain_margin,
+                        phase_margin_deg: d.margins.phase_margin_deg,
+                    });
+                }
+            }
+        }
+    }
+    Ok(res)
+}
+
+fn mc_options(v: &VerifyOptions) -> Result<MonteCarloOptions> {
+    Ok(match v.settling_requirement {
+        Some(t) => v.monte_carlo.extended_for_settling(t)?,
+        None => v.monte_carlo,
+    })
+}
+
+fn mc_measurements(
+    stable: bool,
+    max_re_eig: f64,
+    hinf_tzw: f64,
+    hinf_disturbance: f64,
+    mc: &MonteCarloReport,
+) -> Measurements {
+    Measurements {
+        synthesis: SynthesisStatus::Optimal,
+        stable,
+        max_re_eig,
+        gamma: hinf_tzw,
+        hinf_tzw,
+        hinf_disturbance,
+        settling_time_worst: mc.settling_time.max.unwrap_or(f64::INFINITY),
+        settling_time_median: mc.settling_time.median.unwrap_or(f64::INFINITY),
+        overshoot_worst: mc.overshoot.max,
+        overshoot_median: mc.overshoot.median,
+        not_settled: mc.settling_time.not_settled,
+    }
+}
+
+/// Measurements of a state-feedback gain that has no LMI certificate (LQR–H2): on the
+/// discrete loop with `k_d` for a discrete plant, as for the LMI methods.
+fn state_feedback_measurements(
+    plant: &Plant,
+    synthesis_plant: &Plant,
+    k: faer::MatRef<'_, f64>,
+    k_d: Option<faer::MatRef<'_, f64>>,
+    v: &VerifyOptions,
+) -> Result<Measurements> {
+    let (p, k, ts) = match (plant.time().sample_time(), k_d) {
+        (Some(ts), Some(kd)) => (plant, kd, Some(ts)),
+        _ => (synthesis_plant, k, None),
+    };
+    let cl = p.closed_loop(k).map_err(DesignError::Lti)?;
+    let dist = p.disturbance_channel(k).map_err(DesignError::Lti)?;
+    let max_re = match ts {
+        Some(ts) => cl.spectral_radius()?.ln() / ts,
+        None => cl.spectral_abscissa()?,
+    };
+    let stable = max_re < 0.0;
+    let norm = |s: &StateSpace| -> Result<f64> {
+        Ok(hinf_norm(s, &v.hinf)
+            .map_err(|e| DesignError::InvalidOption {
+                field: "hinf",
+                value: e.to_string(),
+                reason: "H∞ norm failed",
+            })?
+            .value)
+    };
+    let (tzw, hd) = if stable {
+        (norm(&cl)?, norm(&dist)?)
+    } else {
+        (f64::INFINITY, f64::INFINITY)
+    };
+    let mc = monte_carlo(&cl, &mc_options(v)?).map_err(verify_err)?;
+    Ok(mc_measurements(stable, max_re, tzw, hd, &mc))
+}
+
+/// Measurements of a closed loop with controller states (PID).
+fn loop_measurements(
+    cl: &StateSpace,
+    hinf_disturbance: f64,
+    v: &VerifyOptions,
+) -> Result<Measurements> {
+    let max_re = match cl.time().sample_time() {
+        Some(ts) => cl.spectral_radius()?.ln() / ts,
+        None => cl.spectral_abscissa()?,
+    };
+    let stable = max_re < 0.0;
+    let tzw = if stable {
+        hinf_norm(cl, &v.hinf).map_err(verify_err)?.value
+    } else {
+        f64::INFINITY
+    };
+    let mc = monte_carlo(cl, &mc_options(v)?).map_err(verify_err)?;
+    Ok(mc_measurements(stable, max_re, tzw, hinf_disturbance, &mc))
+}
+
+fn verify_err(e: s2c_verify::VerifyError) -> DesignError {
+    DesignError::Verify(e)
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct SuiteSpec {
+    /// Problems.
+    pub problems: Vec<String>,
+    /// Readings (the HF2D problems are run under *as-stated* only, where the two agree).
+    pub readings: Vec<TimeReading>,
+    /// Methods.
+    pub methods: Vec<Method>,
+    /// Shared settings.
+    pub options: ExperimentOptions,
+}
+
+/// Every result of a suite, in a fixed order (reading, problem, method).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SuiteResults {
+    /// One entry per (reading, problem, method).
+    pub results: Vec<MethodResult>,
+    /// Medians per (reading, method) over the paper's 14 problems present.
+    pub summaries: Vec<MethodSummary>,
+    /// Medians per method over the HF2D problems present (as-stated).
+    pub hf2d_summaries: Vec<MethodSummary>,
+    /// Wall time of the whole suite, s.
+    pub wall_seconds: f64,
+    /// Worker threads used.
+    pub threads: usize,
+}
+
+/// The five medians of one method (experiment.md "Metrics").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodSummary {
+    /// Reading.
+    pub reading: TimeReading,
+    /// Method.
+    pub method: Method,
+    /// Problems counted.
+    pub problems: usize,
+    /// Fraction with a stabilising controller.
+    pub success: f64,
+    /// Fraction converged within the budget, overshoot counted.
+    pub converged: f64,
+    /// Fraction converged within the budget, overshoot not counted.
+    pub converged_without_overshoot: f64,
+    /// Median ‖H_cl‖∞ / BRL's.
+    pub hinf_cl_vs_brl: f64,
+    /// Median γ / γ_req.
+    pub gamma_ratio: f64,
+    /// Median DecaySat.
+    pub decay_sat: f64,
+    /// Fraction certified (certified image for discrete plants).
+    pub certified: f64,
+}
+
+/// The jobs of a spec, in output order.
+pub fn jobs(spec: &SuiteSpec) -> Vec<(TimeReading, String, Method)> {
+    let mut out = Vec::new();
+    for &reading in &spec.readings {
+        for p in &spec.problems {
+            if reading == TimeReading::Paper && HF2D_PROBLEMS.contains(&p.as_str()) {
+                continue;
+            }
+            for &m in &spec.methods {
+                out.push((reading, p.clone(), m));
+            }
+        }
+    }
+    out
+}
+
+/// Runs a suite in parallel (rayon); `progress` is called once per finished job.
+///
+/// # Errors
+/// The first error of [`run_one`] (in job order).
+pub fn run_suite(
+    spec: &SuiteSpec,
+    progress: &(dyn Fn(&MethodResult) + Sync),
+) -> Result<SuiteResults> {
+    let t = Instant::now();
+    let jobs = jobs(spec);
+    let results: Vec<Result<MethodResult>> = jobs
+        .par_iter()
+        .map(|(reading, p, m)| {
+            let r = run_one(p, *reading, *m, &spec.options);
+            if let Ok(r) = &r {
+                progress(r);
+            }
+            r
+        })
+        .collect();
+    let mut results = results.into_iter().collect::<Result<Vec<_>>>()?;
+    normalise_to_brl(&mut results);
+    let summaries = summarise(&results, &PAPER_PROBLEMS);
+    let hf2d_summaries = summarise(&results, &HF2D_PROBLEMS);
+    Ok(SuiteResults {
+        results,
+        summaries,
+        hf2d_summaries,
+        wall_seconds: t.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads(),
+    })
+}
+
+fn normalise_to_brl(results: &mut [MethodResult]) {
+    let brl: Vec<(TimeReading, String, f64)> = results
+        .iter()
+        .filter(|r| r.method == Method::Brl && r.success)
+        .map(|r| (r.reading, r.problem.clone(), r.hinf_cl))
+        .collect();
+    for r in results.iter_mut() {
+        r.hinf_cl_vs_brl = brl
+            .iter()
+            .find(|(rd, p, _)| *rd == r.reading && *p == r.problem)
+            .map(|(_, _, h)| r.hinf_cl / h);
+    }
+}
+
+/// The median of a sample (∞ counts as a large value; empty gives NaN).
+pub fn median(xs: &mut [f64]) -> f64 {
+    if xs.is_empty() {
+        return f64::NAN;
+    }
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        let (a, b) = (xs[n / 2 - 1], xs[n / 2]);
+        if a.is_infinite() && b.is_infinite() {
+            a
+        } else {
+            0.5 * (a + b)
+        }
+    }
+}
+
+fn summarise(results: &[MethodResult], set: &[&str]) -> Vec<MethodSummary> {
+    let mut out = Vec::new();
+    for reading in [TimeReading::AsStated, TimeReading::Paper] {
+        for method in Method::ALL {
+            let rs: Vec<&MethodResult> = results
+                .iter()
+                .filter(|r| {
+                    r.reading == reading && r.method == method && set.contains(&r.problem.as_str())
+                })
+                .collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let n = rs.len() as f64;
+            let frac =
+                |f: &dyn Fn(&MethodResult) -> bool| rs.iter().filter(|r| f(r)).count() as f64 / n;
+            let med = |f: &dyn Fn(&MethodResult) -> f64| {
+                let mut v: Vec<f64> = rs.iter().map(|r| f(r)).collect();
+                median(&mut v)
+            };
+            out.push(MethodSummary {
+                reading,
+                method,
+                problems: rs.len(),
+                success: frac(&|r| r.success),
+                converged: frac(&|r| r.converged),
+                converged_without_overshoot: frac(&|r| r.converged_without_overshoot),
+                hinf_cl_vs_brl: med(&|r| {
+                    if r.success {
+                        r.hinf_cl_vs_brl.unwrap_or(f64::INFINITY)
+                    } else {
+                        f64::INFINITY
+                    }
+                }),
+                gamma_ratio: med(&|r| {
+                    if r.success {
+                        r.gamma_ratio
+                    } else {
+                        f64::INFINITY
+                    }
+                }),
+                decay_sat: med(&|r| r.decay_sat),
+                certified: frac(&|r| r.certified || (r.certified_image && r.success)),
+            });
+        }
+    }
+    out
+}
+
+/// The paper's table of medians (experiment.md "The paper's numbers"): success,
+/// conv ≤ 6, ‖H_cl‖ vs BRL, γ/γ_target, DecaySat, as fractions.
+pub const PAPER_TABLE: [(Method, f64, f64, f64, f64, f64); 6] = [
+    (Method::Brl, 0.57, 0.50, 1.00, 0.96, 0.70),
+    (Method::BrlAlpha, 0.71, 0.71, 0.968, 0.93, 1.05),
+    (Method::S2cNoFloor, 0.86, 0.929, 0.897, 0.88, 1.10),
+    (Method::S2cFull, 1.00, 1.00, 0.925, 0.90, 1.20),
+    (Method::LqrH2, 0.64, 0.571, 1.352, 1.30, 0.80),
+    (Method::Pid, 0.50, 0.357, 1.624, 1.60, 0.60),
+];
+
+fn pct(x: f64) -> String {
+    if x.is_nan() {
+        "—".into()
+    } else if x.is_infinite() {
+        "∞".into()
+    } else {
+        format!("{:.1} %", 100.0 * x)
+    }
+}
+
+fn g4(x: f64) -> String {
+    if x.is_nan() {
+        "—".into()
+    } else if x.is_infinite() {
+        "∞".into()
+    } else if x != 0.0 && !(1e-3..1e5).contains(&x.abs()) {
+        format!("{x:.3e}")
+    } else {
+        let d = (3 - x.abs().max(1e-3).log10().floor() as i32).max(0) as usize;
+        format!("{x:.d$}")
+    }
+}
+
+fn opt4(x: Option<f64>) -> String {
+    x.map_or("—".into(), g4)
+}
+
+fn summary_table(s: &mut String, sums: &[MethodSummary], reading: TimeReading, with_paper: bool) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        s,
+        "| method | success | conv ≤ 6 | conv ≤ 6 (no OS) | ‖H_cl‖ vs BRL | γ/γ_req | DecaySat | certified |{}",
+        if with_paper { " paper: success | conv ≤ 6 | ‖H_cl‖ vs BRL | γ/γ_target | DecaySat |" } else { "" }
+    );
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|{}",
+        if with_paper {
+            "---|---|---|---|---|"
+        } else {
+            ""
+        }
+    );
+    for m in sums.iter().filter(|m| m.reading == reading) {
+        let mut line = format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            m.method.paper_name(),
+            pct(m.success),
+            pct(m.converged),
+            pct(m.converged_without_overshoot),
+            pct(m.hinf_cl_vs_brl),
+            pct(m.gamma_ratio),
+            pct(m.decay_sat),
+            pct(m.certified)
+        );
+        if with_paper {
+            if let Some(p) = PAPER_TABLE.iter().find(|p| p.0 == m.method) {
+                let _ = write!(
+                    line,
+                    " {} | {} | {} | {} | {} |",
+                    pct(p.1),
+                    pct(p.2),
+                    pct(p.3),
+                    pct(p.4),
+                    pct(p.5)
+                );
+            }
+        }
+        let _ = writeln!(s, "{line}");
+    }
+}
+
+fn problem_table(s: &mut String, results: &[MethodResult], reading: TimeReading, set: &[&str]) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        s,
+        "| problem | method | stable | conv (it) | conv no OS (it) | ‖H_cl‖∞ | vs BRL | γ/γ_req | DecaySat | T_s worst / median (s) | OS worst / median | certified | note |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for p in set {
+        for r in results
+            .iter()
+            .filter(|r| r.reading == reading && r.problem == *p)
+        {
+            let ts = if r.not_settled > 0 {
+                format!(
+                    "{} not settled / {}",
+                    r.not_settled,
+                    opt4(r.settling_median)
+                )
+            } else {
+                format!("{} / {}", opt4(r.settling_worst), opt4(r.settling_median))
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
+                r.problem,
+                r.method.paper_name(),
+                if r.success { "yes" } else { "**no**" },
+                r.iterations_to_converge
+                    .map_or("no".into(), |n| format!("yes ({n})")),
+                r.iterations_to_converge_without_overshoot
+                    .map_or("no".into(), |n| format!("yes ({n})")),
+                g4(r.hinf_cl),
+                r.hinf_cl_vs_brl.map_or("—".into(), pct),
+                pct(r.gamma_ratio),
+                pct(r.decay_sat),
+                ts,
+                pct(r.overshoot_worst),
+                pct(r.overshoot_median),
+                if r.certified {
+                    "yes"
+                } else if r.certified_image {
+                    "image"
+                } else {
+                    "no"
+                },
+                r.note.clone().unwrap_or_default().replace('|', "/"),
+            );
+        }
+    }
+}
+
+/// `docs/results.md`: our medians beside the paper's, per-problem tables, the HF2D table
+/// and the differences, all from the measured results.
+pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Reproducing the S2C paper's experiment\n");
+    let _ = writeln!(
+        s,
+        "Generated by `cargo run --release -p s2c-cli -- bench-suite --all-bundled --markdown docs/results.md` \
+         (or `cargo run --release --example paper_table`); protocol: `experiment.md` (frozen requirements, \
+         Monte Carlo horizon max(20 s, 2.5 T_req), deterministic agents). Do not edit by hand.\n"
+    );
+    let _ = writeln!(
+        s,
+        "Run: {} jobs in {:.1} s wall on {} worker thread(s), {machine}.\n",
+        res.results.len(),
+        res.wall_seconds,
+        res.threads
+    );
+    let _ = writeln!(
+        s,
+        "Definitions: success = a stabilising controller; conv ≤ 6 = every *original* requirement met \
+         by the 6th iteration (single-shot methods: by their one design); ‖H_cl‖ = ‖C1(sI − A_cl)⁻¹B1‖∞ \
+         normalised per problem to BRL; γ = the certified level γ_c for LMI methods and the recomputed \
+         ‖T_zw‖∞ for LQR–H2 and PID; DecaySat = achieved decay rate / α_req. A method without a stabilising \
+         controller counts with ‖H_cl‖ = γ = ∞ and DecaySat = 0. Overshoot is the state-norm peak of \
+         method.md §4; settling is the 2 % state-norm settling time. Discrete plants are measured on the \
+         discrete loop (K_d), and their certificate covers the Tustin image only (\"image\").\n"
+    );
+    for reading in [TimeReading::AsStated, TimeReading::Paper] {
+        if !res.results.iter().any(|r| r.reading == reading) {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "## Reading: {} ({})\n",
+            reading.as_str(),
+            match reading {
+                TimeReading::AsStated => "only DIS5 is discrete, T = 1 s",
+                TimeReading::Paper => "NN2, AC5, NN8 and DIS5 are discrete, T = 1 s",
+            }
+        );
+        let _ = writeln!(
+            s,
+            "### Medians over the paper's problems, beside the paper's\n"
+        );
+        summary_table(&mut s, &res.summaries, reading, true);
+        let _ = writeln!(s, "\n### Per problem\n");
+        problem_table(&mut s, &res.results, reading, &PAPER_PROBLEMS);
+        let _ = writeln!(s, "\n### Findings ({})\n", reading.as_str());
+        findings(&mut s, res, reading);
+    }
+    if res
+        .results
+        .iter()
+        .any(|r| HF2D_PROBLEMS.contains(&r.problem.as_str()))
+    {
+        let _ = writeln!(s, "## HF2D problems (as-stated)\n");
+        summary_table(&mut s, &res.hf2d_summaries, TimeReading::AsStated, false);
+        let _ = writeln!(s);
+        problem_table(&mut s, &res.results, TimeReading::AsStated, &HF2D_PROBLEMS);
+    }
+    s
+}
+
+fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
+    use std::fmt::Write as _;
+    let rs: Vec<&MethodResult> = res
+        .results
+        .iter()
+        .filter(|r| r.reading == reading && PAPER_PROBLEMS.contains(&r.problem.as_str()))
+        .collect();
+    let of = |m: Method| rs.iter().filter(move |r| r.method == m);
+    let names = |v: Vec<&&MethodResult>| {
+        v.iter()
+            .map(|r| r.problem.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let full_unstable: Vec<_> = of(Method::S2cFull).filter(|r| !r.success).collect();
+    let full_not_conv: Vec<_> = of(Method::S2cFull)
+        .filter(|r| r.success && !r.converged)
+        .collect();
+    let full_not_conv_os: Vec<_> = of(Method::S2cFull)
+        .filter(|r| r.success && !r.converged_without_overshoot)
+        .collect();
+    let _ = writeln!(
+        s,
+        "- **S2C (full) stabilises {} of {} problems.**{}",
+        of(Method::S2cFull).filter(|r| r.success).count(),
+        of(Method::S2cFull).count(),
+        if full_unstable.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " Not stabilised: {} ({}).",
+                names(full_unstable.clone()),
+                full_unstable
+                    .iter()
+                    .map(|r| r.note.clone().unwrap_or_default())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- **Convergence against the original requirements.** S2C (full) meets every requirement within 6 \
+         iterations on {} of {} problems; not on {}. With overshoot not counted, it misses {}. \
+         The paper counts convergence against the specification its AdaptAgent relaxed; s2c never relaxes a \
+         requirement silently (relaxations reported per run: {} in total).",
+        of(Method::S2cFull).filter(|r| r.converged).count(),
+        of(Method::S2cFull).count(),
+        if full_not_conv.is_empty() { "none".into() } else { names(full_not_conv) },
+        if full_not_conv_os.is_empty() { "none".into() } else { names(full_not_conv_os) },
+        of(Method::S2cFull).map(|r| r.relaxations).sum::<usize>()
+    );
+    let os_over: Vec<_> = of(Method::S2cFull)
+        .filter(|r| r.success && r.overshoot_worst > 0.15)
+        .collect();
+    let _ = writeln!(
+        s,
+        "- **Overshoot is the requirement state feedback does not reach.** With our overshoot (peak of ‖x(t)‖/‖x0‖ − 1 \
+         over 50 unit initial states, method.md §4; the paper does not define its own), S2C (full) exceeds 10 % + 5 points on {}. \
+         The bounded-real lemma with a decay region constrains the spectrum, not the transient peak of a non-normal loop.",
+        if os_over.is_empty() { "no problem".into() } else { names(os_over) }
+    );
+    let ratio = |m: Method| {
+        res.summaries
+            .iter()
+            .find(|x| x.reading == reading && x.method == m)
+    };
+    if let (Some(b), Some(f)) = (ratio(Method::Brl), ratio(Method::S2cFull)) {
+        let _ = writeln!(
+            s,
+            "- **Success of the single-shot BRL.** BRL stabilises {} of the problems here (the paper: 57 %). \
+             On the real data every problem is state-feedback stabilisable and the γ ≤ 1.4 γ* bound is feasible by \
+             construction of the frozen requirements, so BRL's failures in the paper do not reproduce. S2C (full): \
+             {} success, median γ/γ_req {}, DecaySat {}.",
+            pct(b.success),
+            pct(f.success),
+            pct(f.gamma_ratio),
+            pct(f.decay_sat)
+        );
+    }
+    let lqr_bad: Vec<_> = of(Method::LqrH2).filter(|r| !r.success).collect();
+    let pid_bad: Vec<_> = of(Method::Pid).filter(|r| !r.success).collect();
+    let _ = writeln!(
+        s,
+        "- **Baselines.** LQR–H2 fails to stabilise {}; PID (y₁ → u₁ only) fails on {}. PID is an output-feedback \
+         design on one loop of a multivariable plant, so its failures on open-loop unstable plants with several \
+         unstable modes are structural.",
+        if lqr_bad.is_empty() { "no problem".into() } else { names(lqr_bad) },
+        if pid_bad.is_empty() { "no problem".into() } else { names(pid_bad) }
+    );
+    let _ = writeln!(
+        s,
+        "- **The data differ from the paper's table** (method.md §6): REA2, HE1, DIS2, DIS5 and AC4 are open-loop \
+         unstable although the paper calls them stable; only NN1 matches the paper's dimensions; AC4 has D11 ≠ 0, \
+         which the paper's Ψ omits (its γ = 0.467 would not bound the true ‖T_zw‖∞ = 0.6965); the paper's Tustin \
+         formula halves the strictly proper part (we use the exact map of method.md §3)."
+    );
+    if reading == TimeReading::Paper {
+        let nn8: Vec<_> = rs.iter().filter(|r| r.problem == "NN8").collect();
+        if let Some(r) = nn8.first() {
+            let _ = writeln!(
+                s,
+                "- **NN8 under the paper reading** is a D2C failure for every method: {}",
+                r.note.clone().unwrap_or_default()
+            );
+        }
+    }
+    let _ = writeln!(s);
+}
+
+/// A one-line description of this machine for the results file (CPU model and cores,
+/// read from /proc/cpuinfo where it exists).
+pub fn machine_description() -> String {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!("{model}, {cores} core(s) available")
+}
