@@ -1,0 +1,55 @@
+//! Criterion benchmarks of the whole S2C loop (issue 7): NN1 with the paper's sentence,
+//! and all 18 bundled problems in sequence with experiment.md's frozen requirements.
+#![allow(missing_docs)]
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use s2c::experiment::{
+    experiment_plant, frozen_row, parsed_requirements, TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
+};
+use s2c::Designer;
+
+fn nn1(c: &mut Criterion) {
+    let mut g = c.benchmark_group("design_loop");
+    g.sample_size(10);
+    g.bench_function("NN1_paper_sentence", |b| {
+        b.iter(|| {
+            let r = Designer::builder()
+                .compleib("NN1")
+                .requirements_text(black_box(s2c::NN1_REQUIREMENTS))
+                .build()
+                .unwrap()
+                .run()
+                .unwrap();
+            black_box(r.outcome)
+        })
+    });
+    let jobs: Vec<_> = PAPER_PROBLEMS
+        .iter()
+        .chain(HF2D_PROBLEMS.iter())
+        .map(|p| {
+            let plant = experiment_plant(p, TimeReading::AsStated).unwrap();
+            let row = frozen_row(p, TimeReading::AsStated).unwrap().unwrap();
+            let summary = s2c::designer::plant_summary(&plant).unwrap();
+            let req = parsed_requirements(&row, &summary).unwrap();
+            (plant, req)
+        })
+        .collect();
+    g.bench_function("all_18_in_sequence", |b| {
+        b.iter(|| {
+            for (plant, req) in &jobs {
+                let r = Designer::builder()
+                    .plant(plant.clone())
+                    .requirements(req.clone())
+                    .build()
+                    .unwrap()
+                    .run()
+                    .unwrap();
+                black_box(r.outcome);
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, nn1);
+criterion_main!(benches);
