@@ -1,6 +1,6 @@
 //! The CLI's error type and its mapping to exit codes and one-line messages.
 //!
-//! Exit codes: 0 success; 2 bad input (arguments, option values, input files, plants,
+//! Exit codes: 0 success; 3 a best-effort design (`s2c design`); 2 bad input (arguments, option values, input files, plants,
 //! numeric failures on the given input, an output file that cannot be written); 1 a
 //! synthesis that returned no design (infeasible LMI or a solver failure; its JSON report
 //! is printed first), a design whose verification report failed (also printed first), or
@@ -57,6 +57,19 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// An error of the design loop or of the experiment (bad requirements text, a plant
+    /// without a Tustin image, ...).
+    #[error("{0}")]
+    Design(#[from] s2c::DesignError),
+    /// The requirements could not be read.
+    #[error("{0}")]
+    Agent(#[from] s2c::agent::AgentError),
+    /// The design loop delivered a best-effort design (report already printed).
+    #[error("best effort: {0}")]
+    BestEffort(String),
+    /// The design loop found no stabilising design (report already printed).
+    #[error("design failed: {0}")]
+    DesignFailed(String),
     /// Writing to stdout failed.
     #[error("cannot write to stdout: {0}")]
     Stdout(#[source] std::io::Error),
@@ -71,7 +84,11 @@ impl CliError {
             | CliError::Verify(_)
             | CliError::Gain { .. }
             | CliError::Usage(_)
+            | CliError::Design(_)
+            | CliError::Agent(_)
             | CliError::WriteFile { .. } => 2,
+            CliError::BestEffort(_) => 3,
+            CliError::DesignFailed(_) => 1,
             CliError::NoDesign { .. } | CliError::VerificationFailed(_) | CliError::Stdout(_) => 1,
         }
     }

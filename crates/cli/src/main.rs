@@ -9,23 +9,31 @@
 //!           [--gamma-min G] [--gamma-max G] [--x-min-eig E] [--verify] [--json]
 //! s2c norm  (<FILE> | --compleib NAME) [--ts T] [--gain K.json] [--hinf | --h2]
 //!           [--method two-step|bisection] [--json]
+//! s2c spec  "<requirements text>" [--llm SPEC] [--json]
+//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
+//!           [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
+//! s2c bench-suite [--problems LIST | --all-bundled] [--time-reading as-stated|paper]
+//!           [--methods LIST] [--json OUT.json] [--markdown OUT.md]
 //! ```
 //!
 //! Every subcommand prints readable text by default and exactly one JSON object on
 //! stdout with `--json`. Bad input exits with code 2 and a one-line `error: ...` on
-//! stderr. Subcommand groups live in their own modules (`plant`, `synth`, `norm`; later
-//! `design`), sharing plant loading (`input`), gain files (`gain`), the error type and its
+//! stderr. Subcommand groups live in their own modules (`plant`, `synth`, `norm`, `spec`,
+//! `design`, `suite`), sharing plant loading (`input`), gain files (`gain`), the error type and its
 //! exit codes (`error`) and output helpers (`output`).
 //!
 //! # References
 //! - method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
+mod design;
 mod error;
 mod gain;
 mod input;
 mod norm;
 mod output;
 mod plant;
+mod spec;
+mod suite;
 mod synth;
 
 use clap::{Parser, Subcommand};
@@ -48,6 +56,12 @@ enum Command {
     Synth(synth::SynthArgs),
     /// H∞ and H2 norms of the w → z channel, open loop or closed with u = K x.
     Norm(norm::NormArgs),
+    /// Read plain-language requirements into structured form (SpecInt).
+    Spec(spec::SpecArgs),
+    /// The whole S2C loop: requirements text in, certified controller (and code) out.
+    Design(design::DesignArgs),
+    /// Rerun the paper's experiment (experiment.md) on the bundled problems.
+    BenchSuite(suite::SuiteArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -55,6 +69,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Plant(args) => plant::run(args),
         Command::Synth(args) => synth::run(args),
         Command::Norm(args) => norm::run(args),
+        Command::Spec(args) => spec::run(args),
+        Command::Design(args) => design::run(args),
+        Command::BenchSuite(args) => suite::run(args),
     }
 }
 

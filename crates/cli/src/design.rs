@@ -1,0 +1,196 @@
+//! `s2c design`: the whole S2C loop from a requirement sentence (method.md §5).
+//!
+//! ```text
+//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
+//!            [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
+//! ```
+//!
+//! Exit codes: 0 requirements met (and certified), 3 best effort, 1 failed, 2 bad input.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use s2c::{controller_artifact, DesignReport, Designer, Outcome};
+
+use crate::error::CliError;
+use crate::input::PlantSource;
+use crate::output;
+
+/// Arguments of `s2c design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    #[command(flatten)]
+    plant: PlantSource,
+    /// Sample time for a discrete plant file without one.
+    #[arg(long, value_name = "T")]
+    ts: Option<f64>,
+    /// The requirements in plain language.
+    #[arg(long, value_name = "TEXT")]
+    spec: String,
+    /// LLM for SpecInt and Adapt: none (default, deterministic), openai:MODEL,
+    /// anthropic:MODEL, ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
+    #[arg(long, value_name = "SPEC", default_value = "none")]
+    llm: String,
+    /// N_max, the number of syntheses at most.
+    #[arg(long = "max-iter", value_name = "N", default_value_t = 10)]
+    max_iter: u32,
+    /// Disable the gamma floor (method.md §5).
+    #[arg(long)]
+    no_floor: bool,
+    /// Emit the controller in this language (needs --out).
+    #[arg(long, value_name = "LANG", requires = "out")]
+    emit: Option<String>,
+    /// Directory for the emitted files.
+    #[arg(long, value_name = "DIR", requires = "emit")]
+    out: Option<PathBuf>,
+    /// Write the Markdown report to this file.
+    #[arg(long, value_name = "REPORT.md")]
+    report: Option<PathBuf>,
+    /// Print the whole DesignReport as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: DesignArgs) -> Result<(), CliError> {
+    let plant = args.plant.load(args.ts)?;
+    let language = match &args.emit {
+        Some(l) => Some(
+            l.parse::<s2c::codegen::Language>()
+                .map_err(|e| CliError::Usage(format!("--emit: {e}")))?,
+        ),
+        None => None,
+    };
+    let interpreter = s2c::agent::interpreter_from_spec(&args.llm)
+        .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
+    let advisor = s2c::agent::advisor_from_spec(&args.llm)
+        .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
+    let designer = Designer::builder()
+        .plant(plant)
+        .requirements_text(args.spec.clone())
+        .interpreter(interpreter)
+        .advisor(advisor)
+        .max_iterations(args.max_iter)
+        .gamma_floor(!args.no_floor)
+        .observer(|it| eprintln!("{}", progress_line(it)))
+        .build()
+        .map_err(CliError::Design)?;
+    let report = designer.run().map_err(CliError::Design)?;
+    if let Some(path) = &args.report {
+        output::file(path, &report.to_markdown())?;
+    }
+    if let (Some(lang), Some(dir)) = (language, &args.out) {
+        let artifact = controller_artifact(&report, &today()).map_err(CliError::Design)?;
+        let files = s2c::codegen::emit(&artifact, lang).map_err(|e| CliError::Design(e.into()))?;
+        s2c::codegen::write_files(&files, dir).map_err(|e| CliError::Design(e.into()))?;
+        for f in &files {
+            eprintln!("wrote {}", dir.join(&f.name).display());
+        }
+    }
+    if args.json {
+        output::json(&report)?;
+    } else {
+        output::stdout(&summary(&report))?;
+    }
+    match report.outcome {
+        Outcome::Met => Ok(()),
+        Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.clone())),
+        Outcome::Failed => Err(CliError::DesignFailed(report.outcome_reason.clone())),
+    }
+}
+
+fn progress_line(it: &s2c::IterationRecord) -> String {
+    let f = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.4}"));
+    format!(
+        "iteration {}: γ_target {} γ_min {:.4} α {:.4} | {:?} γ_c {} maxReλ {} ‖H_cl‖∞ {} OS {} T_s {} | {} violation(s){}",
+        it.iteration,
+        f(it.targets.gamma_target),
+        it.targets.gamma_min,
+        it.targets.alpha,
+        it.synthesis,
+        f(it.gamma_certified),
+        f(it.max_re_eig),
+        f(it.hinf_disturbance),
+        it.overshoot_worst.map_or("—".into(), |o| format!("{:.1}%", 100.0 * o)),
+        if it.not_settled > 0 { format!("{} not settled", it.not_settled) } else { f(it.settling_worst) },
+        it.violations.len(),
+        match (&it.stop, &it.proposer) {
+            (Some(s), _) => format!(" → stop: {s:?}"),
+            (None, Some(p)) => format!(" → next by {p}{}", it.fallback.as_ref().map(|f| format!(" (fallback: {f})")).unwrap_or_default()),
+            _ => String::new(),
+        }
+    )
+}
+
+fn summary(r: &DesignReport) -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        "plant {}: outcome {} — {}\n",
+        r.plant.name,
+        r.outcome.as_str(),
+        r.outcome_reason
+    ));
+    for q in &r.requirements_met {
+        s.push_str(&format!(
+            "  {:<16} target {:<10} slack {:<8} measured {:<12} {}\n",
+            q.requirement.name(),
+            q.target,
+            q.slack,
+            if q.measured.is_finite() {
+                format!("{:.4}", q.measured)
+            } else {
+                "∞".into()
+            },
+            if q.met { "met" } else { "NOT met" }
+        ));
+    }
+    if let Some(c) = &r.controller {
+        s.push_str(&format!("  K = {:?}\n", c.k));
+        if let Some(kd) = &c.k_d {
+            s.push_str(&format!("  K_d = {kd:?}\n"));
+        }
+    }
+    if let Some(v) = &r.verification {
+        s.push_str(&format!(
+            "  γ = {:.6}, γ_c = {}, recomputed ‖T_zw‖∞ = {:.6}, certified: {}{}\n",
+            v.gamma,
+            v.gamma_certified.map_or("—".into(), |g| format!("{g:.6}")),
+            v.hinf_tzw,
+            r.certified,
+            if r.plant.sample_time.is_some() {
+                format!(
+                    " (Tustin image certified: {}; discrete loop verified, not certified)",
+                    r.certified_image
+                )
+            } else {
+                String::new()
+            }
+        ));
+    }
+    for x in &r.relaxations {
+        s.push_str(&format!(
+            "  RELAXED {}: {} → {} ({})\n",
+            x.requirement.name(),
+            x.old,
+            x.new,
+            x.reason
+        ));
+    }
+    s
+}
+
+/// Today's UTC date as YYYY-MM-DD (civil-from-days, H. Hinnant's algorithm).
+fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let z = secs.div_euclid(86_400) + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}")
+}

@@ -1,0 +1,158 @@
+//! `s2c bench-suite`: the paper's experiment (experiment.md) on the bundled problems.
+//!
+//! ```text
+//! s2c bench-suite [--problems LIST | --all-bundled] [--time-reading as-stated|paper]
+//!                 [--methods LIST] [--json OUT.json] [--markdown OUT.md]
+//! ```
+//!
+//! Jobs (problem × reading × method) run in parallel on the available cores; each is
+//! deterministic, so the numbers do not depend on the thread count. Progress goes to
+//! stderr, one line per finished job; the medians go to stdout.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use s2c::experiment::{
+    jobs, machine_description, results_markdown, run_suite, Method, SuiteSpec, TimeReading,
+    HF2D_PROBLEMS, PAPER_PROBLEMS,
+};
+
+use crate::error::CliError;
+use crate::output;
+
+/// Arguments of `s2c bench-suite`.
+#[derive(Debug, Args)]
+pub struct SuiteArgs {
+    /// Comma-separated problems (e.g. NN1,AC4,DIS5).
+    #[arg(long, value_name = "LIST", conflicts_with = "all_bundled")]
+    problems: Option<String>,
+    /// The paper's 14 problems under both readings and the 4 HF2D problems.
+    #[arg(long)]
+    all_bundled: bool,
+    /// Only this reading of time (default: both).
+    #[arg(long, value_name = "as-stated|paper")]
+    time_reading: Option<String>,
+    /// Comma-separated methods: brl, brl-alpha, s2c-no-floor, s2c-full, lqr-h2, pid
+    /// (default: all six).
+    #[arg(long, value_name = "LIST")]
+    methods: Option<String>,
+    /// Write every result as JSON.
+    #[arg(long, value_name = "OUT.json")]
+    json: Option<PathBuf>,
+    /// Write the results page (docs/results.md).
+    #[arg(long, value_name = "OUT.md")]
+    markdown: Option<PathBuf>,
+}
+
+fn list(s: &str) -> Vec<String> {
+    s.split(',')
+        .map(|p| p.trim().to_string())
+        .filter(|p| !p.is_empty())
+        .collect()
+}
+
+pub fn run(args: SuiteArgs) -> Result<(), CliError> {
+    let problems = match (&args.problems, args.all_bundled) {
+        (Some(p), _) => {
+            let p = list(p);
+            for name in &p {
+                s2c::lti::compleib::json_text(name)?;
+            }
+            p
+        }
+        (None, true) => PAPER_PROBLEMS
+            .iter()
+            .chain(HF2D_PROBLEMS.iter())
+            .map(|s| s.to_string())
+            .collect(),
+        (None, false) => {
+            return Err(CliError::Usage(
+                "give --problems LIST or --all-bundled".into(),
+            ))
+        }
+    };
+    if problems.is_empty() {
+        return Err(CliError::Usage("--problems: the list is empty".into()));
+    }
+    let readings = match &args.time_reading {
+        Some(r) => vec![r.parse::<TimeReading>()?],
+        None => vec![TimeReading::AsStated, TimeReading::Paper],
+    };
+    let methods = match &args.methods {
+        Some(m) => list(m)
+            .iter()
+            .map(|m| m.parse::<Method>())
+            .collect::<Result<Vec<_>, _>>()?,
+        None => Method::ALL.to_vec(),
+    };
+    if methods.is_empty() {
+        return Err(CliError::Usage("--methods: the list is empty".into()));
+    }
+    let spec = SuiteSpec {
+        problems,
+        readings,
+        methods,
+        options: Default::default(),
+    };
+    let bar = ProgressBar::new(jobs(&spec).len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let bar = Mutex::new(bar);
+    let results = run_suite(&spec, &|r| {
+        if let Ok(b) = bar.lock() {
+            b.println(format!(
+                "{:<9} {:<7} {:<13} {} {:>7.2} s{}",
+                r.reading.as_str(),
+                r.problem,
+                r.method.as_str(),
+                if r.success { "stable  " } else { "UNSTABLE" },
+                r.wall_seconds,
+                r.note
+                    .as_ref()
+                    .map(|n| format!("  ({n})"))
+                    .unwrap_or_default()
+            ));
+            b.inc(1);
+        }
+    })?;
+    if let Ok(b) = bar.lock() {
+        b.finish_and_clear();
+    }
+    if let Some(path) = &args.markdown {
+        output::file(path, &results_markdown(&results, &machine_description()))?;
+    }
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&results)
+            .map_err(|e| CliError::Usage(format!("cannot serialise the results: {e}")))?;
+        output::file(path, &text)?;
+    }
+    let mut s = format!(
+        "{} jobs in {:.1} s on {} thread(s)\n",
+        results.results.len(),
+        results.wall_seconds,
+        results.threads
+    );
+    for m in results
+        .summaries
+        .iter()
+        .chain(results.hf2d_summaries.iter())
+    {
+        s.push_str(&format!(
+            "{:<9} {:<15} n={:<2} success {:>5.1}%  conv≤6 {:>5.1}% (no OS {:>5.1}%)  ‖H_cl‖/BRL {:>7.1}%  γ/γ_req {:>7.1}%  DecaySat {:>6.1}%\n",
+            m.reading.as_str(),
+            m.method.paper_name(),
+            m.problems,
+            100.0 * m.success,
+            100.0 * m.converged,
+            100.0 * m.converged_without_overshoot,
+            100.0 * m.hinf_cl_vs_brl,
+            100.0 * m.gamma_ratio,
+            100.0 * m.decay_sat
+        ));
+    }
+    output::stdout(&s)
+}
