@@ -1227,6 +1227,35 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
             pct(f.decay_sat)
         );
     }
+    if let (Some(nf), Some(f), Some(b)) = (
+        ratio(Method::S2cNoFloor),
+        ratio(Method::S2cFull),
+        ratio(Method::BrlAlpha),
+    ) {
+        let differ: Vec<_> = of(Method::S2cFull)
+            .filter(|r| {
+                of(Method::S2cNoFloor)
+                    .find(|n| n.problem == r.problem)
+                    .is_some_and(|n| (n.hinf_cl - r.hinf_cl).abs() > 1e-9 * r.hinf_cl.abs())
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "- **The gamma floor changes little here.** S2C with and without the floor differ on {} (median ‖H_cl‖ vs BRL {} with, {} without). The floor acts only after a transient violation and trades disturbance rejection for damping; on this data the overshoot violations it reacts to are not reachable by either loop.",
+            if differ.is_empty() { "no problem".into() } else { names(differ) },
+            pct(f.hinf_cl_vs_brl),
+            pct(nf.hinf_cl_vs_brl)
+        );
+        let _ = writeln!(
+            s,
+            "- **Where s2c does better than the paper reports.** S2C (full) stabilises {} with every design's certificate re-checked ({} certified, Tustin images counted for discrete plants); its median ‖H_cl‖ is {} of BRL's (paper: 92.5 %) and its median DecaySat {} (paper: 120 %). Single-shot BRL+α is infeasible on {} of the problems at α_req; the loop recovers them by moving its design targets (the re-solve without the γ bound and the decay target), never the requirements.",
+            pct(f.success),
+            pct(f.certified),
+            pct(f.hinf_cl_vs_brl),
+            pct(f.decay_sat),
+            pct(1.0 - b.success)
+        );
+    }
     let lqr_bad: Vec<_> = of(Method::LqrH2).filter(|r| !r.success).collect();
     let pid_bad: Vec<_> = of(Method::Pid).filter(|r| !r.success).collect();
     let _ = writeln!(

@@ -133,7 +133,12 @@ fn print_one_line(message: &str) {
 
 /// Prints the error and exits with its code.
 pub fn exit_with(e: &CliError) -> ! {
-    print_one_line(&e.to_string());
+    // A best-effort design is a result, not an error: the report says what is missed.
+    if let CliError::BestEffort(reason) = e {
+        eprintln!("note: best effort (exit code 3): {reason}");
+    } else {
+        print_one_line(&e.to_string());
+    }
     std::process::exit(e.exit_code());
 }
 
