@@ -21,7 +21,6 @@
 use core::ffi::c_char;
 
 use faer::diag::Diag;
-use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{
     cholesky_in_place, cholesky_in_place_scratch, LltError, LltRegularization,
 };
@@ -33,7 +32,9 @@ use faer::linalg::triangular_solve::{
 use faer::prelude::ReborrowMut;
 use faer::{Mat, MatRef, Par};
 
-use crate::util::{dim, guard_info, mat_mut, mat_ref, parse_uplo, read, read_char, usable, write};
+use crate::util::{
+    dim, guard_info, mat_mut, mat_ref, parse_uplo, read, read_char, usable, with_scratch, write,
+};
 
 /// `info` for a faer iteration that did not converge (LAPACK: "internal error" / "did not
 /// converge", always positive).
@@ -102,6 +103,10 @@ unsafe fn potrf(uplo: *const c_char, n: *const i32, a: *mut f64, lda: *const i32
     if a.is_null() {
         return -3;
     }
+    if cfg!(feature = "small-kernels") && n <= SMALL {
+        // SAFETY: A is an n×n column-major array with leading dimension lda ≥ n.
+        return unsafe { small_potrf(upper, n, a, lda) };
+    }
     // SAFETY: A is an n×n column-major array with leading dimension lda ≥ n, exclusively ours.
     let mut av = unsafe { mat_mut(a, n, n, lda) };
     // faer factors in place using the whole square, so work on a copy of the referenced
@@ -112,18 +117,16 @@ unsafe fn potrf(uplo: *const c_char, n: *const i32, a: *mut f64, lda: *const i32
             l[(i, j)] = if upper { av[(j, i)] } else { av[(i, j)] };
         }
     }
-    let mut buf = MemBuffer::new(cholesky_in_place_scratch::<f64>(
-        n,
-        Par::Seq,
-        Default::default(),
-    ));
-    let res = cholesky_in_place(
-        l.as_mut(),
-        LltRegularization::default(), // no regularisation: report failure like LAPACK
-        Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    );
+    let req = cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default());
+    let res = with_scratch(req, |stack| {
+        cholesky_in_place(
+            l.as_mut(),
+            LltRegularization::default(), // no regularisation: report failure like LAPACK
+            Par::Seq,
+            stack,
+            Default::default(),
+        )
+    });
     match res {
         Ok(_) => {
             for j in 0..n {
@@ -139,6 +142,195 @@ unsafe fn potrf(uplo: *const c_char, n: *const i32, a: *mut f64, lda: *const i32
         }
         Err(LltError::NonPositivePivot { index }) => i32::try_from(index + 1).unwrap_or(i32::MAX),
     }
+}
+
+/// Largest order handled by the plain loops of this module (Cholesky, eigenvalues only).
+/// clarabel's PSD cones are mostly this small, and there faer's blocked algorithms and
+/// their scratch allocations cost several times the arithmetic.
+const SMALL: usize = 16;
+
+/// Unblocked Cholesky (LAPACK's DPOTF2 order) of the referenced triangle into a stack copy,
+/// written back only on success, so A is unchanged on failure.
+///
+/// # Safety
+/// `a` is a readable and writable n×n column-major array, `lda ≥ n`, 1 ≤ n ≤ [`SMALL`].
+unsafe fn small_potrf(upper: bool, n: usize, a: *mut f64, lda: usize) -> i32 {
+    let mut l = [0.0_f64; SMALL * SMALL];
+    // L(i, j) = l[i + j n], i ≥ j; for U, L = Uᵀ.
+    for j in 0..n {
+        for i in j..n {
+            let (r, c) = if upper { (j, i) } else { (i, j) };
+            // SAFETY: r, c < n, inside the caller's array.
+            l[i + j * n] = unsafe { *a.add(r + c * lda) };
+        }
+    }
+    for j in 0..n {
+        let mut d = l[j + j * n];
+        for k in 0..j {
+            d -= l[j + k * n] * l[j + k * n];
+        }
+        // Not positive, or NaN (LAPACK's DISNAN test).
+        if d <= 0.0 || d.is_nan() {
+            return i32::try_from(j + 1).unwrap_or(i32::MAX);
+        }
+        let d = d.sqrt();
+        l[j + j * n] = d;
+        for i in j + 1..n {
+            let mut t = l[i + j * n];
+            for k in 0..j {
+                t -= l[i + k * n] * l[j + k * n];
+            }
+            l[i + j * n] = t / d;
+        }
+    }
+    for j in 0..n {
+        for i in j..n {
+            let (r, c) = if upper { (j, i) } else { (i, j) };
+            // SAFETY: as above.
+            unsafe { *a.add(r + c * lda) = l[i + j * n] };
+        }
+    }
+    0
+}
+
+/// Eigenvalues (unsorted) of the symmetric n×n matrix whose lower triangle is `av`, by
+/// Householder reduction to tridiagonal form and the implicit QL iteration with
+/// Wilkinson-type shifts (Golub & Van Loan §8.3; Wilkinson & Reinsch, *Handbook*, II/2-3).
+/// `None` if the iteration does not converge. 1 ≤ n ≤ [`SMALL`].
+fn small_eigvals(av: MatRef<'_, f64>, w: &mut [f64]) -> Option<()> {
+    let n = av.nrows();
+    // Scale by a power of two (exact) so that squares neither overflow nor underflow.
+    let mut amax = 0.0_f64;
+    for j in 0..n {
+        for i in j..n {
+            amax = amax.max(av[(i, j)].abs());
+        }
+    }
+    if amax == 0.0 {
+        w[..n].fill(0.0);
+        return Some(());
+    }
+    let scale = 2.0_f64.powi(-(amax.log2().floor() as i32));
+    // Full symmetric copy, column-major n×n.
+    let mut s = [0.0_f64; SMALL * SMALL];
+    for j in 0..n {
+        for i in j..n {
+            let v = av[(i, j)] * scale;
+            s[i + j * n] = v;
+            s[j + i * n] = v;
+        }
+    }
+    let d = &mut w[..n];
+    let mut e = [0.0_f64; SMALL];
+    let (mut v, mut p) = ([0.0_f64; SMALL], [0.0_f64; SMALL]);
+    // Householder: for column k, a reflector H = I − τ v vᵀ on rows k+1.. zeroes
+    // s[k+2.., k]; the trailing block becomes H S H = S − v wᵀ − w vᵀ with p = τ S v,
+    // w = p − (τ/2)(vᵀp) v.
+    for k in 0..n.saturating_sub(2) {
+        let m = n - k - 1;
+        let x = &s[(k + 1) + k * n..n + k * n];
+        let tail: f64 = x[1..].iter().map(|t| t * t).sum();
+        if tail == 0.0 {
+            e[k] = x[0];
+            continue;
+        }
+        let norm = (x[0] * x[0] + tail).sqrt();
+        let alpha = if x[0] > 0.0 { -norm } else { norm };
+        v[..m].copy_from_slice(x);
+        v[0] -= alpha;
+        let vtv = v[0] * v[0] + tail;
+        let tau = 2.0 / vtv;
+        e[k] = alpha;
+        let off = k + 1;
+        let (v, p) = (&v[..m], &mut p[..m]);
+        // p = τ S v, by columns of the symmetric trailing block.
+        p.fill(0.0);
+        for (jj, &vj) in v.iter().enumerate() {
+            let col = &s[off + (off + jj) * n..][..m];
+            for (pi, &sij) in p.iter_mut().zip(col) {
+                *pi += sij * vj;
+            }
+        }
+        p.iter_mut().for_each(|x| *x *= tau);
+        let vp: f64 = v.iter().zip(p.iter()).map(|(a, b)| a * b).sum();
+        let kk = 0.5 * tau * vp;
+        for (pi, &vi) in p.iter_mut().zip(v) {
+            *pi -= kk * vi;
+        }
+        for jj in 0..m {
+            let (pj, vj) = (p[jj], v[jj]);
+            let col = &mut s[off + (off + jj) * n..][..m];
+            for ((x, &vi), &pi) in col.iter_mut().zip(v).zip(p.iter()) {
+                *x -= vi * pj + pi * vj;
+            }
+        }
+    }
+    for i in 0..n {
+        d[i] = s[i + i * n];
+    }
+    if n >= 2 {
+        e[n - 2] = s[(n - 1) + (n - 2) * n];
+    }
+    e[n - 1] = 0.0;
+    // Implicit QL on (d, e), e[i] coupling i and i + 1.
+    for l in 0..n {
+        let mut iter = 0;
+        loop {
+            let mut m = l;
+            while m + 1 < n {
+                let dd = d[m].abs() + d[m + 1].abs();
+                if e[m].abs() <= f64::EPSILON * dd {
+                    break;
+                }
+                m += 1;
+            }
+            if m == l {
+                break;
+            }
+            iter += 1;
+            if iter > 60 {
+                return None;
+            }
+            let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+            // No overflow in the squares: the matrix was scaled to entries below 2.
+            let mut r = (g * g + 1.0).sqrt();
+            g = d[m] - d[l] + e[l] / (g + r.copysign(g));
+            let (mut sn, mut cs, mut pp) = (1.0_f64, 1.0_f64, 0.0_f64);
+            let mut i = m;
+            let mut underflow = false;
+            while i > l {
+                i -= 1;
+                let f = sn * e[i];
+                let b = cs * e[i];
+                r = (f * f + g * g).sqrt();
+                e[i + 1] = r;
+                if r == 0.0 {
+                    d[i + 1] -= pp;
+                    e[m] = 0.0;
+                    underflow = true;
+                    break;
+                }
+                sn = f / r;
+                cs = g / r;
+                g = d[i + 1] - pp;
+                r = (d[i] - g) * sn + 2.0 * cs * b;
+                pp = sn * r;
+                d[i + 1] = g + pp;
+                g = cs * r - b;
+            }
+            if underflow {
+                continue;
+            }
+            d[l] -= pp;
+            e[l] = g;
+            e[m] = 0.0;
+        }
+    }
+    let inv = 1.0 / scale;
+    for x in d.iter_mut() {
+        *x *= inv;
+    }
+    Some(())
 }
 
 /// Solves A·X = B with the Cholesky factor computed by [`dpotrf_`], overwriting B with X.
@@ -396,6 +588,31 @@ unsafe fn syevr(
     if !all_finite(av, true) {
         return -5;
     }
+    if cfg!(feature = "small-kernels") && !wantz && n <= SMALL {
+        // Eigenvalues only (clarabel's step length and margins): plain loops.
+        let mut ev = [0.0_f64; SMALL];
+        if small_eigvals(av, &mut ev).is_none() {
+            return NO_CONVERGENCE;
+        }
+        let ev = &mut ev[..n];
+        ev.sort_by(f64::total_cmp);
+        let chosen: &[f64] = match sel {
+            Range::All => ev,
+            Range::Index(il, iu) => &ev[il - 1..iu],
+            Range::Value(vl, vu) => {
+                let lo = ev.partition_point(|&x| x <= vl);
+                let hi = ev.partition_point(|&x| x <= vu);
+                &ev[lo..hi]
+            }
+        };
+        for (t, &x) in chosen.iter().enumerate() {
+            // SAFETY: w holds at least n ≥ m entries.
+            unsafe { *w.add(t) = x };
+        }
+        // SAFETY: `m` is null or writable; m ≤ n ≤ i32::MAX.
+        unsafe { write(m, chosen.len() as i32) };
+        return 0;
+    }
     let mut s = Diag::<f64>::zeros(n);
     let mut u = wantz.then(|| Mat::<f64>::zeros(n, n));
     let compute = if wantz {
@@ -403,20 +620,17 @@ unsafe fn syevr(
     } else {
         ComputeEigenvectors::No
     };
-    let mut buf = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
-        n,
-        compute,
-        Par::Seq,
-        Default::default(),
-    ));
-    let res = self_adjoint_evd(
-        av,
-        s.as_mut(),
-        u.as_mut().map(|u| u.as_mut()),
-        Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    );
+    let req = self_adjoint_evd_scratch::<f64>(n, compute, Par::Seq, Default::default());
+    let res = with_scratch(req, |stack| {
+        self_adjoint_evd(
+            av,
+            s.as_mut(),
+            u.as_mut().map(|u| u.as_mut()),
+            Par::Seq,
+            stack,
+            Default::default(),
+        )
+    });
     if res.is_err() {
         return NO_CONVERGENCE;
     }
@@ -494,29 +708,29 @@ fn svd_sorted(a: MatRef<'_, f64>, uk: Vecs, vk: Vecs) -> Result<Svd, i32> {
         Vecs::Thin => Some(Mat::<f64>::zeros(n, k)),
         Vecs::Full => Some(Mat::<f64>::zeros(n, n)),
     };
-    let mut buf = MemBuffer::new(svd_scratch::<f64>(
-        m,
-        n,
-        uk.faer(),
-        vk.faer(),
-        Par::Seq,
-        Default::default(),
-    ));
-    svd(
-        a,
-        s.as_mut(),
-        u.as_mut().map(|u| u.as_mut()),
-        v.as_mut().map(|v| v.as_mut()),
-        Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    )
+    let req = svd_scratch::<f64>(m, n, uk.faer(), vk.faer(), Par::Seq, Default::default());
+    with_scratch(req, |stack| {
+        svd(
+            a,
+            s.as_mut(),
+            u.as_mut().map(|u| u.as_mut()),
+            v.as_mut().map(|v| v.as_mut()),
+            Par::Seq,
+            stack,
+            Default::default(),
+        )
+    })
     .map_err(|_| NO_CONVERGENCE)?;
     let s = s.column_vector();
     let mut order: Vec<usize> = (0..k).collect();
     order.sort_by(|&i, &j| s[j].total_cmp(&s[i]));
     let sorted: Vec<f64> = order.iter().map(|&i| s[i]).collect();
+    let identity = order.iter().enumerate().all(|(t, &i)| t == i);
     let permute = |x: Option<Mat<f64>>| {
+        if identity {
+            // faer's usual output order: no copy.
+            return x;
+        }
         x.map(|x| {
             let mut y = x.clone();
             for (t, &i) in order.iter().enumerate() {

@@ -93,8 +93,19 @@
 //! * `dgesdd_`: `jobz` ∈ {A, S, O, N}. `dgesvd_`: `jobu`, `jobvt` ∈ {A, S, O, N}, not both O.
 //!
 //! Workspace: `work`/`iwork` are used only to answer a workspace query (`lwork = -1`, and for
-//! `dsyevr_` also `liwork = -1`), which writes the value 1 (this implementation allocates its own
-//! scratch memory), after argument checking as in LAPACK. Any `lwork`/`liwork ≥ 1` is accepted.
+//! `dsyevr_` also `liwork = -1`), which writes the value 1 (this implementation uses scratch
+//! memory of its own: one buffer per thread, grown to the largest request and reused, since
+//! clarabel calls these routines with the same small sizes every iteration), after argument
+//! checking as in LAPACK. Any `lwork`/`liwork ≥ 1` is accepted.
+//!
+//! # Cargo feature `small-kernels` (off by default)
+//!
+//! Replaces faer, for orders n ≤ 16, in `dpotrf_` (unblocked Cholesky, LAPACK's DPOTF2 order)
+//! and in `dsyevr_` with `jobz` = N (Householder tridiagonalisation and implicit QL). These
+//! take a fraction of the instructions of faer's blocked algorithms at the sizes of clarabel's
+//! PSD cones, with the same backward-error bounds (tested against the same references), but
+//! they round differently, and clarabel's iterates on ill-posed problems (unattained optima)
+//! depend on rounding; so the default build keeps faer's results bit for bit.
 //!
 //! Differences from reference LAPACK that callers may notice: the input matrix `A` of
 //! `dsyevr_`, `dgesdd_` and `dgesvd_` is left unchanged (LAPACK leaves it destroyed, so no caller

@@ -9,9 +9,40 @@
 
 use core::ffi::c_char;
 use core::ptr::NonNull;
+use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::{MatMut, MatRef};
+
+thread_local! {
+    /// Per-thread scratch memory for faer, kept between calls: clarabel calls these
+    /// routines on the same small sizes every iteration, and a fresh allocation per call
+    /// cost about as much as the arithmetic. It grows to the largest request and stays.
+    static SCRATCH: RefCell<(StackReq, Option<MemBuffer>)> =
+        const { RefCell::new((StackReq::EMPTY, None)) };
+}
+
+/// Runs `f` with at least `req` bytes of scratch memory (reused per thread; a nested call,
+/// which these routines never make, gets a fresh buffer).
+pub(crate) fn with_scratch<R>(req: StackReq, f: impl FnOnce(&mut MemStack) -> R) -> R {
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut slot) => {
+            let (have, buf) = &mut *slot;
+            let fits = buf.is_some()
+                && have.size_bytes() >= req.size_bytes()
+                && have.align_bytes() >= req.align_bytes();
+            if !fits {
+                let grown = have.or(req);
+                *buf = Some(MemBuffer::new(grown));
+                *have = grown;
+            }
+            let buf = buf.as_mut().expect("allocated just above");
+            f(MemStack::new(buf))
+        }
+        Err(_) => f(MemStack::new(&mut MemBuffer::new(req))),
+    })
+}
 
 /// Reads a character argument, upper-cased; `None` for a null pointer.
 ///

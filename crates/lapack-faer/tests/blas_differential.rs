@@ -91,6 +91,9 @@ fn gemm_all_transposes_sizes_and_leading_dimensions() {
         (7, 5, 9),
         (16, 13, 11),
         (3, 3, 0),
+        // Above the plain-loop threshold (16) of `dgemm_`: faer's kernels.
+        (17, 20, 33),
+        (2, 3, 40),
     ];
     let mut seed = 0;
     for ta in TRANS {

@@ -63,7 +63,7 @@ fn potrf_factors_and_leaves_other_triangle_bit_identical() {
     let mut seed = 10;
     for uplo in [b'U', b'L'] {
         let upper = uplo == b'U';
-        for n in [1, 2, 3, 4, 7, 16, 33] {
+        for n in [1, 2, 3, 4, 7, 16, 17, 33] {
             for pad in [0, 3] {
                 seed += 1;
                 let full = random_spd(n, n + pad, &mut rng(seed));
@@ -325,6 +325,92 @@ fn syevr_all_eigenpairs_match_jacobi() {
                 );
             }
         }
+    }
+}
+
+/// Scales every entry of `a` by `s`.
+fn scaled(a: &ColMat, s: f64) -> ColMat {
+    ColMat::from_fn(a.rows, a.cols, a.ld, |i, j| s * a.get(i, j))
+}
+
+#[test]
+fn syevr_eigenvalues_only_all_orders_scales_and_ranges() {
+    // jobz = N runs plain loops (tridiagonalisation + QL) up to n = 16 and faer above, so
+    // orders 1..=19 cover both, against cyclic Jacobi with the backward-error tolerance of
+    // the module docs. Scales 1e±150 check that squares neither overflow nor underflow.
+    let mut seed = 5000;
+    for n in 1..=19 {
+        for s in [1.0, 1e-150, 1e150] {
+            for uplo in [b'U', b'L'] {
+                seed += 1;
+                let full = scaled(&random_sym(n, n + 1, &mut rng(seed)), s);
+                let mut a = full.clone();
+                poison_other(&mut a, uplo == b'U');
+                let before = bits(&a);
+                let e = syevr(b'N', b'A', uplo, &mut a, 0.0, 0.0, 0, 0, 0);
+                assert_eq!(bits(&a), before, "A unchanged");
+                assert_eq!(e.m, n);
+                assert!(e.w[..n].windows(2).all(|p| p[0] <= p[1]), "ascending");
+                let jac = jacobi_eigenvalues(&full);
+                let tol = 1e-13 * n as f64 * frob(&full);
+                for (x, y) in e.w.iter().zip(&jac) {
+                    assert!((x - y).abs() <= tol, "n {n} scale {s}: {x} vs Jacobi {y}");
+                }
+                // Index and value ranges select from the same sorted values.
+                let (il, iu) = (1 + n as i32 / 3, n as i32);
+                let ei = syevr(b'N', b'I', uplo, &mut a, 0.0, 0.0, il, iu, 0);
+                assert_eq!(ei.m as i32, iu - il + 1);
+                for t in 0..ei.m {
+                    assert!((ei.w[t] - e.w[il as usize - 1 + t]).abs() <= tol);
+                }
+                if n >= 3 {
+                    let vl = 0.5 * (e.w[0] + e.w[1]);
+                    let vu = 0.5 * (e.w[n - 2] + e.w[n - 1]);
+                    let ev = syevr(b'N', b'V', uplo, &mut a, vl, vu, 0, 0, 0);
+                    assert_eq!(ev.m, n - 2, "(vl, vu] excludes the extreme eigenvalues");
+                    for t in 0..ev.m {
+                        assert!((ev.w[t] - e.w[1 + t]).abs() <= tol);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn syevr_eigenvalues_only_structured_cases() {
+    // Zero, diagonal (already tridiagonal, no reflector), a graded matrix and repeated
+    // eigenvalues: analytic values or Jacobi, same tolerance as above.
+    for n in [4, 9, 16] {
+        let mut zero = ColMat::filled(n, n, n, 0.0);
+        let e = syevr(b'N', b'A', b'L', &mut zero, 0.0, 0.0, 0, 0, 0);
+        assert!(e.w[..n].iter().all(|&x| x == 0.0));
+        let mut diag = ColMat::from_fn(n, n, n, |i, j| if i == j { (n - i) as f64 } else { 0.0 });
+        let e = syevr(b'N', b'A', b'U', &mut diag, 0.0, 0.0, 0, 0, 0);
+        for (t, &x) in e.w[..n].iter().enumerate() {
+            approx::assert_abs_diff_eq!(x, (t + 1) as f64, epsilon = 1e-13 * n as f64);
+        }
+        let graded = ColMat::from_fn(n, n, n, |i, j| 10f64.powi(-((i + j) as i32)));
+        let mut a = graded.clone();
+        let e = syevr(b'N', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
+        let jac = jacobi_eigenvalues(&graded);
+        let tol = 1e-13 * n as f64 * frob(&graded);
+        for (x, y) in e.w.iter().zip(&jac) {
+            assert!((x - y).abs() <= tol, "graded: {x} vs {y}");
+        }
+    }
+    let n = 6;
+    let d = [1.0, 1.0, 1.0, 2.0, 2.0, 3.0];
+    let v: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let h = ColMat::from_fn(n, n, n, |i, j| {
+        f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv
+    });
+    let dm = ColMat::from_fn(n, n, n, |i, j| if i == j { d[i] } else { 0.0 });
+    let mut a = matmul(&matmul(&h, &dm), &h);
+    let e = syevr(b'N', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
+    for (x, y) in e.w.iter().zip(d) {
+        approx::assert_abs_diff_eq!(*x, y, epsilon = 1e-13 * n as f64 * 4.0);
     }
 }
 
