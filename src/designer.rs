@@ -590,6 +590,7 @@ pub fn synthesis_options(base: &HinfOptions, t: &DesignTargets) -> HinfOptions {
     o.gamma_min = (t.gamma_min() > 0.0).then(|| t.gamma_min());
     o.decay_rate = (t.alpha() > 0.0).then(|| t.alpha());
     o.x_min_eig = t.x_min_eig();
+    o.x_max_eig = t.condition_bound().map(|k| k * t.x_min_eig());
     o
 }
 

@@ -92,6 +92,8 @@ pub struct TargetsUsed {
     pub alpha: f64,
     /// `X ⪰ x_min_eig I`.
     pub x_min_eig: f64,
+    /// Bound κ on cond(X) (`None`: none).
+    pub condition_bound: Option<f64>,
 }
 
 impl TargetsUsed {
@@ -102,6 +104,7 @@ impl TargetsUsed {
             gamma_min: t.gamma_min(),
             alpha: t.alpha(),
             x_min_eig: t.x_min_eig(),
+            condition_bound: t.condition_bound(),
         }
     }
 }
@@ -340,11 +343,11 @@ impl DesignReport {
         let _ = writeln!(s, "\n## Iterations\n");
         let _ = writeln!(
             s,
-            "| it | γ_target | γ_min | α | γ | γ_c | max Re λ | ‖H_cl‖∞ | OS worst | T_s worst | cert | violations | next | changes |"
+            "| it | γ_target | γ_min | α | κ | γ | γ_c | max Re λ | ‖H_cl‖∞ | OS worst | T_s worst | cert | violations | next | changes |"
         );
         let _ = writeln!(
             s,
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         );
         for it in &self.iterations {
             let viol = if it.violations.is_empty() {
@@ -383,11 +386,12 @@ impl DesignReport {
                 .join("; ");
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 it.iteration,
                 num(it.targets.gamma_target),
                 sig4(it.targets.gamma_min),
                 sig4(it.targets.alpha),
+                num(it.targets.condition_bound),
                 num(it.gamma),
                 num(it.gamma_certified),
                 num(it.max_re_eig),
@@ -463,6 +467,15 @@ impl DesignReport {
                     .map(|d| format!(", λ_max(He(A_cl X) + 2αX) = {d:.3e}"))
                     .unwrap_or_default()
             );
+            if let Some(b) = c.overshoot_bound() {
+                let _ = writeln!(
+                    s,
+                    "- cond(X) = {:.4}: every state trajectory obeys ‖x(t)‖ ≤ {:.4}·‖x(0)‖ (certified state-norm overshoot ≤ {:.1} %)",
+                    c.x_max_eig / c.x_min_eig,
+                    b + 1.0,
+                    100.0 * b
+                );
+            }
             let _ = writeln!(
                 s,
                 "- recomputed ‖T_zw‖∞ = {} (peak at ω = {}), ‖H_cl‖∞ = {}, ‖T_zw‖₂ = {}",

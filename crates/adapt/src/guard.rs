@@ -160,6 +160,9 @@ pub struct Applied {
     pub rejected: Vec<Rejected>,
 }
 
+/// The largest factor by which the condition bound κ may move in one iteration.
+pub const CONDITION_STEP: f64 = 3.0;
+
 fn within(old: f64, v: f64, limit: f64) -> bool {
     (v - old).abs() <= limit * old * (1.0 + CHANGE_TOLERANCE)
 }
@@ -318,6 +321,28 @@ fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: f64, iteration: u32)
                 rule = Some(Rule::GammaCap);
             }
             (new, rule)
+        }
+        TargetField::ConditionBound => {
+            if v < 1.0 {
+                return reject_target(
+                    out,
+                    u,
+                    Rule::NonPositive,
+                    format!("{field} = {v} must be at least 1 (cond(X) ≥ 1)"),
+                );
+            }
+            // κ acts on a log scale (the overshoot bound is √κ − 1), so it moves by at
+            // most a factor CONDITION_STEP per iteration; the first bound may be any κ ≥ 1.
+            match t.condition_bound() {
+                None => (v, None),
+                Some(old) if v > old * CONDITION_STEP => {
+                    (old * CONDITION_STEP, Some(Rule::ChangeLimit))
+                }
+                Some(old) if v < old / CONDITION_STEP => {
+                    (old / CONDITION_STEP, Some(Rule::ChangeLimit))
+                }
+                Some(_) => (v, None),
+            }
         }
         _ => {
             let Some(old) = t.get(field).filter(|o| *o > 0.0) else {

@@ -14,13 +14,20 @@
 //! - **overshoot** → trade speed for damping: α ← max(α (1 − s), decay bound), where the
 //!   decay bound is the decay-rate requirement's `target − slack` (0 without one). The
 //!   paper also "increases γ slightly"; here the gamma floor does that.
+//!   When α is already at that bound, bound the conditioning of X instead:
+//!   cond(X) ≤ κ with κ = [`CONDITION_START`] at first, then κ ← max(κ / 3, 1), or the
+//!   geometric mean of κ and the largest κ that already had no design (a bisection in
+//!   log κ; it stops within 5 % of that κ). Since
+//!   V = xᵀX⁻¹x never increases, ‖x(t)‖ ≤ √κ ‖x(0)‖: this is the time-domain shaping
+//!   constraint whose absence the paper names as the reason NN1's overshoot stays high.
 //! - **settling time** or **decay rate** → α ← α (1 + s).
 //! - **poor disturbance rejection** (the H∞ requirement on ‖H_cl‖∞) → tighten
 //!   γ_target ← γ_target (1 − s); through the cap this also lowers the floor.
 //! - **infeasible or failed synthesis** (the `c`-th failure in a row) → relax γ first,
 //!   γ_target ← γ_target (1 + ℓ) with ℓ the band limit (the prompt's 20–30 %, limited by the
 //!   band); from `c = 2` also the lowest-priority knob left, α ← max(α (1 − ℓ), decay
-//!   bound); from `c = 3` also x_min_eig ← x_min_eig (1 − ℓ). After
+//!   bound); from `c = 3` also x_min_eig ← x_min_eig (1 − ℓ). A set condition bound is
+//!   relaxed first, κ ← √3 κ. After
 //!   [`HeuristicOptions::max_consecutive_failures`] failures: stop.
 //! - **unstable loop** with a feasible LMI (numerical trouble) → α ← α (1 + ℓ), or
 //!   x_min_eig ← x_min_eig (1 + ℓ) when α = 0.
@@ -51,10 +58,15 @@
 use crate::check::{Metric, Severity, Violation};
 use crate::error::{AdaptError, Result};
 use crate::floor::{gamma_floor, transient_severity};
+use crate::guard::CONDITION_STEP;
 use crate::memory::DesignMemory;
 use crate::proposal::{Proposal, RelaxationRequest, StopReason, TargetUpdate};
 use crate::requirements::{Priority, Requirements};
 use crate::targets::{Band, DesignTargets, TargetField};
+
+/// The first condition bound κ an overshoot violation sets (state-norm overshoot bound
+/// √30 − 1 ≈ 4.5; the measured overshoot is usually far below the bound).
+pub const CONDITION_START: f64 = 30.0;
 
 /// The relative step for a severity within a band (module docs).
 pub fn step_size(band: Band, severity: Severity) -> f64 {
@@ -158,6 +170,8 @@ struct Ctx<'a> {
     requirements: &'a Requirements,
     targets: &'a DesignTargets,
     band: Band,
+    /// The largest condition bound κ at which a synthesis in memory had no design.
+    kappa_failed: Option<f64>,
 }
 
 impl Ctx<'_> {
@@ -196,6 +210,42 @@ impl Ctx<'_> {
         })
     }
 
+    /// Overshoot with α at its bound: bound cond(X) (module docs), first at
+    /// [`CONDITION_START`], then by a factor [`CONDITION_STEP`] per step, down to 1.
+    fn tighten_condition(
+        &self,
+        why: &str,
+        blocked: &str,
+    ) -> std::result::Result<TargetUpdate, String> {
+        let (value, what) = match self.targets.condition_bound() {
+            None => (CONDITION_START, "bound".to_string()),
+            Some(k) if k <= 1.0 => {
+                return Err(format!("{why}: {blocked}; cond(X) is already bounded by 1"))
+            }
+            // Below a κ that had no design, bisect in log κ instead of stepping past it.
+            Some(k) => match self.kappa_failed.filter(|f| *f < k) {
+                Some(f) if (k / f).ln() < 0.05 => {
+                    return Err(format!(
+                        "{why}: {blocked}; κ = {k} is already within 5 % of the infeasible κ = {f}"
+                    ))
+                }
+                Some(f) => (
+                    (k * f).sqrt(),
+                    format!("tighten κ {k} (κ = {f} had no design) →"),
+                ),
+                None => ((k / CONDITION_STEP).max(1.0), format!("tighten κ {k} →")),
+            },
+        };
+        Ok(TargetUpdate {
+            field: TargetField::ConditionBound,
+            value,
+            reason: format!(
+                "{why}: {blocked}; {what} cond(X) ≤ κ = {value} (X ⪯ κ x_min I, so ‖x(t)‖ ≤ √κ ‖x(0)‖: overshoot ≤ {:.3})",
+                value.sqrt() - 1.0
+            ),
+        })
+    }
+
     fn tighten_gamma(&self, v: &Violation) -> Option<TargetUpdate> {
         let gt = self.targets.gamma_target()?;
         let s = step_size(self.band, v.severity);
@@ -223,7 +273,10 @@ impl Ctx<'_> {
             v.excess
         );
         let mv = match v.metric {
-            Metric::Overshoot => self.lower_alpha(s, &why),
+            Metric::Overshoot => match self.lower_alpha(s, &why) {
+                AlphaMove::Blocked(n) => return self.tighten_condition(&why, &n),
+                done => done,
+            },
             Metric::SettlingTime | Metric::DecayRate => self.raise_alpha(s, &why),
             Metric::HInfinityNorm => {
                 return self
@@ -284,10 +337,16 @@ impl HeuristicAdapter {
                 ),
             ));
         }
+        let kappa_failed = memory
+            .iter()
+            .filter(|r| !r.has_design())
+            .filter_map(|r| r.targets.condition_bound())
+            .fold(None, |m: Option<f64>, k| Some(m.map_or(k, |m| m.max(k))));
         let ctx = Ctx {
             requirements,
             targets,
             band,
+            kappa_failed,
         };
         if violations.iter().any(|v| v.metric == Metric::Synthesis) {
             return Ok(self.on_failure(&ctx, memory));
@@ -463,6 +522,19 @@ impl HeuristicAdapter {
         let mut notes = vec![format!(
             "synthesis produced no design (failure {c} in a row)"
         )];
+        if let Some(k) = ctx.targets.condition_bound() {
+            // The conditioning bound is the newest and most restrictive knob: undo half
+            // of its last step first (a factor √CONDITION_STEP).
+            let new = k * CONDITION_STEP.sqrt();
+            let reason =
+                format!("relax the conditioning bound first: κ {k} → {new} (×√{CONDITION_STEP})");
+            notes.push(reason.clone());
+            updates.push(TargetUpdate {
+                field: TargetField::ConditionBound,
+                value: new,
+                reason,
+            });
+        }
         if let Some(gt) = ctx.targets.gamma_target() {
             let new = gt * (1.0 + s);
             let reason = format!(

@@ -71,8 +71,9 @@ pub use error::{AdaptError, Result};
 pub use floor::{base_fraction, gamma_floor, history_multiplier, transient_severity, GammaFloor};
 pub use guard::{
     apply, apply_with_floor, Applied, Clamped, ProposedUpdate, Rejected, Rule, CHANGE_TOLERANCE,
+    CONDITION_STEP,
 };
-pub use heuristic::{step_size, HeuristicAdapter, HeuristicOptions};
+pub use heuristic::{step_size, HeuristicAdapter, HeuristicOptions, CONDITION_START};
 pub use memory::{DesignMemory, DesignRecord, MEMORY_CAPACITY};
 pub use proposal::{Proposal, RelaxationRequest, StopReason, TargetUpdate};
 pub use requirements::{Priority, Requirement, RequirementKind, Requirements};

@@ -5,6 +5,7 @@
 //! ```text
 //!   minimise γ  s.t.  Ψ(X, Y, γ) ≺ 0,  X ⪰ x_min_eig I,
 //!                     He(A X + B Y) + 2 α X ≺ 0          (only when α > 0),
+//!                     X ⪯ κ · x_min_eig I                (only when κ is set)
 //!                     γ_min ≤ γ ≤ γ_target               (each bound only when set)
 //! ```
 //!
@@ -19,10 +20,14 @@
 //!   requirement is; 0 (no decay region) when neither is. 3.9 ≈ ln 50 makes e^(−α T_s) ≈
 //!   0.02, the 2 % settling criterion of a first-order mode (paper §"SolvAgent").
 //! - `x_min_eig` = 0.1, the paper's p_min.
+//! - `condition_bound` κ = `None` until an overshoot violation sets it. It bounds cond(X),
+//!   and with it the transient peak: V = xᵀX⁻¹x never increases, so
+//!   ‖x(t)‖ ≤ √κ · ‖x(0)‖, a state-norm overshoot of at most √κ − 1 (the shape constraint
+//!   the paper's state-feedback LMI lacks).
 //!
 //! Invariants, kept by every constructor and by [`crate::guard::apply`]: every value is
 //! finite; `gamma_target > 0` when set; `0 ≤ gamma_min ≤ 0.9 gamma_target`, and
-//! `gamma_min = 0` when there is no `gamma_target`; `alpha ≥ 0`; `x_min_eig > 0`.
+//! `gamma_min = 0` when there is no `gamma_target`; `alpha ≥ 0`; `x_min_eig > 0`; `condition_bound ≥ 1` when set.
 //!
 //! Every change is recorded as a [`TargetChange`] with its reason and iteration, and every
 //! accepted requirement relaxation as a [`Relaxation`], so that the report can show the
@@ -59,16 +64,19 @@ pub enum TargetField {
     Alpha,
     /// Lower bound on the eigenvalues of X.
     XMinEig,
+    /// Bound κ on cond(X): X ⪯ κ · x_min_eig I.
+    ConditionBound,
 }
 
 impl TargetField {
     /// All fields, in the order [`crate::guard::apply`] processes them (γ_target first,
     /// so that the floor's cap follows it).
-    pub const ALL: [TargetField; 4] = [
+    pub const ALL: [TargetField; 5] = [
         TargetField::GammaTarget,
         TargetField::GammaMin,
         TargetField::Alpha,
         TargetField::XMinEig,
+        TargetField::ConditionBound,
     ];
 
     /// The snake_case name.
@@ -78,6 +86,7 @@ impl TargetField {
             TargetField::GammaMin => "gamma_min",
             TargetField::Alpha => "alpha",
             TargetField::XMinEig => "x_min_eig",
+            TargetField::ConditionBound => "condition_bound",
         }
     }
 }
@@ -171,6 +180,7 @@ pub struct DesignTargets {
     gamma_min: f64,
     alpha: f64,
     x_min_eig: f64,
+    condition_bound: Option<f64>,
     history: Vec<TargetChange>,
     relaxations: Vec<Relaxation>,
 }
@@ -245,6 +255,7 @@ impl DesignTargets {
             gamma_min,
             alpha,
             x_min_eig,
+            condition_bound: None,
             history: Vec::new(),
             relaxations: Vec::new(),
         };
@@ -330,6 +341,7 @@ impl DesignTargets {
             gamma_min: 0.0,
             alpha,
             x_min_eig: X_MIN_EIG_DEFAULT,
+            condition_bound: None,
             history,
             relaxations: Vec::new(),
         }
@@ -360,13 +372,19 @@ impl DesignTargets {
         self.x_min_eig
     }
 
-    /// The value of one knob (`None` only for an unset γ_target).
+    /// Bound κ on cond(X) (`None`: no bound).
+    pub fn condition_bound(&self) -> Option<f64> {
+        self.condition_bound
+    }
+
+    /// The value of one knob (`None` for an unset γ_target or condition bound).
     pub fn get(&self, field: TargetField) -> Option<f64> {
         match field {
             TargetField::GammaTarget => self.gamma_target,
             TargetField::GammaMin => Some(self.gamma_min),
             TargetField::Alpha => Some(self.alpha),
             TargetField::XMinEig => Some(self.x_min_eig),
+            TargetField::ConditionBound => self.condition_bound,
         }
     }
 
@@ -405,6 +423,7 @@ impl DesignTargets {
             TargetField::GammaMin => self.gamma_min = new,
             TargetField::Alpha => self.alpha = new,
             TargetField::XMinEig => self.x_min_eig = new,
+            TargetField::ConditionBound => self.condition_bound = Some(new),
         }
         self.history.push(TargetChange {
             field,

@@ -101,11 +101,12 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
 fn progress_line(it: &s2c::IterationRecord) -> String {
     let f = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.4}"));
     format!(
-        "iteration {}: γ_target {} γ_min {:.4} α {:.4} | {:?} γ_c {} maxReλ {} ‖H_cl‖∞ {} OS {} T_s {} | {} violation(s){}",
+        "iteration {}: γ_target {} γ_min {:.4} α {:.4} κ {} | {:?} γ_c {} maxReλ {} ‖H_cl‖∞ {} OS {} T_s {} | {} violation(s){}",
         it.iteration,
         f(it.targets.gamma_target),
         it.targets.gamma_min,
         it.targets.alpha,
+        f(it.targets.condition_bound),
         it.synthesis,
         f(it.gamma_certified),
         f(it.max_re_eig),

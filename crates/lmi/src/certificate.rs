@@ -50,6 +50,9 @@ pub struct Certificate {
     pub psi_max_eig: f64,
     /// λ_min(X).
     pub x_min_eig: f64,
+    /// λ_max(X). With λ_min(X) it bounds every trajectory of the certified loop:
+    /// V = xᵀX⁻¹x never increases, so ‖x(t)‖ ≤ √(λ_max/λ_min) ‖x(0)‖.
+    pub x_max_eig: f64,
     /// λ_max(He(A X + B Y) + 2 α X), when α is set.
     pub decay_max_eig: Option<f64>,
     /// The LMI checks (Cholesky) passed on the plant the LMI was solved on.
@@ -120,7 +123,7 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
     let (x, y, gamma) = (design.x.as_ref(), design.y.as_ref(), design.gamma);
     let psi_at = |g: f64| psi_matrix(p, x, y, g);
 
-    let (x_min_eig, _) = sym_min_max(x);
+    let (x_min_eig, x_max_eig) = sym_min_max(x);
     let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());
     let x_pd = is_pd(x);
     let neg_pd = |g: f64| is_pd((-psi_at(g)).as_ref());
@@ -187,6 +190,7 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         gamma_certified,
         psi_max_eig,
         x_min_eig,
+        x_max_eig,
         decay_max_eig,
         lmi_checks_passed,
         hinf_recomputed: None,
@@ -197,6 +201,13 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
 }
 
 impl Certificate {
+    /// The state-norm overshoot bound √cond(X) − 1 that the LMI certifies when its checks
+    /// passed (`None` otherwise): max_t ‖x(t)‖/‖x(0)‖ − 1 ≤ √(λ_max(X)/λ_min(X)) − 1.
+    pub fn overshoot_bound(&self) -> Option<f64> {
+        (self.lmi_checks_passed && self.x_min_eig > 0.0)
+            .then(|| (self.x_max_eig / self.x_min_eig).sqrt() - 1.0)
+    }
+
     /// Completes the certificate with the independently recomputed `‖T_zw‖∞` of the
     /// synthesis plant's closed loop `(A + BK, B1, C1 + D12 K, D11)`.
     ///

@@ -53,6 +53,11 @@ pub struct HinfOptions {
     pub gamma_max: Option<f64>,
     /// `X ⪰ x_min_eig · I` (the paper's 0.1).
     pub x_min_eig: f64,
+    /// `X ⪯ x_max_eig · I` (`None`: no bound). With `x_min_eig` it bounds cond(X) by
+    /// κ = x_max_eig / x_min_eig, and with it the transient peak of every trajectory:
+    /// V = xᵀX⁻¹x does not increase (He(A_cl X) ≺ 0 is a block of Ψ ≺ 0), so
+    /// ‖x(t)‖ ≤ √κ · e^(−αt) · ‖x(0)‖ and the state-norm overshoot is at most √κ − 1.
+    pub x_max_eig: Option<f64>,
     /// Strict-inequality margin ε (method.md §2).
     pub strict_margin: f64,
     /// How ε enters the bounded-real-lemma constraint.
@@ -81,6 +86,7 @@ impl Default for HinfOptions {
             gamma_min: None,
             gamma_max: None,
             x_min_eig: 0.1,
+            x_max_eig: None,
             strict_margin: 1e-7,
             margin_scaling: MarginScaling::WithGamma,
             refinements: 6,
@@ -140,6 +146,17 @@ impl HinfOptions {
                 "x_min_eig",
                 format!("must be positive and finite, got {}", self.x_min_eig),
             );
+        }
+        if let Some(hi) = self.x_max_eig {
+            if !(hi.is_finite() && hi > self.x_min_eig) {
+                return bad(
+                    "x_max_eig",
+                    format!(
+                        "must be finite and above x_min_eig = {}, got {hi}",
+                        self.x_min_eig
+                    ),
+                );
+            }
         }
         if !(self.strict_margin.is_finite() && self.strict_margin >= 0.0) {
             return bad(
@@ -439,6 +456,10 @@ impl BrlProblem {
         }
         prob.psd("bounded-real lemma", &lhs, 0.0)?;
         prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
+        if let Some(hi) = opts.x_max_eig {
+            let n = x.shape().0;
+            prob.nsd("X <= x_max I", &x.add(&MatExpr::identity(n, -hi))?, 0.0)?;
+        }
         if let Some(alpha) = opts.decay_rate {
             let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
             let decay = he.add(&x.scale(2.0 * alpha))?;

@@ -498,3 +498,43 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn condition_bound_moves_by_a_factor_three_and_stays_at_least_one() {
+    let req = nn1();
+    let t = DesignTargets::from_requirements(&req);
+    let set = |t: &DesignTargets, v: f64| {
+        let p = Proposal {
+            target_updates: vec![TargetUpdate {
+                field: TargetField::ConditionBound,
+                value: v,
+                reason: "test".into(),
+            }],
+            ..Proposal::default()
+        };
+        apply(t, &p, &req, 2).unwrap()
+    };
+    // The first bound may be any κ ≥ 1.
+    let a = set(&t, 50.0);
+    assert_eq!(a.targets.condition_bound(), Some(50.0));
+    assert!(a.clamped.is_empty() && a.rejected.is_empty());
+    // Then a factor CONDITION_STEP = 3 per iteration, either way.
+    let b = set(&a.targets, 2.0);
+    assert_relative_eq!(
+        b.targets.condition_bound().unwrap(),
+        50.0 / 3.0,
+        max_relative = 1e-12
+    );
+    assert_eq!(b.clamped[0].rule, Rule::ChangeLimit);
+    let c = set(&a.targets, 1000.0);
+    assert_relative_eq!(
+        c.targets.condition_bound().unwrap(),
+        150.0,
+        max_relative = 1e-12
+    );
+    // cond(X) < 1 is impossible: rejected, naming the field.
+    let d = set(&t, 0.5);
+    assert_eq!(d.targets.condition_bound(), None);
+    assert_eq!(d.rejected[0].rule, Rule::NonPositive);
+    assert!(d.rejected[0].detail.contains("condition_bound"));
+}

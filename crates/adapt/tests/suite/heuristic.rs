@@ -226,7 +226,11 @@ fn infeasible_at_the_decay_bound_moves_the_design_alpha_below_it_but_not_the_req
     let i = 2;
     let lim = Band::of(i).unwrap().max_change();
     let o = run(&req, &t, std::slice::from_ref(&fail), fail.clone(), i);
-    assert_relative_eq!(ratio(&o, TargetField::Alpha), 1.0 - lim, max_relative = 1e-12);
+    assert_relative_eq!(
+        ratio(&o, TargetField::Alpha),
+        1.0 - lim,
+        max_relative = 1e-12
+    );
     assert!(o.after.alpha() < req.decay_rate().unwrap().bound());
     assert!(o.after.relaxations().is_empty());
     assert!(o.p.requirement_relaxations.is_empty());
@@ -370,7 +374,9 @@ fn blocked_direction_falls_back() {
     };
     for i in [2, 5] {
         let o = run(&req, &t, &[], m.clone(), i);
-        assert!(ratio(&o, TargetField::Alpha) > 1.0);
+        // Overshoot (high priority) ranks first; with α blocked it bounds cond(X) instead.
+        assert_eq!(o.after.condition_bound(), Some(CONDITION_START));
+        assert!(same(ratio(&o, TargetField::Alpha), 1.0));
         assert!(
             o.p.rationale.contains("decay-rate bound"),
             "{}",
@@ -452,7 +458,33 @@ fn stops() {
     assert!(o.p.target_updates.is_empty());
     // The paper's NN1 iteration 5: only overshoot left (34.2 %), settling 15.9 s and decay
     // 0.31 met, α at the decay bound 0.25, floor at its cap 18: nothing can help.
+    // With cond(X) not yet bounded, the overshoot first bounds it, then tightens it by
+    // a factor 3 per step; at κ = 1 nothing is left.
     let t5 = DesignTargets::new(Some(20.0), 18.0, 0.25, 0.1).unwrap();
+    let m5_ = Measurements {
+        overshoot_worst: 0.342,
+        settling_time_worst: 15.9,
+        max_re_eig: -0.31,
+        gamma: 18.0,
+        ..good()
+    };
+    let o = run(&req, &t5, &[], m5_.clone(), 5);
+    assert_eq!(o.after.condition_bound(), Some(CONDITION_START));
+    let o2 = run(&req, &o.after, &[], m5_, 5);
+    assert_relative_eq!(
+        o2.after.condition_bound().unwrap(),
+        CONDITION_START / 3.0,
+        max_relative = 1e-12
+    );
+    let set_kappa = Proposal {
+        target_updates: vec![TargetUpdate {
+            field: TargetField::ConditionBound,
+            value: 1.0,
+            reason: "test".into(),
+        }],
+        ..Proposal::default()
+    };
+    let t5 = apply(&t5, &set_kappa, &req, 5).unwrap().targets;
     let m5 = Measurements {
         overshoot_worst: 0.342,
         settling_time_worst: 15.9,
