@@ -110,9 +110,10 @@ The user's requirements are fixed. You move the design targets of the LMI synthe
   gamma_min:    the gamma floor, a lower bound on gamma; raising it trades disturbance rejection for calmer transients. It never decreases and stays at most 0.9 gamma_target.
   alpha:        decay rate of the LMI region Re(eig) < -alpha; larger is faster but tends to more overshoot
   x_min_eig:    lower bound on the eigenvalues of the Lyapunov matrix X (conditioning)
+  condition_bound: kappa >= 1, bounds cond(X) <= kappa; it certifies ||x(t)|| <= sqrt(kappa) ||x(0)||, so lowering it reduces the state-norm overshoot at a cost in gamma (none until set; it moves by at most a factor 3 per iteration)
 
 Strategy:
-- Overshoot too high: trade speed for damping by lowering alpha (not below the decay-rate requirement's target - slack); a settling-time requirement may be relaxed by 15-20 % where its priority allows; the gamma floor may rise a little.
+- Overshoot too high: trade speed for damping by lowering alpha (not below the decay-rate requirement's target - slack), or set/lower condition_bound (30 is a loose first bound, 3 a tight one); a settling-time requirement may be relaxed by 15-20 % where its priority allows; the gamma floor may rise a little.
 - Settling time too long or decay rate too low: raise alpha.
 - Poor disturbance rejection: tighten gamma_target by 10-15 %; time-domain requirements may need relaxing.
 - Infeasible or failed synthesis: relax gamma_target by 20-30 % first, then the lowest-priority target.
@@ -122,7 +123,7 @@ Strategy:
 Guardrails (a proposal that breaks one is discarded): every value positive and finite; a knob changes by at most 10 % in iterations 1-3, 20 % in 4-7, 40 % from 8 on (larger steps are clamped); gamma_min never decreases; gamma_target and gamma_min only exist with an h_infinity_norm requirement, alpha only when it is positive; a critical requirement is never relaxed; in total a high-priority requirement may be relaxed by at most 10 %, medium 25 %, low 50 %.
 
 Answer with a single JSON object and nothing else, of this shape:
-{"target_updates": [{"field": "gamma_target" | "gamma_min" | "alpha" | "x_min_eig", "value": <number>, "reason": <string>}],
+{"target_updates": [{"field": "gamma_target" | "gamma_min" | "alpha" | "x_min_eig" | "condition_bound", "value": <number>, "reason": <string>}],
  "requirement_relaxations": [{"requirement": "h_infinity_norm" | "settling_time" | "overshoot" | "decay_rate", "target": <number>, "reason": <string>}],
  "stop": null | "requirements_met" | "no_improvement" | "nothing_to_adjust" | "iteration_limit" | "limitation_identified",
  "rationale": <string>}"#;
@@ -174,11 +175,12 @@ pub fn adapt_messages(r: &AdviceRequest<'_>) -> Result<Vec<Message>, AgentError>
     }
     let t = r.targets;
     u.push_str(&format!(
-        "Current design targets: gamma_target = {}, gamma_min = {}, alpha = {}, x_min_eig = {}\n",
+        "Current design targets: gamma_target = {}, gamma_min = {}, alpha = {}, x_min_eig = {}, condition_bound = {}\n",
         t.gamma_target().map_or("none".to_string(), num),
         num(t.gamma_min()),
         num(t.alpha()),
-        num(t.x_min_eig())
+        num(t.x_min_eig()),
+        t.condition_bound().map_or("none".to_string(), num)
     ));
     for rel in t.relaxations() {
         u.push_str(&format!(
