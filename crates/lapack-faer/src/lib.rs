@@ -51,9 +51,9 @@
 //! features = ["sdp", "blas-src", "lapack-src"] }` (no provider feature on `blas-src` /
 //! `lapack-src`, so they link nothing).
 //!
-//! The crate has no side effects beyond defining these symbols (no global state, no threads, no
-//! output, no build script), so it can be an optional dependency. A crate that offers a system
-//! BLAS instead would write, for example:
+//! The crate has no side effects beyond defining these symbols (no global state but a per-thread
+//! scratch buffer, no threads, no output, no build script), so it can be an optional dependency.
+//! A crate that offers a system BLAS instead would write, for example:
 //!
 //! ```toml
 //! [dependencies]
