@@ -2,7 +2,9 @@
 //! clarabel, recover K), end to end as a user calls it.
 //!
 //! Groups: `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
-//! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = nw = 2, z = [x; u]).
+//! `brl_random` on random plants with nx = 4, 8, 16 (nu = nw = 2, z = [x; u]). nx = 32 is
+//! left out: one solve takes about 130 s and ends in a clarabel NumericalError (see
+//! docs/benchmarks.md).
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -67,7 +69,7 @@ fn bench_random(c: &mut Criterion) {
     let mut g = c.benchmark_group("brl_random");
     g.sample_size(10);
     let opts = HinfOptions::default();
-    for nx in [4, 8, 16, 32] {
+    for nx in [4, 8, 16] {
         let plant = random_plant(nx, 7);
         g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
             bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
