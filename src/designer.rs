@@ -615,12 +615,27 @@ pub fn measurements(status: SynthesisStatus, r: &VerificationReport) -> Measurem
         ),
         None => (r.stable, r.max_re_eig, r.hinf_disturbance, &r.monte_carlo),
     };
+    let mut m = loop_measurements(stable, max_re_eig, r.hinf_tzw, hinf_disturbance, mc);
+    m.synthesis = status;
+    m.gamma = r.gamma_certified.unwrap_or(r.gamma);
+    m
+}
+
+/// Measurements of a loop from its stability, norms and Monte Carlo report, with
+/// γ = ‖T_zw‖∞ (the level of a design without an LMI certificate).
+pub(crate) fn loop_measurements(
+    stable: bool,
+    max_re_eig: f64,
+    hinf_tzw: f64,
+    hinf_disturbance: f64,
+    mc: &s2c_verify::MonteCarloReport,
+) -> Measurements {
     Measurements {
-        synthesis: status,
+        synthesis: SynthesisStatus::Optimal,
         stable,
         max_re_eig,
-        gamma: r.gamma_certified.unwrap_or(r.gamma),
-        hinf_tzw: r.hinf_tzw,
+        gamma: hinf_tzw,
+        hinf_tzw,
         hinf_disturbance,
         settling_time_worst: mc.settling_time.max.unwrap_or(f64::INFINITY),
         settling_time_median: mc.settling_time.median.unwrap_or(f64::INFINITY),

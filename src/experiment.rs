@@ -28,8 +28,7 @@ use s2c_agent::{PlantSummary, RuleBasedInterpreter, SpecInterpreter};
 use s2c_lmi::{hinf_state_feedback, HinfOptions, Synthesis};
 use s2c_lti::{Plant, StateSpace, TimeDomain};
 use s2c_verify::{
-    hinf_norm, monte_carlo, verify_design, HinfNormOptions, MonteCarloOptions, MonteCarloReport,
-    VerifyOptions,
+    hinf_norm, monte_carlo, verify_design, HinfNormOptions, MonteCarloOptions, VerifyOptions,
 };
 use serde::{Deserialize, Serialize};
 
@@ -680,28 +679,6 @@ fn mc_options(v: &VerifyOptions) -> Result<MonteCarloOptions> {
     })
 }
 
-fn mc_measurements(
-    stable: bool,
-    max_re_eig: f64,
-    hinf_tzw: f64,
-    hinf_disturbance: f64,
-    mc: &MonteCarloReport,
-) -> Measurements {
-    Measurements {
-        synthesis: SynthesisStatus::Optimal,
-        stable,
-        max_re_eig,
-        gamma: hinf_tzw,
-        hinf_tzw,
-        hinf_disturbance,
-        settling_time_worst: mc.settling_time.max.unwrap_or(f64::INFINITY),
-        settling_time_median: mc.settling_time.median.unwrap_or(f64::INFINITY),
-        overshoot_worst: mc.overshoot.max,
-        overshoot_median: mc.overshoot.median,
-        not_settled: mc.settling_time.not_settled,
-    }
-}
-
 /// Measurements of a state-feedback gain that has no LMI certificate (LQR–H2): on the
 /// discrete loop with `k_d` for a discrete plant, as for the LMI methods.
 fn state_feedback_measurements(
@@ -737,7 +714,9 @@ fn state_feedback_measurements(
         (f64::INFINITY, f64::INFINITY)
     };
     let mc = monte_carlo(&cl, &mc_options(v)?).map_err(verify_err)?;
-    Ok(mc_measurements(stable, max_re, tzw, hd, &mc))
+    Ok(crate::designer::loop_measurements(
+        stable, max_re, tzw, hd, &mc,
+    ))
 }
 
 /// Measurements of a closed loop with controller states (PID).
@@ -757,7 +736,13 @@ fn loop_measurements(
         f64::INFINITY
     };
     let mc = monte_carlo(cl, &mc_options(v)?).map_err(verify_err)?;
-    Ok(mc_measurements(stable, max_re, tzw, hinf_disturbance, &mc))
+    Ok(crate::designer::loop_measurements(
+        stable,
+        max_re,
+        tzw,
+        hinf_disturbance,
+        &mc,
+    ))
 }
 
 fn verify_err(e: s2c_verify::VerifyError) -> DesignError {

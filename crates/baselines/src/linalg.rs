@@ -4,7 +4,6 @@
 //! # References
 //! - N. J. Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., SIAM, 2002.
 
-use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef, Side};
 
 use crate::error::{BaselineError, Result};
@@ -61,35 +60,7 @@ pub(crate) fn fro(m: MatRef<'_, f64>) -> f64 {
     m.norm_l2()
 }
 
-/// Operator 1-norm (largest absolute column sum).
-pub(crate) fn norm1(m: MatRef<'_, f64>) -> f64 {
-    let mut best = 0.0_f64;
-    for j in 0..m.ncols() {
-        let s: f64 = (0..m.nrows()).map(|i| m[(i, j)].abs()).sum();
-        if s.is_nan() {
-            return f64::NAN;
-        }
-        best = best.max(s);
-    }
-    best
-}
-
-/// `M⁻¹` by LU with partial pivoting and the 1-norm reciprocal condition number
-/// (0 when singular; the inverse must then not be used).
-pub(crate) fn inverse_rcond(m: MatRef<'_, f64>) -> (Mat<f64>, f64) {
-    if m.nrows() == 0 {
-        return (Mat::zeros(0, 0), 1.0);
-    }
-    let inv = m.partial_piv_lu().inverse();
-    let ni = norm1(inv.as_ref());
-    let nm = norm1(m);
-    let rcond = if ni.is_finite() && nm > 0.0 {
-        1.0 / (nm * ni)
-    } else {
-        0.0
-    };
-    (inv, rcond)
-}
+pub(crate) use s2c_lti::linalg::{inverse_rcond, norm1};
 
 /// `(M + Mᵀ)/2`.
 pub(crate) fn symmetrise(m: MatRef<'_, f64>) -> Mat<f64> {

@@ -33,7 +33,7 @@ pub mod discretize;
 pub mod error;
 pub mod expm;
 pub mod json;
-mod linalg;
+pub mod linalg;
 pub mod logm;
 pub mod model;
 

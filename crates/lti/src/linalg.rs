@@ -1,4 +1,5 @@
-//! Small dense helpers shared by the modules of this crate (not public).
+//! Small dense helpers. `norm1` and `inverse_rcond` are public for the other s2c crates
+//! (the CARE solver of `s2c-baselines` uses them); the block helpers are internal.
 //!
 //! Operator 1-norm `‖M‖₁ = max_j Σ_i |m_ij|`, inverse with the exact 1-norm reciprocal
 //! condition number `rcond(M) = 1 / (‖M‖₁ ‖M⁻¹‖₁)`, and block assembly.
@@ -12,7 +13,7 @@ use faer::{Mat, MatRef};
 
 /// Operator 1-norm (largest absolute column sum). faer's `norm_l1` is the entrywise sum,
 /// which is not what the Padé and Tustin thresholds are stated in.
-pub(crate) fn norm1(m: MatRef<'_, f64>) -> f64 {
+pub fn norm1(m: MatRef<'_, f64>) -> f64 {
     let mut best = 0.0_f64;
     for j in 0..m.ncols() {
         let mut s = 0.0;
@@ -31,7 +32,7 @@ pub(crate) fn norm1(m: MatRef<'_, f64>) -> f64 {
 /// `M⁻¹` by LU with partial pivoting, and `rcond₁(M)`. A singular or numerically
 /// singular `M` gives `rcond = 0` (the inverse then holds non-finite entries and must not
 /// be used).
-pub(crate) fn inverse_rcond(m: MatRef<'_, f64>) -> (Mat<f64>, f64) {
+pub fn inverse_rcond(m: MatRef<'_, f64>) -> (Mat<f64>, f64) {
     debug_assert_eq!(m.nrows(), m.ncols());
     if m.nrows() == 0 {
         return (Mat::zeros(0, 0), 1.0);
