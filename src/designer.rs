@@ -483,8 +483,13 @@ impl Designer {
                     (
                         Outcome::Met,
                         format!(
-                            "iteration {} meets every original requirement and its certificate check passed",
-                            rec.iteration
+                            "iteration {} meets every original requirement and {}",
+                            rec.iteration,
+                            if discrete {
+                                "the certificate of its Tustin image holds (the discrete loop is verified, not certified)"
+                            } else {
+                                "its certificate check passed"
+                            }
                         ),
                     )
                 } else if rec.violations.is_empty() {
