@@ -1067,6 +1067,42 @@ fn problem_table(s: &mut String, results: &[MethodResult], reading: TimeReading,
     }
 }
 
+fn pid_table(s: &mut String, results: &[MethodResult], reading: TimeReading) {
+    use std::fmt::Write as _;
+    let rows: Vec<_> = results
+        .iter()
+        .filter(|r| r.reading == reading && r.method == Method::Pid)
+        .filter_map(|r| r.pid.map(|p| (r, p)))
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\n### PID loops (output feedback y₁ → u₁; margins of L = C G₁₁ broken at u₁)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| problem | stable | k_p | k_i | k_d | M_s | M_t | GM | PM (deg) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    for (r, p) in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.problem,
+            if r.success { "yes" } else { "no" },
+            g4(p.kp),
+            g4(p.ki),
+            g4(p.kd),
+            g4(p.sensitivity_peak),
+            g4(p.complementary_peak),
+            g4(p.gain_margin),
+            g4(p.phase_margin_deg)
+        );
+    }
+}
+
 /// `docs/results.md`: our medians beside the paper's, per-problem tables, the HF2D table
 /// and the differences, all from the measured results.
 pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
@@ -1116,6 +1152,7 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
         summary_table(&mut s, &res.summaries, reading, true);
         let _ = writeln!(s, "\n### Per problem\n");
         problem_table(&mut s, &res.results, reading, &PAPER_PROBLEMS);
+        pid_table(&mut s, &res.results, reading);
         let _ = writeln!(s, "\n### Findings ({})\n", reading.as_str());
         findings(&mut s, res, reading);
     }
