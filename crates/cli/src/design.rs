@@ -171,8 +171,8 @@ fn summary(r: &DesignReport) -> String {
         s.push_str(&format!(
             "  RELAXED {}: {} → {} ({})\n",
             x.requirement.name(),
-            x.old,
-            x.new,
+            short(x.old),
+            short(x.new),
             x.reason
         ));
     }
@@ -194,4 +194,10 @@ fn today() -> String {
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
     format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// A value with at most 12 significant digits (relaxation steps like 0.1 · 1.1 print as
+/// 0.11, not 0.11000000000000001).
+fn short(x: f64) -> String {
+    format!("{}", format!("{x:.12e}").parse::<f64>().unwrap_or(x))
 }
