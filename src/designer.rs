@@ -9,7 +9,7 @@
 //!   K_i     = argmin γ  s.t. BRL(γ) ≺ 0, decay α_i, γ_min,i ≤ γ ≤ γ_target,i
 //!   M_i     = Tester(K_i)                                   certificate, ‖·‖∞, Monte Carlo
 //!   V_i     = check(R, M_i)                                 always the ORIGINAL R
-//!   stop if V_i = ∅ (and the certificate holds)
+//!   stop if V_i = ∅ (outcome `met` also needs the certificate to hold)
 //!   P_i     = Advisor(R, T_i, V_i, memory, i + 1)
 //!   T_{i+1} = guardrails(T_i, P_i) then the gamma floor (when enabled)
 //! ```
@@ -75,8 +75,8 @@ pub struct DesignerOptions {
     /// the H∞ requirement is checked on the measured norm). `false` is the paper's loop,
     /// where such an iteration is a synthesis failure. On by default.
     pub resolve_without_gamma_bound: bool,
-    /// Synthesis options. The loop overwrites `gamma_max`, `gamma_min`, `decay_rate`
-    /// and `x_min_eig` with the design targets of each iteration; the rest (margin,
+    /// Synthesis options. The loop overwrites `gamma_max`, `gamma_min`, `decay_rate`,
+    /// `x_min_eig` and `x_max_eig` with the design targets of each iteration; the rest (margin,
     /// refinements, D11, solver settings) is used as given.
     pub synthesis: HinfOptions,
 }
@@ -611,16 +611,23 @@ fn status_of(s: SolveStatus) -> SynthesisStatus {
 /// What the check sees of a verified design: for a discrete plant, the discrete loop
 /// (method.md §3), with `ln ρ / T` in place of max Re λ.
 pub fn measurements(status: SynthesisStatus, r: &VerificationReport) -> Measurements {
-    let (stable, max_re_eig, hinf_disturbance, mc) = match &r.discrete {
+    let (stable, max_re_eig, hinf_tzw, hinf_disturbance, mc) = match &r.discrete {
         Some(d) => (
             d.stable,
             d.spectral_radius.ln() / d.ts,
+            d.hinf_tzw,
             d.hinf_disturbance,
             &d.monte_carlo,
         ),
-        None => (r.stable, r.max_re_eig, r.hinf_disturbance, &r.monte_carlo),
+        None => (
+            r.stable,
+            r.max_re_eig,
+            r.hinf_tzw,
+            r.hinf_disturbance,
+            &r.monte_carlo,
+        ),
     };
-    let mut m = loop_measurements(stable, max_re_eig, r.hinf_tzw, hinf_disturbance, mc);
+    let mut m = loop_measurements(stable, max_re_eig, hinf_tzw, hinf_disturbance, mc);
     m.synthesis = status;
     m.gamma = r.gamma_certified.unwrap_or(r.gamma);
     m
@@ -667,7 +674,7 @@ fn iteration_row(
         gamma: v.map(|v| v.report.gamma),
         gamma_certified: v.and_then(|v| v.report.gamma_certified),
         decay_rate: some(-m.max_re_eig),
-        max_re_eig: v.map(|v| v.report.max_re_eig),
+        max_re_eig: some(m.max_re_eig),
         spectral_radius: v.and_then(|v| v.report.discrete.as_ref().map(|d| d.spectral_radius)),
         hinf_disturbance: some(m.hinf_disturbance),
         hinf_tzw: some(m.hinf_tzw),
@@ -678,7 +685,8 @@ fn iteration_row(
                 .then_some(m.settling_time_worst)
         }),
         not_settled: m.not_settled,
-        certified: v.is_some_and(|v| v.report.certified_image),
+        certified: v.is_some_and(|v| v.report.certified),
+        certified_image: v.is_some_and(|v| v.report.certified_image),
         violations: Vec::new(),
         proposer: None,
         fallback: None,

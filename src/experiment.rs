@@ -562,112 +562,126 @@ fn run_inner(
     };
     let mut res = failed(problem, reading, method, String::new());
     res.note = None;
-    match method {
-        Method::Brl | Method::BrlAlpha => {
-            let o = HinfOptions {
-                gamma_max: Some(row.gamma_req),
-                decay_rate: (method == Method::BrlAlpha).then_some(row.alpha_req),
-                ..HinfOptions::default()
-            };
-            match hinf_state_feedback(&plant, &o) {
-                Err(e) => res.note = Some(format!("synthesis error: {e}")),
-                Ok(Synthesis::NoDesign(info)) => {
-                    res.note = Some(format!("no design: solver status {:?}", info.status))
-                }
-                Ok(Synthesis::Design(d)) => {
-                    let r = verify_design(&plant, &d, &verify)?;
-                    let m = measurements(SynthesisStatus::Optimal, &r);
-                    let gamma = r.gamma_certified.unwrap_or(f64::INFINITY);
-                    fill(&mut res, &row, &m, gamma, &requirements);
-                    res.certified = r.certified;
-                    res.certified_image = r.certified_image;
+    // A numerical failure of one method on one problem is a result of the experiment,
+    // not a reason to stop the suite.
+    let run = |res: &mut MethodResult| -> Result<()> {
+        match method {
+            Method::Brl | Method::BrlAlpha => {
+                let o = HinfOptions {
+                    gamma_max: Some(row.gamma_req),
+                    decay_rate: (method == Method::BrlAlpha).then_some(row.alpha_req),
+                    ..HinfOptions::default()
+                };
+                match hinf_state_feedback(&plant, &o) {
+                    Err(e) => res.note = Some(format!("synthesis error: {e}")),
+                    Ok(Synthesis::NoDesign(info)) => {
+                        res.note = Some(format!("no design: solver status {:?}", info.status))
+                    }
+                    Ok(Synthesis::Design(d)) => {
+                        let r = verify_design(&plant, &d, &verify)?;
+                        let m = measurements(SynthesisStatus::Optimal, &r);
+                        let gamma = r.gamma_certified.unwrap_or(f64::INFINITY);
+                        fill(res, &row, &m, gamma, &requirements);
+                        res.certified = r.certified;
+                        res.certified_image = r.certified_image;
+                    }
                 }
             }
-        }
-        Method::S2cNoFloor | Method::S2cFull => {
-            let report = Designer::builder()
-                .plant(plant.clone())
-                .requirements(requirements.clone())
-                .gamma_floor(method == Method::S2cFull)
-                .max_iterations(opts.max_iterations)
-                .options(crate::DesignerOptions {
-                    max_iterations: opts.max_iterations,
-                    gamma_floor: method == Method::S2cFull,
-                    resolve_without_gamma_bound: true,
-                    monte_carlo: opts.monte_carlo,
-                    hinf: opts.hinf,
-                    synthesis: HinfOptions::default(),
-                })
-                .build()?
-                .run()?;
-            res.iterations = report.iterations.len() as u32;
-            res.relaxations = report.relaxations.len();
-            if let (Some(i), Some(v)) = (report.chosen_iteration, &report.verification) {
-                let m = measurements(SynthesisStatus::Optimal, v);
-                let gamma = v.gamma_certified.unwrap_or(f64::INFINITY);
-                fill(&mut res, &row, &m, gamma, &requirements);
-                let _ = i;
-                res.certified = report.certified;
-                res.certified_image = report.certified_image;
-            } else {
-                res.note = Some(report.outcome_reason.clone());
-            }
-            let first = |skip_os: bool| {
-                report
-                    .iterations
-                    .iter()
-                    .position(|it| {
-                        it.violations.iter().all(|v| {
-                            skip_os && v.metric.requirement() == Some(RequirementKind::Overshoot)
-                        })
+            Method::S2cNoFloor | Method::S2cFull => {
+                let report = Designer::builder()
+                    .plant(plant.clone())
+                    .requirements(requirements.clone())
+                    .gamma_floor(method == Method::S2cFull)
+                    .max_iterations(opts.max_iterations)
+                    .options(crate::DesignerOptions {
+                        max_iterations: opts.max_iterations,
+                        gamma_floor: method == Method::S2cFull,
+                        resolve_without_gamma_bound: true,
+                        monte_carlo: opts.monte_carlo,
+                        hinf: opts.hinf,
+                        synthesis: HinfOptions::default(),
                     })
-                    .map(|p| p as u32 + 1)
-            };
-            res.iterations_to_converge = first(false);
-            res.iterations_to_converge_without_overshoot = first(true);
-            res.converged = res
-                .iterations_to_converge
-                .is_some_and(|n| n <= opts.convergence_iterations);
-            res.converged_without_overshoot = res
-                .iterations_to_converge_without_overshoot
-                .is_some_and(|n| n <= opts.convergence_iterations);
-        }
-        Method::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
-            Err(e) => res.note = Some(format!("LQR–H2 failed: {e}")),
-            Ok(d) => {
-                let synth = s2c_lmi::synthesis::synthesis_plant(&plant)?;
-                let m = state_feedback_measurements(
-                    &plant,
-                    &synth,
-                    d.k.as_ref(),
-                    d.discrete_k.as_ref().map(|k| k.as_ref()),
-                    &verify,
-                )?;
-                let gamma = m.hinf_tzw;
-                fill(&mut res, &row, &m, gamma, &requirements);
+                    .build()?
+                    .run()?;
+                res.iterations = report.iterations.len() as u32;
+                res.relaxations = report.relaxations.len();
+                if let (Some(i), Some(v)) = (report.chosen_iteration, &report.verification) {
+                    let m = measurements(SynthesisStatus::Optimal, v);
+                    let gamma = v.gamma_certified.unwrap_or(f64::INFINITY);
+                    fill(res, &row, &m, gamma, &requirements);
+                    let _ = i;
+                    res.certified = report.certified;
+                    res.certified_image = report.certified_image;
+                } else {
+                    res.note = Some(report.outcome_reason.clone());
+                }
+                let first = |skip_os: bool| {
+                    report
+                        .iterations
+                        .iter()
+                        .position(|it| {
+                            it.violations.iter().all(|v| {
+                                skip_os
+                                    && v.metric.requirement() == Some(RequirementKind::Overshoot)
+                            })
+                        })
+                        .map(|p| p as u32 + 1)
+                };
+                res.iterations_to_converge = first(false);
+                res.iterations_to_converge_without_overshoot = first(true);
+                res.converged = res
+                    .iterations_to_converge
+                    .is_some_and(|n| n <= opts.convergence_iterations);
+                res.converged_without_overshoot = res
+                    .iterations_to_converge_without_overshoot
+                    .is_some_and(|n| n <= opts.convergence_iterations);
             }
-        },
-        Method::Pid => {
-            match s2c_baselines::tune_pid(&plant, &s2c_baselines::PidOptions::default()) {
-                Err(e) => res.note = Some(format!("PID failed: {e}")),
+            Method::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
+                Err(e) => res.note = Some(format!("LQR–H2 failed: {e}")),
                 Ok(d) => {
-                    // A discrete plant is measured on its own loop (the Tustin-discretised
-                    // PID), as for every other method.
-                    let cl = d.discrete_closed_loop.as_ref().unwrap_or(&d.closed_loop);
-                    let m = loop_measurements(cl, d.hinf_disturbance, &verify)?;
-                    fill(&mut res, &row, &m, m.hinf_tzw, &requirements);
-                    res.pid = Some(PidExtras {
-                        kp: d.gains.kp,
-                        ki: d.gains.ki,
-                        kd: d.gains.kd,
-                        sensitivity_peak: d.margins.sensitivity_peak,
-                        complementary_peak: d.margins.complementary_peak,
-                        gain_margin: d.margins.gain_margin,
-                        phase_margin_deg: d.margins.phase_margin_deg,
-                    });
+                    let synth = s2c_lmi::synthesis::synthesis_plant(&plant)?;
+                    let m = state_feedback_measurements(
+                        &plant,
+                        &synth,
+                        d.k.as_ref(),
+                        d.discrete_k.as_ref().map(|k| k.as_ref()),
+                        &verify,
+                    )?;
+                    let gamma = m.hinf_tzw;
+                    fill(res, &row, &m, gamma, &requirements);
+                }
+            },
+            Method::Pid => {
+                match s2c_baselines::tune_pid(&plant, &s2c_baselines::PidOptions::default()) {
+                    Err(e) => res.note = Some(format!("PID failed: {e}")),
+                    Ok(d) => {
+                        // A discrete plant is measured on its own loop (the Tustin-discretised
+                        // PID), as for every other method.
+                        let cl = d.discrete_closed_loop.as_ref().unwrap_or(&d.closed_loop);
+                        let m = loop_measurements(cl, d.hinf_disturbance, &verify)?;
+                        fill(res, &row, &m, m.hinf_tzw, &requirements);
+                        res.pid = Some(PidExtras {
+                            kp: d.gains.kp,
+                            ki: d.gains.ki,
+                            kd: d.gains.kd,
+                            sensitivity_peak: d.margins.sensitivity_peak,
+                            complementary_peak: d.margins.complementary_peak,
+                            gain_margin: d.margins.gain_margin,
+                            phase_margin_deg: d.margins.phase_margin_deg,
+                        });
+                    }
                 }
             }
         }
+        Ok(())
+    };
+    if let Err(e) = run(&mut res) {
+        res = failed(
+            problem,
+            reading,
+            method,
+            format!("{} failed: {e}", method.as_str()),
+        );
     }
     Ok(res)
 }
@@ -1270,12 +1284,18 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
         );
         let _ = writeln!(
             s,
-            "- **Where s2c does better than the paper reports.** S2C (full) stabilises {} with every design's certificate re-checked ({} certified, Tustin images counted for discrete plants); its median ‖H_cl‖ is {} of BRL's (paper: 92.5 %) and its median DecaySat {} (paper: 120 %). Single-shot BRL+α is infeasible on {} of the problems at α_req; the loop recovers them by moving its design targets (the re-solve without the γ bound and the decay target), never the requirements.",
+            "- **Where s2c does better than the paper reports.** S2C (full) stabilises {} with every design's certificate re-checked ({} certified, Tustin images counted for discrete plants); its median ‖H_cl‖ is {} of BRL's (paper: 92.5 %) and its median DecaySat {} (paper: 120 %). Single-shot BRL+α is infeasible on {} of the problems at α_req; the loop recovers them by moving its design targets (the re-solve without the γ bound, the decay target and the conditioning bound κ). {}",
             pct(f.success),
             pct(f.certified),
             pct(f.hinf_cl_vs_brl),
             pct(f.decay_sat),
-            pct(1.0 - b.success)
+            pct(1.0 - b.success),
+            match of(Method::S2cFull).map(|r| r.relaxations).sum::<usize>() {
+                0 => "No requirement was relaxed.".to_string(),
+                n => format!(
+                    "It also relaxed requirements {n} time(s) in total (iterations 8+, within each priority's allowance); every relaxation is in the run's report, and convergence above is still counted against the original values."
+                ),
+            }
         );
     }
     let lqr_bad: Vec<_> = of(Method::LqrH2).filter(|r| !r.success).collect();

@@ -129,13 +129,13 @@ pub struct IterationRecord {
     pub gamma_certified: Option<f64>,
     /// The loop's decay rate (continuous: −max Re λ; discrete: −ln ρ / T).
     pub decay_rate: Option<f64>,
-    /// max Re λ(A + B K) (of the continuous image for a discrete plant).
+    /// max Re λ(A + B K); for a discrete plant ln ρ / T of the loop K_d closes.
     pub max_re_eig: Option<f64>,
     /// Spectral radius of the discrete loop, for a discrete plant.
     pub spectral_radius: Option<f64>,
     /// ‖H_cl‖∞ = ‖C1 (sI − A_cl)⁻¹ B1‖∞ (discrete-time norm for a discrete plant).
     pub hinf_disturbance: Option<f64>,
-    /// Recomputed ‖T_zw‖∞ of the synthesis plant's loop.
+    /// Recomputed ‖T_zw‖∞ (the discrete-time norm of the K_d loop for a discrete plant).
     pub hinf_tzw: Option<f64>,
     /// Worst Monte Carlo overshoot (fraction).
     pub overshoot_worst: Option<f64>,
@@ -143,8 +143,10 @@ pub struct IterationRecord {
     pub settling_worst: Option<f64>,
     /// Monte Carlo trials that did not settle within the horizon.
     pub not_settled: usize,
-    /// The certificate check passed (for a discrete plant: on its Tustin image).
+    /// Certified for the user's plant (never for a discrete plant designed through Tustin).
     pub certified: bool,
+    /// The certificate holds on the synthesis plant (the Tustin image when discrete).
+    pub certified_image: bool,
     /// Violations of the original requirements.
     pub violations: Vec<Violation>,
     /// Who proposed the next targets (`None` when the loop stopped here).
@@ -398,7 +400,13 @@ impl DesignReport {
                 num(it.hinf_disturbance),
                 num(it.overshoot_worst.map(|o| 100.0 * o)).to_string() + " %",
                 ts,
-                if it.certified { "yes" } else { "no" },
+                if it.certified {
+                    "yes"
+                } else if it.certified_image {
+                    "image"
+                } else {
+                    "no"
+                },
                 viol,
                 next,
                 if changes.is_empty() {

@@ -119,6 +119,10 @@ fn every_bundled_problem_runs_and_never_overclaims() {
         if *name == "DIS5" {
             // method.md §3: a Tustin design is never `certified`, only its image.
             assert!(!report.certified);
+            assert!(
+                report.iterations.iter().all(|it| !it.certified),
+                "a row of DIS5 claims certified"
+            );
             let d = report
                 .verification
                 .as_ref()

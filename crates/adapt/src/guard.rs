@@ -162,6 +162,8 @@ pub struct Applied {
 
 /// The largest factor by which the condition bound κ may move in one iteration.
 pub const CONDITION_STEP: f64 = 3.0;
+/// The smallest condition bound κ: X ⪯ κ x_min I needs κ > 1 to leave X any room.
+pub const CONDITION_MIN: f64 = 1.01;
 
 fn within(old: f64, v: f64, limit: f64) -> bool {
     (v - old).abs() <= limit * old * (1.0 + CHANGE_TOLERANCE)
@@ -323,12 +325,14 @@ fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: f64, iteration: u32)
             (new, rule)
         }
         TargetField::ConditionBound => {
-            if v < 1.0 {
+            if v < CONDITION_MIN {
                 return reject_target(
                     out,
                     u,
                     Rule::NonPositive,
-                    format!("{field} = {v} must be at least 1 (cond(X) ≥ 1)"),
+                    format!(
+                        "{field} = {v} must be at least {CONDITION_MIN} (cond(X) ≥ 1, and κ = 1 leaves X no room)"
+                    ),
                 );
             }
             // κ acts on a log scale (the overshoot bound is √κ − 1), so it moves by at

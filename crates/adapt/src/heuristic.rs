@@ -15,7 +15,7 @@
 //!   decay bound is the decay-rate requirement's `target − slack` (0 without one). The
 //!   paper also "increases γ slightly"; here the gamma floor does that.
 //!   When α is already at that bound, bound the conditioning of X instead:
-//!   cond(X) ≤ κ with κ = [`CONDITION_START`] at first, then κ ← max(κ / 3, 1), or the
+//!   cond(X) ≤ κ with κ = [`CONDITION_START`] at first, then κ ← max(κ / 3, 1.01), or the
 //!   geometric mean of κ and the largest κ that already had no design (a bisection in
 //!   log κ; it stops within 5 % of that κ). Since
 //!   V = xᵀX⁻¹x never increases, ‖x(t)‖ ≤ √κ ‖x(0)‖: this is the time-domain shaping
@@ -58,7 +58,7 @@
 use crate::check::{Metric, Severity, Violation};
 use crate::error::{AdaptError, Result};
 use crate::floor::{gamma_floor, transient_severity};
-use crate::guard::CONDITION_STEP;
+use crate::guard::{CONDITION_MIN, CONDITION_STEP};
 use crate::memory::DesignMemory;
 use crate::proposal::{Proposal, RelaxationRequest, StopReason, TargetUpdate};
 use crate::requirements::{Priority, Requirements};
@@ -219,8 +219,10 @@ impl Ctx<'_> {
     ) -> std::result::Result<TargetUpdate, String> {
         let (value, what) = match self.targets.condition_bound() {
             None => (CONDITION_START, "bound".to_string()),
-            Some(k) if k <= 1.0 => {
-                return Err(format!("{why}: {blocked}; cond(X) is already bounded by 1"))
+            Some(k) if k <= CONDITION_MIN => {
+                return Err(format!(
+                    "{why}: {blocked}; cond(X) is already bounded by {CONDITION_MIN}"
+                ))
             }
             // Below a κ that had no design, bisect in log κ instead of stepping past it.
             Some(k) => match self.kappa_failed.filter(|f| *f < k) {
@@ -233,7 +235,10 @@ impl Ctx<'_> {
                     (k * f).sqrt(),
                     format!("tighten κ {k} (κ = {f} had no design) →"),
                 ),
-                None => ((k / CONDITION_STEP).max(1.0), format!("tighten κ {k} →")),
+                None => (
+                    (k / CONDITION_STEP).max(CONDITION_MIN),
+                    format!("tighten κ {k} →"),
+                ),
             },
         };
         Ok(TargetUpdate {
@@ -337,11 +342,15 @@ impl HeuristicAdapter {
                 ),
             ));
         }
-        let kappa_failed = memory
-            .iter()
-            .filter(|r| !r.has_design())
-            .filter_map(|r| r.targets.condition_bound())
-            .fold(None, |m: Option<f64>, k| Some(m.map_or(k, |m| m.max(k))));
+        // Only failures below the current κ bound the next step from below.
+        let kappa_failed = targets.condition_bound().and_then(|cur| {
+            memory
+                .iter()
+                .filter(|r| !r.has_design())
+                .filter_map(|r| r.targets.condition_bound())
+                .filter(|k| *k < cur)
+                .fold(None, |m: Option<f64>, k| Some(m.map_or(k, |m| m.max(k))))
+        });
         let ctx = Ctx {
             requirements,
             targets,

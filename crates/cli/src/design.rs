@@ -78,7 +78,9 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     if let Some(path) = &args.report {
         output::file(path, &report.to_markdown())?;
     }
-    if let (Some(lang), Some(dir)) = (language, &args.out) {
+    if report.controller.is_none() && language.is_some() {
+        eprintln!("no controller to emit: {}", report.outcome_reason);
+    } else if let (Some(lang), Some(dir)) = (language, &args.out) {
         let artifact = controller_artifact(&report, &today()).map_err(CliError::Design)?;
         let files = s2c::codegen::emit(&artifact, lang).map_err(|e| CliError::Design(e.into()))?;
         s2c::codegen::write_files(&files, dir).map_err(|e| CliError::Design(e.into()))?;

@@ -46,11 +46,15 @@ pub struct SuiteArgs {
     markdown: Option<PathBuf>,
 }
 
+/// A comma-separated list, trimmed, without empty or repeated items (first wins).
 fn list(s: &str) -> Vec<String> {
-    s.split(',')
-        .map(|p| p.trim().to_string())
-        .filter(|p| !p.is_empty())
-        .collect()
+    let mut out: Vec<String> = Vec::new();
+    for p in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        if !out.iter().any(|q| q == p) {
+            out.push(p.to_string());
+        }
+    }
+    out
 }
 
 pub fn run(args: SuiteArgs) -> Result<(), CliError> {
@@ -96,7 +100,13 @@ pub fn run(args: SuiteArgs) -> Result<(), CliError> {
         methods,
         options: Default::default(),
     };
-    let bar = ProgressBar::new(jobs(&spec).len() as u64);
+    let n_jobs = jobs(&spec).len();
+    if n_jobs == 0 {
+        return Err(CliError::Usage(
+            "no job to run: the HF2D problems are run under the as-stated reading only".into(),
+        ));
+    }
+    let bar = ProgressBar::new(n_jobs as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),

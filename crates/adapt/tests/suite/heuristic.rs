@@ -459,7 +459,7 @@ fn stops() {
     // The paper's NN1 iteration 5: only overshoot left (34.2 %), settling 15.9 s and decay
     // 0.31 met, α at the decay bound 0.25, floor at its cap 18: nothing can help.
     // With cond(X) not yet bounded, the overshoot first bounds it, then tightens it by
-    // a factor 3 per step; at κ = 1 nothing is left.
+    // a factor 3 per step; at κ = CONDITION_MIN nothing is left.
     let t5 = DesignTargets::new(Some(20.0), 18.0, 0.25, 0.1).unwrap();
     let m5_ = Measurements {
         overshoot_worst: 0.342,
@@ -479,7 +479,7 @@ fn stops() {
     let set_kappa = Proposal {
         target_updates: vec![TargetUpdate {
             field: TargetField::ConditionBound,
-            value: 1.0,
+            value: CONDITION_MIN,
             reason: "test".into(),
         }],
         ..Proposal::default()
