@@ -33,7 +33,8 @@ use faer::prelude::ReborrowMut;
 use faer::{Mat, MatRef, Par};
 
 use crate::util::{
-    dim, guard_info, mat_mut, mat_ref, parse_uplo, read, read_char, usable, with_scratch, write,
+    dim, guard_info, mat_mut, mat_ref, parse_uplo, read, read_char, usable, with_scratch,
+    workspace_query, write,
 };
 
 /// `info` for a faer iteration that did not converge (LAPACK: "internal error" / "did not
@@ -822,17 +823,11 @@ unsafe fn gesdd(
         Some(v) if v >= 1 && !((wa && v < n) || (ws && v < k) || (wo && m >= n && v < n)) => v,
         _ => return -10,
     };
-    let lwork = match unsafe { read(lwork) } {
-        Some(v) if v == -1 || v >= 1 => v,
-        _ => return -12,
-    };
-    if lwork == -1 {
-        if work.is_null() {
-            return -11;
-        }
-        // SAFETY: non-null; at least one element by LAPACK's contract.
-        unsafe { *work = 1.0 };
-        return 0;
+    // SAFETY: pointers as the caller's LAPACK contract states.
+    match unsafe { workspace_query(lwork, work, 12, 11) } {
+        Err(info) => return info,
+        Ok(true) => return 0,
+        Ok(false) => {}
     }
     let (m, n, k, lda, ldu, ldvt) = (dim(m), dim(n), dim(k), dim(lda), dim(ldu), dim(ldvt));
     if m == 0 || n == 0 {
@@ -1007,17 +1002,11 @@ unsafe fn gesvd(
         Some(v) if v >= 1 && !((jv == Some(b'A') && v < n) || (jv == Some(b'S') && v < k)) => v,
         _ => return -11,
     };
-    let lwork = match unsafe { read(lwork) } {
-        Some(v) if v == -1 || v >= 1 => v,
-        _ => return -13,
-    };
-    if lwork == -1 {
-        if work.is_null() {
-            return -12;
-        }
-        // SAFETY: non-null; at least one element by LAPACK's contract.
-        unsafe { *work = 1.0 };
-        return 0;
+    // SAFETY: pointers as the caller's LAPACK contract states.
+    match unsafe { workspace_query(lwork, work, 13, 12) } {
+        Err(info) => return info,
+        Ok(true) => return 0,
+        Ok(false) => {}
     }
     let (m, n, k, lda, ldu, ldvt) = (dim(m), dim(n), dim(k), dim(lda), dim(ldu), dim(ldvt));
     if m == 0 || n == 0 {

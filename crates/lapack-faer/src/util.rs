@@ -70,6 +70,33 @@ pub(crate) unsafe fn read<T: Copy>(p: *const T) -> Option<T> {
     }
 }
 
+/// The `lwork` argument of a routine with a workspace query (`lwork = −1`), numbered
+/// `lwork_arg` and with `work` numbered `work_arg` in the Fortran signature. Returns
+/// `Err(info)` for a bad argument, `Ok(true)` when the call was a query (answered with a
+/// minimal size of 1: the routines here allocate their own scratch), `Ok(false)` otherwise.
+///
+/// # Safety
+/// `lwork` is null or readable; `work` is null or writable for one `f64`.
+pub(crate) unsafe fn workspace_query(
+    lwork: *const i32,
+    work: *mut f64,
+    lwork_arg: i32,
+    work_arg: i32,
+) -> Result<bool, i32> {
+    match unsafe { read(lwork) } {
+        Some(-1) => {
+            if work.is_null() {
+                return Err(-work_arg);
+            }
+            // SAFETY: non-null; at least one element by LAPACK's contract.
+            unsafe { *work = 1.0 };
+            Ok(true)
+        }
+        Some(v) if v >= 1 => Ok(false),
+        _ => Err(-lwork_arg),
+    }
+}
+
 /// Writes an output scalar if the pointer is non-null.
 ///
 /// # Safety

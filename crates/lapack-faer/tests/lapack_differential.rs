@@ -958,3 +958,37 @@ fn null_pointers_are_illegal_arguments_not_crashes() {
         s2c_lapack_faer::dsyrk_(&l, &t, &n, &n, &one, null(), &lda, &zero, null_mut(), &lda);
     }
 }
+
+/// The SVD drivers' workspace argument, as LAPACK defines it: `lwork = −1` is a query
+/// that writes a size into `work[0]` and leaves A untouched; `lwork = 0` is argument
+/// 12 (dgesdd) or 13 (dgesvd) in error.
+#[test]
+fn svd_workspace_query_and_bad_lwork() {
+    let (m, n) = (3, 2);
+    let a0 = vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let mut a = a0.clone();
+    let (mut s, mut u, mut vt) = (vec![0.0; 2], vec![0.0; 6], vec![0.0; 4]);
+    let mut work = vec![f64::NAN; 1];
+    let mut iwork = vec![0; 16];
+    let info = dgesdd(
+        b'S', m, n, &mut a, m, &mut s, &mut u, m, &mut vt, n, &mut work, -1, &mut iwork,
+    );
+    assert_eq!(info, 0);
+    assert!(work[0] >= 1.0);
+    assert_eq!(a, a0);
+    let info = dgesdd(
+        b'S', m, n, &mut a, m, &mut s, &mut u, m, &mut vt, n, &mut work, 0, &mut iwork,
+    );
+    assert_eq!(info, -12);
+    let mut work = vec![f64::NAN; 1];
+    let info = dgesvd(
+        b'S', b'S', m, n, &mut a, m, &mut s, &mut u, m, &mut vt, n, &mut work, -1,
+    );
+    assert_eq!(info, 0);
+    assert!(work[0] >= 1.0);
+    assert_eq!(a, a0);
+    let info = dgesvd(
+        b'S', b'S', m, n, &mut a, m, &mut s, &mut u, m, &mut vt, n, &mut work, 0,
+    );
+    assert_eq!(info, -13);
+}
