@@ -55,6 +55,12 @@ pub struct Certificate {
     pub x_max_eig: f64,
     /// λ_max(He(A X + B Y) + 2 α X), when α is set.
     pub decay_max_eig: Option<f64>,
+    /// The rounding-error floor of the checks: each matrix must stay positive definite
+    /// after this is subtracted from its diagonal, since a bare f64 Cholesky can succeed
+    /// by chance when the entries are large (X ≈ 1e7, Y ≈ 1e9 on NN3 re-centred) and the
+    /// eigenvalue tested is tiny. It is `4 (m + 1) u` times the Frobenius size of the
+    /// products that form the matrix.
+    pub rounding_floor: f64,
     /// The LMI checks (Cholesky) passed on the plant the LMI was solved on.
     pub lmi_checks_passed: bool,
     /// The recomputed ‖T_zw‖∞ of the synthesis plant's closed loop, once supplied.
@@ -77,6 +83,25 @@ fn sym_min_max(m: MatRef<'_, f64>) -> (f64, f64) {
 
 fn is_pd(m: MatRef<'_, f64>) -> bool {
     m.llt(Side::Lower).is_ok()
+}
+
+fn frobenius(m: MatRef<'_, f64>) -> f64 {
+    m.norm_l2()
+}
+
+/// Whether `m − floor·I` factors: `m ≻ 0` with room for the rounding errors of forming
+/// and factoring it in f64.
+fn is_pd_above(m: MatRef<'_, f64>, floor: f64) -> bool {
+    let n = m.nrows();
+    is_pd(Mat::from_fn(n, n, |i, j| m[(i, j)] - if i == j { floor } else { 0.0 }).as_ref())
+}
+
+/// A bound on the rounding error of a computed `m × m` matrix whose entries are sums of
+/// products of size `scale` (Frobenius norms), and of its Cholesky factorisation:
+/// `4 (m + 1) u · scale`. Below it, a successful factorisation proves nothing (at
+/// cond(X) ≈ 1e16 a Cholesky of −Ψ can pass by chance).
+fn rounding_floor(m: usize, scale: f64) -> f64 {
+    4.0 * (m as f64 + 1.0) * f64::EPSILON * scale
 }
 
 /// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, for the plant's A, B1, B, C1, D11 and
@@ -125,13 +150,22 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
 
     let (x_min_eig, x_max_eig) = sym_min_max(x);
     let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());
-    let x_pd = is_pd(x);
-    let neg_pd = |g: f64| is_pd((-psi_at(g)).as_ref());
+    let x_pd = is_pd_above(x, rounding_floor(x.nrows(), frobenius(x)));
+    // The size of the products in Ψ: He(AX + BY), C1 X + D12 Y, and the constant blocks.
+    let products = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
+        + frobenius(p.c1()) * frobenius(x)
+        + frobenius(p.d12()) * frobenius(y)
+        + frobenius(p.b1())
+        + frobenius(p.d11());
+    let psi_order = x.nrows() + p.b1().ncols() + p.c1().nrows();
+    let psi_floor = |g: f64| rounding_floor(psi_order, products + 2.0 * g.abs());
+    let neg_pd = |g: f64| is_pd_above((-psi_at(g)).as_ref(), psi_floor(g));
+    let mut floor = psi_floor(gamma);
 
     let mut reasons = Vec::new();
     if !x_pd {
         reasons.push(format!(
-            "X is not positive definite (λ_min = {x_min_eig:.3e})"
+            "X is not positive definite with room for rounding (λ_min = {x_min_eig:.3e})"
         ));
     }
     let gamma_certified = if !(x_pd && gamma.is_finite() && gamma > 0.0) {
@@ -157,7 +191,8 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         } else {
             reasons.push(format!(
                 "−Ψ is not positive definite for any γ′ ≤ γ·(1 + {GAMMA_SEARCH_FACTOR:e}) \
-                 (λ_max(Ψ) at γ = {psi_max_eig:.3e})"
+                 with room {:.3e} for rounding (λ_max(Ψ) at γ = {psi_max_eig:.3e})",
+                psi_floor(hi0)
             ));
             None
         }
@@ -171,9 +206,14 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
                 axby[(i, j)] + axby[(j, i)] + 2.0 * alpha * x[(i, j)]
             });
             let (_, max) = sym_min_max(m.as_ref());
-            if !is_pd((-&m).as_ref()) {
+            let scale = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
+                + 2.0 * alpha * frobenius(x);
+            let decay_floor = rounding_floor(n, scale);
+            floor = floor.max(decay_floor);
+            if !is_pd_above((-&m).as_ref(), decay_floor) {
                 reasons.push(format!(
-                    "the decay-rate LMI He(AX + BY) + 2αX ≺ 0 fails (λ_max = {max:.3e})"
+                    "the decay-rate LMI He(AX + BY) + 2αX ≺ 0 fails (λ_max = {max:.3e}, \
+                     rounding floor {decay_floor:.3e})"
                 ));
             }
             Some(max)
@@ -192,6 +232,7 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         x_min_eig,
         x_max_eig,
         decay_max_eig,
+        rounding_floor: floor,
         lmi_checks_passed,
         hinf_recomputed: None,
         certified_image: false,

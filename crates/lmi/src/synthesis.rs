@@ -21,6 +21,17 @@
 //! the discrete poles at the Tustin images of the continuous ones. Its γ bounds the image
 //! only, which [`crate::certificate`] reports.
 //!
+//! # Where the optimum is not attained
+//!
+//! On NN3 and AC4 (and mildly NN1, HE1, HF2D14) the infimum of γ lies at X, Y → ∞, so
+//! an interior-point method stops where its Newton systems lose accuracy, at a γ that
+//! depends on rounding. The synthesis then re-solves the same LMI in the state
+//! coordinates `x = R x̂` of its last point (`R Rᵀ = X₀`, Cholesky): each constraint
+//! `F ⪰ 0` becomes the congruence `Tᵀ F T` with `T = diag(R⁻ᵀ, I)`, margins included, so
+//! the feasible set is unchanged while the last point becomes X̂ = I. One step is bounded
+//! by `X ⪯ 10 X₀`, so that the point stays within what an f64 re-check can decide, and a
+//! step is kept only when its certified level is lower ([`HinfOptions::recentrings`]).
+//!
 //! # References
 //! - P. Gahinet and P. Apkarian, *A linear matrix inequality approach to H∞ control*,
 //!   Int. J. Robust Nonlinear Control 4(4), 1994.
@@ -72,6 +83,16 @@ pub struct HinfOptions {
     /// violation, and so on; the best-certified attempt is returned, and the
     /// design records the margin used.
     pub refinements: u32,
+    /// Re-solves of the same LMI in the state coordinates of the best point so far,
+    /// `x = R x̂` with `R Rᵀ = X₀`, taken while the last point looks stalled (status
+    /// almost optimal, a failed re-check, or cond(X) ≥ 1e4) and kept only when they
+    /// certify a lower γ. Where the optimum is not attained (NN3 and AC4: the infimum lies
+    /// at X, Y → ∞) the interior-point method stops where its Newton systems lose
+    /// accuracy, at a γ that depends on rounding; in the new coordinates the last point is
+    /// X̂ = I and the solver goes on. Every constraint is transformed by congruence,
+    /// margins included, and one step bounds `X ⪯ 10 X₀` so that the point stays within
+    /// what an f64 re-check can decide. `0` gives the plain single solve.
+    pub recentrings: u32,
     /// Include D11 in Ψ. `false` is the paper's Ψ; its result is only certified when the
     /// check with the true D11 passes.
     pub include_d11: bool,
@@ -90,6 +111,7 @@ impl Default for HinfOptions {
             strict_margin: 1e-7,
             margin_scaling: MarginScaling::WithGamma,
             refinements: 6,
+            recentrings: 3,
             include_d11: true,
             solver: SolverSettings::default(),
         }
@@ -223,6 +245,9 @@ pub struct StateFeedbackDesign {
     /// Re-solves with a larger margin that were needed (see
     /// [`HinfOptions::refinements`]).
     pub refinements: u32,
+    /// Re-centrings that improved the point (see [`HinfOptions::recentrings`]); the
+    /// design's X and Y are in the plant's coordinates either way.
+    pub recentrings: u32,
 }
 
 /// The outcome of [`hinf_state_feedback`]: a design, or the solver's reason for none.
@@ -268,23 +293,94 @@ pub fn synthesis_plant(plant: &Plant) -> Result<Plant> {
     }
 }
 
+/// The plant matrices of the LMI, in the plant's state coordinates or in `x = R x̂`.
+struct Coeffs {
+    a: Mat<f64>,
+    b: Mat<f64>,
+    b1: Mat<f64>,
+    c1: Mat<f64>,
+    d12: Mat<f64>,
+    d11: Mat<f64>,
+}
+
+impl Coeffs {
+    fn new(p: &Plant, include_d11: bool, frame: Option<&Frame>) -> Self {
+        let d11 = if include_d11 {
+            p.d11().to_owned()
+        } else {
+            Mat::zeros(p.dims().nz, p.dims().nw)
+        };
+        match frame {
+            None => Self {
+                a: p.a().to_owned(),
+                b: p.b().to_owned(),
+                b1: p.b1().to_owned(),
+                c1: p.c1().to_owned(),
+                d12: p.d12().to_owned(),
+                d11,
+            },
+            Some(f) => Self {
+                a: &f.r_inv * p.a() * &f.r,
+                b: &f.r_inv * p.b(),
+                b1: &f.r_inv * p.b1(),
+                c1: p.c1() * &f.r,
+                d12: p.d12().to_owned(),
+                d11,
+            },
+        }
+    }
+}
+
+/// State coordinates `x = R x̂` with `R Rᵀ = X₀` (R the Cholesky factor of a previous
+/// point's X). In them `X = R X̂ Rᵀ`, `Y = Ŷ Rᵀ`, and every LMI of the module docs is
+/// the congruence `Tᵀ F T` of the original one, `T = diag(R⁻ᵀ, I)`: the same feasible
+/// set, with `X ⪰ x_min I` read as `X̂ ⪰ x_min M` and each margin `ε I` as
+/// `ε diag(M, I)`, where `M = R⁻¹ R⁻ᵀ` (not X₀⁻¹ = R⁻ᵀ R⁻¹).
+struct Frame {
+    r: Mat<f64>,
+    r_inv: Mat<f64>,
+    /// `M = R⁻¹ R⁻ᵀ`.
+    metric: Mat<f64>,
+}
+
+impl Frame {
+    /// `None` when `x0` is not positive definite.
+    fn at(x0: MatRef<'_, f64>) -> Option<Self> {
+        let llt = x0.llt(Side::Lower).ok()?;
+        let r = llt.L().to_owned();
+        let n = r.nrows();
+        let mut r_inv = Mat::<f64>::identity(n, n);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            r.as_ref(),
+            r_inv.as_mut(),
+            faer::Par::Seq,
+        );
+        let metric = &r_inv * r_inv.transpose();
+        let ok = |m: &Mat<f64>| (0..n).all(|j| (0..n).all(|i| m[(i, j)].is_finite()));
+        (ok(&r_inv) && ok(&metric)).then_some(Self { r, r_inv, metric })
+    }
+
+    /// `X = R X̂ Rᵀ` (symmetrised) and `Y = Ŷ Rᵀ`.
+    fn to_plant_coordinates(&self, x_hat: &Mat<f64>, y_hat: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+        let x = &self.r * x_hat * self.r.transpose();
+        let x = Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]));
+        (x, y_hat * self.r.transpose())
+    }
+}
+
 /// `Ψ` of method.md §2 as an affine expression in (X, Y, γ); `d11` may be zero for the
 /// paper's variant.
-fn psi_expr(
-    p: &Plant,
-    x: &MatExpr,
-    y: &MatExpr,
-    gamma: &crate::Scalar,
-    d11: MatRef<'_, f64>,
-) -> Result<MatExpr> {
-    let d = p.dims();
-    let ax_by = x.left_mul(p.a())?.add(&y.left_mul(p.b())?)?;
+fn psi_expr(c: &Coeffs, x: &MatExpr, y: &MatExpr, gamma: &crate::Scalar) -> Result<MatExpr> {
+    let (nw, nz) = (c.b1.ncols(), c.c1.nrows());
+    let ax_by = x.left_mul(c.a.as_ref())?.add(&y.left_mul(c.b.as_ref())?)?;
     let he = ax_by.he()?;
-    let b1 = MatExpr::constant(p.b1());
-    let cz = x.left_mul(p.c1())?.add(&y.left_mul(p.d12())?)?;
-    let gw = gamma.times_identity(d.nw).scale(-1.0);
-    let gz = gamma.times_identity(d.nz).scale(-1.0);
-    let d11 = MatExpr::constant(d11);
+    let b1 = MatExpr::constant(c.b1.as_ref());
+    let cz = x
+        .left_mul(c.c1.as_ref())?
+        .add(&y.left_mul(c.d12.as_ref())?)?;
+    let gw = gamma.times_identity(nw).scale(-1.0);
+    let gz = gamma.times_identity(nz).scale(-1.0);
+    let d11 = MatExpr::constant(c.d11.as_ref());
     MatExpr::sym_block(&[
         vec![Some(&he)],
         vec![Some(&b1.transpose()), Some(&gw)],
@@ -307,14 +403,81 @@ fn psi_expr(
 pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
     opts.validate()?;
     let sp = synthesis_plant(plant)?;
+    let mut best = match attempt(&sp, opts, None)? {
+        Ok(a) => a,
+        Err(info) => return Ok(Synthesis::NoDesign(info)),
+    };
+    let mut rounds = 0;
+    while rounds < opts.recentrings && best.stalled() {
+        rounds += 1;
+        let Some(frame) = Frame::at(best.design.x.as_ref()) else {
+            break;
+        };
+        match attempt(&sp, opts, Some(&frame))? {
+            Ok(mut next) if next.beats(&best) => {
+                next.design.recentrings = rounds;
+                best = next;
+            }
+            // No progress in the new coordinates: the earlier point stands.
+            _ => break,
+        }
+    }
+    finish(plant, best.design)
+}
+
+/// What the best point of one [`attempt`] proves.
+struct Attempt {
+    design: StateFeedbackDesign,
+    /// The Cholesky re-check passed.
+    passes: bool,
+    /// The certified level γ_c (∞ when none).
+    certified: f64,
+    /// λ_max(X) / λ_min(X).
+    x_condition: f64,
+}
+
+/// cond(X) above which the point is taken as stalled toward X → ∞ (re-centring pays).
+const STALL_CONDITION: f64 = 1e4;
+/// How far one re-centring may move: `X ⪯ τ X₀`.
+const RECENTRE_STEP: f64 = 10.0;
+
+impl Attempt {
+    /// Ranks by what a point proves: a passing re-check first, then the lowest γ_c.
+    fn beats(&self, other: &Attempt) -> bool {
+        (self.passes, -self.certified) > (other.passes, -other.certified)
+    }
+
+    /// The solver stopped short (almost optimal, a failed re-check) or ran X toward
+    /// infinity: signs that the same LMI in re-centred coordinates gets further.
+    fn stalled(&self) -> bool {
+        !self.passes
+            || self.design.solve.status == crate::SolveStatus::AlmostOptimal
+            || self.x_condition.is_nan()
+            || self.x_condition >= STALL_CONDITION
+    }
+}
+
+/// Solves the LMI in the coordinates `frame`, with the re-check, polish and margin
+/// re-solves of [`HinfOptions::refinements`]; the best point, or the solver's reason for
+/// none.
+fn attempt(
+    sp: &Plant,
+    opts: &HinfOptions,
+    frame: Option<&Frame>,
+) -> Result<std::result::Result<Attempt, SolveInfo>> {
     let mut eps = opts.strict_margin;
     let mut refinements = 0;
-    // The best attempt so far and its rank: (LMI re-check passes, certified excess).
-    let mut best: Option<(StateFeedbackDesign, bool, f64)> = None;
+    let mut best: Option<Attempt> = None;
     let mut polish_gain: Option<Mat<f64>> = None;
     let mut last_violation = 0.0_f64;
     loop {
-        let lmi = BrlProblem::new(&sp, opts, eps, polish_gain.as_ref().map(|k| k.as_ref()))?;
+        let lmi = BrlProblem::new(
+            sp,
+            opts,
+            eps,
+            polish_gain.as_ref().map(|k| k.as_ref()),
+            frame,
+        )?;
         let sol = lmi.problem.solve(&opts.solver)?;
         let polished = polish_gain.take();
         if !sol.info.status.has_solution() {
@@ -326,22 +489,27 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
                 continue;
             }
             // A re-solve with a larger margin that fails keeps the earlier point.
-            return match best {
-                Some((design, _, _)) => finish(plant, design),
-                None => Ok(Synthesis::NoDesign(sol.info)),
-            };
+            return Ok(best.ok_or(sol.info));
         }
-        let xm = sol.symmetric(lmi.x);
-        let (k, ym) = match (polished, lmi.y) {
-            (Some(k), _) => {
+        let x_hat = sol.symmetric(lmi.x);
+        let y_hat = match lmi.y {
+            Some(yv) => sol.full(yv),
+            None => Mat::zeros(0, 0),
+        };
+        let (xm, y_free) = match frame {
+            None => (x_hat, y_hat),
+            Some(f) if lmi.y.is_some() => f.to_plant_coordinates(&x_hat, &y_hat),
+            Some(f) => {
+                let n = x_hat.nrows();
+                f.to_plant_coordinates(&x_hat, &Mat::zeros(0, n))
+            }
+        };
+        let (k, ym) = match polished {
+            Some(k) => {
                 let y = &k * &xm;
                 (k, y)
             }
-            (None, Some(yv)) => {
-                let y = sol.full(yv);
-                (gain_from(xm.as_ref(), y.as_ref())?, y)
-            }
-            (None, None) => unreachable!("Y is a variable unless a gain is fixed"),
+            None => (gain_from(xm.as_ref(), y_free.as_ref())?, y_free),
         };
         let was_polish = lmi.y.is_none();
         let design = StateFeedbackDesign {
@@ -357,6 +525,7 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
             solve: sol.info,
             strict_margin_used: eps,
             refinements,
+            recentrings: 0,
         };
         let cert = check_certificate(&design)?;
         let excess = cert
@@ -368,31 +537,30 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
             MarginScaling::WithGamma => 1.0 + design.gamma.max(0.0),
             MarginScaling::Absolute => 1.0,
         };
-        let violation = cert
+        let violation = (cert
             .psi_max_eig
             .max(cert.decay_max_eig.unwrap_or(f64::NEG_INFINITY))
+            + cert.rounding_floor)
             .max(0.0)
             / scale;
         if !was_polish {
             last_violation = violation;
         }
-        // A passing point is final: it is reported at the level it proves (`finish`).
-        let done = passes;
-        // Rank attempts by what they prove: a passing re-check first, then the lowest
-        // certified level γ_c = γ (1 + excess).
-        let certified = design.gamma * (1.0 + excess);
-        let better = best
-            .as_ref()
-            .is_none_or(|(b, p, e)| (passes, -certified) > (*p, -(b.gamma * (1.0 + *e))));
         let next_gain = design.k.clone();
-        if better {
-            best = Some((design, passes, excess));
+        let current = Attempt {
+            certified: design.gamma * (1.0 + excess),
+            x_condition: cert.x_max_eig / cert.x_min_eig,
+            design,
+            passes,
+        };
+        if best.as_ref().is_none_or(|b| current.beats(b)) {
+            best = Some(current);
         }
+        // A passing point is final: it is reported at the level it proves (`finish`).
         // The paper-faithful Ψ (no D11) is re-checked with the true D11, so a failure
         // there is a property of the formulation, not of solver accuracy.
-        if done || !opts.include_d11 || refinements >= opts.refinements {
-            let (design, _, _) = best.expect("at least one attempt was recorded");
-            return finish(plant, design);
+        if passes || !opts.include_d11 || refinements >= opts.refinements {
+            return Ok(Ok(best.expect("at least one attempt was recorded")));
         }
         refinements += 1;
         if !was_polish {
@@ -422,48 +590,88 @@ struct BrlProblem {
 impl BrlProblem {
     /// With `fixed_gain = Some(K)` the same LMI is posed with `Y = K X`: an analysis
     /// problem in (X, γ) for that K, whose solution is also a feasible point of the
-    /// synthesis LMI.
+    /// synthesis LMI. With `frame` the variables are X̂, Ŷ of [`Frame`].
     fn new(
         sp: &Plant,
         opts: &HinfOptions,
         eps: f64,
         fixed_gain: Option<MatRef<'_, f64>>,
+        frame: Option<&Frame>,
     ) -> Result<Self> {
         let d = sp.dims();
+        let c = Coeffs::new(sp, opts.include_d11, frame);
         let mut prob = LmiProblem::new();
         let xv = prob.symmetric(d.nx);
         let x = xv.expr();
-        let (yv, y) = match fixed_gain {
-            Some(k) => (None, x.left_mul(k)?),
-            None => {
+        let (yv, y) = match (fixed_gain, frame) {
+            (Some(k), None) => (None, x.left_mul(k)?),
+            // Y = K X reads Ŷ Rᵀ = K R X̂ Rᵀ, so Ŷ = (K R) X̂.
+            (Some(k), Some(f)) => (None, x.left_mul((k * &f.r).as_ref())?),
+            (None, _) => {
                 let yv = prob.full(d.nu, d.nx);
                 (Some(yv), yv.expr())
             }
         };
         let gamma = prob.scalar();
 
-        let d11 = if opts.include_d11 {
-            sp.d11().to_owned()
-        } else {
-            Mat::zeros(d.nz, d.nw)
-        };
-        let psi = psi_expr(sp, &x, &y, &gamma, d11.as_ref())?;
+        let psi = psi_expr(&c, &x, &y, &gamma)?;
         let m = psi.shape().0;
-        // −Ψ − ε(1+γ) I ⪰ 0, or −Ψ − ε I ⪰ 0.
-        let mut lhs = psi.scale(-1.0).add(&MatExpr::identity(m, -eps))?;
-        if opts.margin_scaling == MarginScaling::WithGamma {
-            lhs = lhs.sub(&gamma.times_identity(m).scale(eps))?;
-        }
-        prob.psd("bounded-real lemma", &lhs, 0.0)?;
-        prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
-        if let Some(hi) = opts.x_max_eig {
-            let n = x.shape().0;
-            prob.nsd("X <= x_max I", &x.add(&MatExpr::identity(n, -hi))?, 0.0)?;
-        }
-        if let Some(alpha) = opts.decay_rate {
-            let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
-            let decay = he.add(&x.scale(2.0 * alpha))?;
-            prob.nsd("decay region", &decay, eps)?;
+        let with_gamma = opts.margin_scaling == MarginScaling::WithGamma;
+        match frame {
+            None => {
+                // −Ψ − ε(1+γ) I ⪰ 0, or −Ψ − ε I ⪰ 0.
+                let mut lhs = psi.scale(-1.0).add(&MatExpr::identity(m, -eps))?;
+                if with_gamma {
+                    lhs = lhs.sub(&gamma.times_identity(m).scale(eps))?;
+                }
+                prob.psd("bounded-real lemma", &lhs, 0.0)?;
+                prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
+                if let Some(hi) = opts.x_max_eig {
+                    prob.nsd("X <= x_max I", &x.add(&MatExpr::identity(d.nx, -hi))?, 0.0)?;
+                }
+                if let Some(alpha) = opts.decay_rate {
+                    let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
+                    let decay = he.add(&x.scale(2.0 * alpha))?;
+                    prob.nsd("decay region", &decay, eps)?;
+                }
+            }
+            Some(f) => {
+                // The congruence of each constraint (see `Frame`).
+                let w = Mat::from_fn(m, m, |i, j| match (i < d.nx, j < d.nx) {
+                    (true, true) => f.metric[(i, j)],
+                    _ if i == j => 1.0,
+                    _ => 0.0,
+                });
+                let mut lhs = psi
+                    .scale(-1.0)
+                    .add(&MatExpr::constant((&w * -eps).as_ref()))?;
+                if with_gamma {
+                    lhs = lhs.sub(&gamma.times(w.as_ref()).scale(eps))?;
+                }
+                prob.psd("bounded-real lemma", &lhs, 0.0)?;
+                let x_lo = MatExpr::constant((&f.metric * -opts.x_min_eig).as_ref());
+                prob.psd("X >= x_min I", &x.add(&x_lo)?, 0.0)?;
+                if let Some(hi) = opts.x_max_eig {
+                    let x_hi = MatExpr::constant((&f.metric * -hi).as_ref());
+                    prob.nsd("X <= x_max I", &x.add(&x_hi)?, 0.0)?;
+                }
+                // The step: X ⪯ τ X₀. Unbounded, the solver runs on toward X, Y → ∞
+                // until its point is below the rounding floor of any check.
+                prob.nsd(
+                    "X <= step X0",
+                    &x.add(&MatExpr::identity(d.nx, -RECENTRE_STEP))?,
+                    0.0,
+                )?;
+                if let Some(alpha) = opts.decay_rate {
+                    let he = x
+                        .left_mul(c.a.as_ref())?
+                        .add(&y.left_mul(c.b.as_ref())?)?
+                        .he()?;
+                    let margin = MatExpr::constant((&f.metric * eps).as_ref());
+                    let decay = he.add(&x.scale(2.0 * alpha))?.add(&margin)?;
+                    prob.nsd("decay region", &decay, 0.0)?;
+                }
+            }
         }
         if let Some(g) = opts.gamma_min {
             prob.scalar_ge(&gamma.expr(), g)?;
@@ -510,4 +718,80 @@ pub fn gain_from(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Result<Mat<f64>> {
     // X Kᵀ = Yᵀ.
     let kt = llt.solve(y.transpose());
     Ok(kt.transpose().to_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The LMI posed in another frame is the same LMI: on REA2 (a tight reference
+    /// problem) with α, the optimum in the coordinates of X₀ = 3 X* (a full Cholesky
+    /// factor; the step bound X ⪯ 10 X₀ is inactive there) equals the plain optimum, and
+    /// so does the polish with K fixed, to 1e-5: the agreement the bundled reference
+    /// calls tight (solver tolerances in other scalings; seen 1.6e-6).
+    #[test]
+    fn a_frame_changes_coordinates_not_the_problem() {
+        let plant = s2c_lti::compleib::plant("REA2").unwrap();
+        let opts = HinfOptions {
+            decay_rate: Some(0.39),
+            ..HinfOptions::default()
+        };
+        let solve = |fixed: Option<MatRef<'_, f64>>, frame: Option<&Frame>| {
+            let lmi = BrlProblem::new(&plant, &opts, 1e-7, fixed, frame).unwrap();
+            let sol = lmi.problem.solve(&opts.solver).unwrap();
+            assert_eq!(sol.info.status, crate::SolveStatus::Optimal);
+            let x = sol.symmetric(lmi.x);
+            let y = lmi.y.map_or_else(|| Mat::zeros(0, 4), |v| sol.full(v));
+            (sol.scalar(lmi.gamma), x, y)
+        };
+        let (g_plain, x_star, y_star) = solve(None, None);
+        let frame = Frame::at((&x_star * 3.0).as_ref()).unwrap();
+        // The frame's factor is full, so every coefficient block is transformed.
+        assert!(frame.r[(3, 0)].abs() > 1e-6);
+        let (g_frame, x_hat, y_hat) = solve(None, Some(&frame));
+        assert!(
+            ((g_frame - g_plain) / g_plain).abs() < 1e-5,
+            "{g_frame} vs {g_plain}"
+        );
+        // The point, back in plant coordinates, passes the independent check there.
+        let (x, y) = frame.to_plant_coordinates(&x_hat, &y_hat);
+        let k = gain_from(x.as_ref(), y.as_ref()).unwrap();
+        let design = StateFeedbackDesign {
+            k: k.clone(),
+            gamma: g_frame,
+            gamma_solver: g_frame,
+            x,
+            y,
+            decay_rate: opts.decay_rate,
+            include_d11: true,
+            synthesis_plant: plant.clone(),
+            discrete: None,
+            solve: SolveInfo {
+                status: crate::SolveStatus::Optimal,
+                iterations: 0,
+                seconds: 0.0,
+            },
+            strict_margin_used: 1e-7,
+            refinements: 0,
+            recentrings: 0,
+        };
+        let cert = check_certificate(&design).unwrap();
+        assert!(cert.lmi_checks_passed, "{:?}", cert.reason);
+        assert!(cert.gamma_certified.unwrap() <= g_frame * (1.0 + 1e-6));
+
+        // The analysis LMI of a fixed gain, in both frames.
+        let k_star = gain_from(x_star.as_ref(), y_star.as_ref()).unwrap();
+        let (p_plain, _, _) = solve(Some(k_star.as_ref()), None);
+        let (p_frame, _, _) = solve(Some(k_star.as_ref()), Some(&frame));
+        assert!(
+            ((p_frame - p_plain) / p_plain).abs() < 1e-5,
+            "polish {p_frame} vs {p_plain}"
+        );
+    }
+
+    #[test]
+    fn no_frame_at_an_indefinite_point() {
+        assert!(Frame::at(faer::mat![[1.0, 0.0], [0.0, -1.0]].as_ref()).is_none());
+        assert!(Frame::at(faer::mat![[f64::NAN]].as_ref()).is_none());
+    }
 }

@@ -83,23 +83,6 @@ fn compare(name: &str, mode: &str, ours: f64, certified: f64, reference: f64) ->
     compare_with(name, mode, ours, certified, reference, 1e-3)
 }
 
-/// Known gaps on `upper_bound` problems with a decay region, where the reference value is
-/// itself unreliable. Each is still certified (checked above); only its distance to the
-/// reference is allowed to exceed 1e-3, up to the stated bound.
-///
-/// - NN3 has D12 = 0: control is free in z, so the optimum is not attained (Y grows
-///   without bound), the reference Clarabel runs end `optimal_inaccurate`, and without α
-///   SCS lands a factor 3 below Clarabel (1.72 against 5.51). Our certified level is up to
-///   30 % above the reference's uncertified value.
-/// - AC4 at T_s = 5 (D11 ≠ 0, 60–160 interior-point iterations): 0.15 % above.
-const KNOWN_GAPS: [(&str, &str, f64); 5] = [
-    ("NN3", "5", 0.30),
-    ("NN3", "10", 0.03),
-    ("NN3", "16", 0.03),
-    ("NN3", "20", 0.10),
-    ("AC4", "5", 0.005),
-];
-
 fn compare_with(
     name: &str,
     mode: &str,
@@ -170,12 +153,8 @@ fn brl_with_decay_rate_matches_reference() {
             if let Some(d) = out.design() {
                 let gc = check_design(&format!("{name} T_s={ts}"), d, Some(alpha));
                 let want = entry["gamma"].as_f64().unwrap();
-                let tol = KNOWN_GAPS
-                    .iter()
-                    .find(|(n, t, _)| *n == name && t.parse::<f64>().ok() == Some(ts))
-                    .map_or(1e-3, |g| g.2);
                 let label = format!("{name} T_s={ts}");
-                failures.extend(compare_with(&label, mode, d.gamma, gc, want, tol));
+                failures.extend(compare(&label, mode, d.gamma, gc, want));
             }
         }
     }
