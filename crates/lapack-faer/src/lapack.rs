@@ -104,7 +104,7 @@ unsafe fn potrf(uplo: *const c_char, n: *const i32, a: *mut f64, lda: *const i32
     if a.is_null() {
         return -3;
     }
-    if cfg!(feature = "small-kernels") && n <= SMALL {
+    if crate::small_kernels() && n <= SMALL {
         // SAFETY: A is an n×n column-major array with leading dimension lda ≥ n.
         return unsafe { small_potrf(upper, n, a, lda) };
     }
@@ -589,7 +589,7 @@ unsafe fn syevr(
     if !all_finite(av, true) {
         return -5;
     }
-    if cfg!(feature = "small-kernels") && !wantz && n <= SMALL {
+    if crate::small_kernels() && !wantz && n <= SMALL {
         // Eigenvalues only (clarabel's step length and margins): plain loops.
         let mut ev = [0.0_f64; SMALL];
         if small_eigvals(av, &mut ev).is_none() {

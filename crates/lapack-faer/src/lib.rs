@@ -98,14 +98,15 @@
 //! clarabel calls these routines with the same small sizes every iteration), after argument
 //! checking as in LAPACK. Any `lwork`/`liwork ≥ 1` is accepted.
 //!
-//! # Cargo feature `small-kernels` (off by default)
+//! # Small-order kernels (on by default, per thread)
 //!
-//! Replaces faer, for orders n ≤ 16, in `dpotrf_` (unblocked Cholesky, LAPACK's DPOTF2 order)
-//! and in `dsyevr_` with `jobz` = N (Householder tridiagonalisation and implicit QL). These
-//! take a fraction of the instructions of faer's blocked algorithms at the sizes of clarabel's
-//! PSD cones, with the same backward-error bounds (tested against the same references), but
-//! they round differently, and clarabel's iterates on ill-posed problems (unattained optima)
-//! depend on rounding; so the default build keeps faer's results bit for bit.
+//! For orders n ≤ 16, `dpotrf_` runs an unblocked Cholesky (LAPACK's DPOTF2 order) and
+//! `dsyevr_` with `jobz` = N a Householder tridiagonalisation and implicit QL, instead of
+//! faer. At the sizes of clarabel's PSD cones they take a fraction of the instructions of
+//! faer's blocked algorithms, with the same backward-error bounds (tested against the same
+//! references). They round differently, so clarabel's iterates differ in the last digits;
+//! [`set_small_kernels`]`(false)` restores faer's path on the calling thread (the tests run
+//! both).
 //!
 //! Differences from reference LAPACK that callers may notice: the input matrix `A` of
 //! `dsyevr_`, `dgesdd_` and `dgesvd_` is left unchanged (LAPACK leaves it destroyed, so no caller
@@ -155,6 +156,27 @@ mod util;
 
 pub use blas::{dgemm_, dsyr2k_, dsyrk_};
 pub use lapack::{dgesdd_, dgesvd_, dpotrf_, dpotrs_, dsyevr_};
+
+thread_local! {
+    static SMALL_KERNELS: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+}
+
+/// Chooses, for the calling thread, between the small-order kernels (`true`, the default)
+/// and faer for orders n ≤ 16 in `dpotrf_` and eigenvalue-only `dsyevr_` (crate docs).
+///
+/// ```
+/// s2c_lapack_faer::set_small_kernels(false);
+/// assert!(!s2c_lapack_faer::small_kernels());
+/// s2c_lapack_faer::set_small_kernels(true);
+/// ```
+pub fn set_small_kernels(on: bool) {
+    SMALL_KERNELS.with(|c| c.set(on));
+}
+
+/// Whether the calling thread uses the small-order kernels (see [`set_small_kernels`]).
+pub fn small_kernels() -> bool {
+    SMALL_KERNELS.with(std::cell::Cell::get)
+}
 
 /// `info` value reported by a LAPACK routine when its body panicked (a bug in this crate).
 ///

@@ -56,10 +56,23 @@ fn factor_as_l(a: &ColMat, upper: bool) -> ColMat {
     })
 }
 
+/// Runs `f` with the small-order kernels on, then off: the crate's two paths for n ≤ 16.
+fn both_kernels(f: fn()) {
+    for on in [true, false] {
+        s2c_lapack_faer::set_small_kernels(on);
+        f();
+    }
+    s2c_lapack_faer::set_small_kernels(true);
+}
+
 // ---------------------------------------------------------------- potrf / potrs
 
 #[test]
 fn potrf_factors_and_leaves_other_triangle_bit_identical() {
+    both_kernels(potrf_factors_and_leaves_other_triangle_bit_identical_on_this_path);
+}
+
+fn potrf_factors_and_leaves_other_triangle_bit_identical_on_this_path() {
     let mut seed = 10;
     for uplo in [b'U', b'L'] {
         let upper = uplo == b'U';
@@ -97,6 +110,10 @@ fn potrf_factors_and_leaves_other_triangle_bit_identical() {
 
 #[test]
 fn potrf_reports_order_of_first_non_positive_leading_minor() {
+    both_kernels(potrf_reports_order_of_first_non_positive_leading_minor_on_this_path);
+}
+
+fn potrf_reports_order_of_first_non_positive_leading_minor_on_this_path() {
     let mut seed = 50;
     for uplo in [b'U', b'L'] {
         for n in [1usize, 4, 9, 40] {
@@ -335,6 +352,10 @@ fn scaled(a: &ColMat, s: f64) -> ColMat {
 
 #[test]
 fn syevr_eigenvalues_only_all_orders_scales_and_ranges() {
+    both_kernels(syevr_eigenvalues_only_all_orders_scales_and_ranges_on_this_path);
+}
+
+fn syevr_eigenvalues_only_all_orders_scales_and_ranges_on_this_path() {
     // jobz = N runs plain loops (tridiagonalisation + QL) up to n = 16 and faer above, so
     // orders 1..=19 cover both, against cyclic Jacobi with the backward-error tolerance of
     // the module docs. Scales 1e±150 check that squares neither overflow nor underflow.
@@ -379,6 +400,10 @@ fn syevr_eigenvalues_only_all_orders_scales_and_ranges() {
 
 #[test]
 fn syevr_eigenvalues_only_structured_cases() {
+    both_kernels(syevr_eigenvalues_only_structured_cases_on_this_path);
+}
+
+fn syevr_eigenvalues_only_structured_cases_on_this_path() {
     // Zero, diagonal (already tridiagonal, no reflector), a graded matrix and repeated
     // eigenvalues: analytic values or Jacobi, same tolerance as above.
     for n in [4, 9, 16] {
@@ -416,6 +441,10 @@ fn syevr_eigenvalues_only_structured_cases() {
 
 #[test]
 fn syevr_repeated_eigenvalues() {
+    both_kernels(syevr_repeated_eigenvalues_on_this_path);
+}
+
+fn syevr_repeated_eigenvalues_on_this_path() {
     // diag(1, 1, 1, 2, 2, 3) rotated by a symmetric orthogonal reflector H = I − 2vvᵀ/vᵀv.
     let n = 6;
     let d = [1.0, 1.0, 1.0, 2.0, 2.0, 3.0];
@@ -463,6 +492,10 @@ fn syevr_index_and_value_ranges() {
 
 #[test]
 fn syevr_identity_and_single_element() {
+    both_kernels(syevr_identity_and_single_element_on_this_path);
+}
+
+fn syevr_identity_and_single_element_on_this_path() {
     let mut a = ColMat::from_fn(5, 5, 5, |i, j| f64::from(u8::from(i == j)));
     let e = syevr(b'V', b'A', b'U', &mut a, 0.0, 0.0, 0, 0, 0);
     assert!(e.w.iter().all(|&x| (x - 1.0).abs() <= 1e-15));
