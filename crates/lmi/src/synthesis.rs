@@ -91,7 +91,8 @@ pub struct HinfOptions {
     /// accuracy, at a γ that depends on rounding; in the new coordinates the last point is
     /// X̂ = I and the solver goes on. Every constraint is transformed by congruence,
     /// margins included, and one step bounds `X ⪯ 10 X₀` so that the point stays within
-    /// what an f64 re-check can decide. `0` gives the plain single solve.
+    /// what an f64 re-check can decide. A round that gains less than 1e-3 in γ_c is kept
+    /// but ends the search. `0` gives the plain single solve.
     pub recentrings: u32,
     /// Include D11 in Ψ. `false` is the paper's Ψ; its result is only certified when the
     /// check with the true D11 passes.
@@ -416,7 +417,12 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
         match attempt(&sp, opts, Some(&frame))? {
             Ok(mut next) if next.beats(&best) => {
                 next.design.recentrings = rounds;
+                // A small gain is kept but ends the search: each round is a full solve.
+                let small = best.passes && next.certified > best.certified * (1.0 - RECENTRE_GAIN);
                 best = next;
+                if small {
+                    break;
+                }
             }
             // No progress in the new coordinates: the earlier point stands.
             _ => break,
@@ -440,6 +446,8 @@ struct Attempt {
 const STALL_CONDITION: f64 = 1e4;
 /// How far one re-centring may move: `X ⪯ τ X₀`.
 const RECENTRE_STEP: f64 = 10.0;
+/// The relative gain in γ_c below which re-centring stops.
+const RECENTRE_GAIN: f64 = 1e-3;
 
 impl Attempt {
     /// Ranks by what a point proves: a passing re-check first, then the lowest γ_c.
