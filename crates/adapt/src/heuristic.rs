@@ -505,9 +505,11 @@ impl HeuristicAdapter {
                 continue;
             }
             let reason = format!(
-                "iterations 8+: feasibility over optimality; {kind} violated in the last {n} designs, relax {cur} → {new} ({} priority allows {} % in total)",
+                "iterations 8+: feasibility over optimality; {kind} violated in the last {n} designs, relax {} → {} ({} priority allows {} % in total)",
+                significant(cur),
+                significant(new),
                 req.priority().as_str(),
-                allowance * 100.0
+                significant(allowance * 100.0)
             );
             notes.push(reason.clone());
             out.push(RelaxationRequest {
@@ -698,4 +700,23 @@ fn floor_can_rise(
         iteration,
     )
     .is_ok_and(|f| f.value > targets.gamma_min())
+}
+
+/// `x` to 12 significant digits, for messages: 0.1 · 1.1 reads 0.11, not
+/// 0.11000000000000001.
+fn significant(x: f64) -> String {
+    format!("{}", format!("{x:.11e}").parse::<f64>().unwrap_or(x))
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::significant;
+
+    #[test]
+    fn messages_print_values_without_float_noise() {
+        assert_eq!(significant(0.1 * 1.1), "0.11");
+        assert_eq!(significant(0.1 * 100.0), "10");
+        assert_eq!(significant(1.0 / 3.0), "0.333333333333");
+        assert_eq!(significant(18.0), "18");
+    }
 }
