@@ -11,6 +11,10 @@
 //! recomputed ‖T_zw‖∞ and the paper's ‖C1 (sI − A_cl)⁻¹ B1‖∞, H2, Monte Carlo transients
 //! over a horizon of max(20 s, 2.5·T_s) when `--settling-time T_s` is given).
 //!
+//! Where the solver stalls (the optima of NN3 and AC4 are not attained) the LMI is re-solved
+//! in the coordinates of its last point (`--recentrings N`, default 3, 0 for one solve);
+//! the text and the JSON field `resolves` say how many re-solves led to the point.
+//!
 //! A discrete plant is synthesised on its exact Tustin image; the report then also gives
 //! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
 //! (verified, not LMI-certified), and `certified` stays false (method.md §3).
@@ -70,6 +74,10 @@ pub struct SynthArgs {
     /// X ⪰ E·I (default 0.1, as the paper).
     #[arg(long, value_name = "E", allow_negative_numbers = true)]
     x_min_eig: Option<f64>,
+    /// Re-centrings allowed where the solver stalls (default 3; 0: a single solve, as a
+    /// plain CVXPY script would do). See `HinfOptions::recentrings`.
+    #[arg(long, value_name = "N")]
+    recentrings: Option<u32>,
     /// Also run s2c-verify's verification report of the design (stability, recomputed
     /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
     /// values as the string "inf").
@@ -95,6 +103,9 @@ impl SynthArgs {
         o.gamma_max = self.gamma_max;
         if let Some(e) = self.x_min_eig {
             o.x_min_eig = e;
+        }
+        if let Some(n) = self.recentrings {
+            o.recentrings = n;
         }
         o.validate()?;
         Ok(o)
@@ -161,6 +172,17 @@ fn max_re(poles: &[Complex64]) -> f64 {
     poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The re-solves behind a design (`HinfOptions::refinements` and `recentrings`).
+#[derive(Serialize)]
+struct Resolves {
+    /// Margin re-solves and polishes in the attempt that produced the point.
+    refinements: u32,
+    /// Re-centrings kept.
+    recentrings: u32,
+    /// The strict margin ε of the returned point.
+    strict_margin_used: f64,
+}
+
 #[derive(Serialize)]
 struct SynthJson {
     plant: String,
@@ -182,7 +204,10 @@ struct SynthJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     discrete_hinf_norm: Option<Option<f64>>,
     certificate: Option<Certificate>,
+    /// The final solve (re-solves before it are counted in `resolves`).
     solver: SolveInfo,
+    /// Re-solves that led to the returned point (null without a design).
+    resolves: Option<Resolves>,
     /// With `--verify` only: the `VerificationReport`, `{"error": ...}` if it failed, null
     /// without a design.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -243,6 +268,11 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
             discrete_hinf_norm: disc(&|g| g.hinf),
             certificate: design.as_ref().map(|(_, r)| r.cert.clone()),
             solver: info,
+            resolves: design.as_ref().map(|(d, _)| Resolves {
+                refinements: d.refinements,
+                recentrings: d.recentrings,
+                strict_margin_used: d.strict_margin_used,
+            }),
             verification,
         })?;
     } else {
@@ -423,6 +453,14 @@ fn text(
         let _ = writeln!(s, "  no design: the LMI is infeasible or the solver failed");
         return s;
     };
+    if d.refinements > 0 || d.recentrings > 0 {
+        let _ = writeln!(
+            s,
+            "  re-solves: {} re-centring(s), {} margin/polish re-solve(s) (ε = {:.1e}); the \
+             status is the final solve's",
+            d.recentrings, d.refinements, d.strict_margin_used
+        );
+    }
     let c = &r.cert;
     let _ = writeln!(s, "  γ   = {:.10}", d.gamma);
     match c.gamma_certified {

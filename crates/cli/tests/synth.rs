@@ -189,6 +189,7 @@ fn gamma_max_below_the_optimum_is_infeasible_with_exit_1() {
         "certificate",
         "max_re_eig",
         "closed_loop_eigenvalues",
+        "resolves",
     ] {
         assert!(m[key].is_null(), "{key}: {}", m[key]);
     }
@@ -201,6 +202,39 @@ fn gamma_max_below_the_optimum_is_infeasible_with_exit_1() {
     let o = s2c(&["synth", "--compleib", "NN4", "--gamma-max", "0.5"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stdout(&o).contains("no design"), "{}", stdout(&o));
+}
+
+/// NN3's optimum is not attained: the default run re-centres and certifies below the
+/// single solve (`--recentrings 0`), and below the CVXPY + Clarabel reference 5.5116
+/// (brl.json); the gain's closed loop is re-checked by Hamiltonian bisection.
+#[test]
+fn nn3_recentring_certifies_below_the_single_solve() {
+    let level = |m: &Map<String, Value>| f(&m["certificate"]["gamma_certified"]);
+    let single = design_json(&["synth", "--compleib", "NN3", "--recentrings", "0", "--json"]);
+    assert_eq!(single["resolves"]["recentrings"], 0);
+    let m = design_json(&["synth", "--compleib", "NN3", "--json"]);
+    assert_status_has_design(&m);
+    assert!(
+        m["resolves"]["recentrings"].as_u64().unwrap() >= 1,
+        "{}",
+        m["resolves"]
+    );
+    assert!(f(&m["resolves"]["strict_margin_used"]) > 0.0);
+    let (gc, gc_single) = (level(&m), level(&single));
+    assert!(gc < gc_single, "{gc} vs single solve {gc_single}");
+    assert!(gc < 5.511_647_404_121_887, "{gc}");
+    let k = matrix(&m["K"]);
+    let p = compleib::plant("NN3").unwrap();
+    let cl = p.closed_loop(k.as_ref()).unwrap();
+    let opts = HinfNormOptions {
+        method: HinfMethod::Bisection,
+        ..HinfNormOptions::default()
+    };
+    let norm = hinf_norm(&cl, &opts).unwrap().value;
+    assert!(norm <= gc * (1.0 + 1e-8), "‖T_zw‖∞ = {norm} > γ_c = {gc}");
+    // The text says how the point was reached.
+    let o = s2c(&["synth", "--compleib", "NN3"]);
+    assert!(stdout(&o).contains("re-centring(s)"), "{}", stdout(&o));
 }
 
 /// A bad-input run: exit code 2, nothing on stdout, one `error:` line on stderr.
