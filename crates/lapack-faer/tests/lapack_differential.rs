@@ -1025,3 +1025,28 @@ fn svd_workspace_query_and_bad_lwork() {
     );
     assert_eq!(info, -13);
 }
+
+#[test]
+fn the_switch_selects_another_path() {
+    // Same input on both paths: the eigenvalues agree to the backward-error tolerance of
+    // the module docs, and their bits differ somewhere, so the switch is not ignored
+    // (the two algorithms round differently; seed chosen once, deterministic).
+    let full = random_sym(12, 12, &mut rng(77));
+    let run = |on: bool| {
+        s2c_lapack_faer::set_small_kernels(on);
+        let mut a = full.clone();
+        let e = syevr(b'N', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
+        s2c_lapack_faer::set_small_kernels(true);
+        e.w[..12].to_vec()
+    };
+    let (small, faer) = (run(true), run(false));
+    let tol = 1e-13 * 12.0 * frob(&full);
+    assert!(small.iter().zip(&faer).all(|(x, y)| (x - y).abs() <= tol));
+    assert!(
+        small
+            .iter()
+            .zip(&faer)
+            .any(|(x, y)| x.to_bits() != y.to_bits()),
+        "both settings gave bit-identical eigenvalues: {small:?}"
+    );
+}

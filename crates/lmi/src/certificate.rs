@@ -59,7 +59,8 @@ pub struct Certificate {
     /// after this is subtracted from its diagonal, since a bare f64 Cholesky can succeed
     /// by chance when the entries are large (X ≈ 1e7, Y ≈ 1e9 on NN3 re-centred) and the
     /// eigenvalue tested is tiny. It is `4 (m + 1) u` times the Frobenius size of the
-    /// products that form the matrix.
+    /// products that form the matrix: a heuristic of the size of the first-order error
+    /// bounds, not a proof.
     pub rounding_floor: f64,
     /// The LMI checks (Cholesky) passed on the plant the LMI was solved on.
     pub lmi_checks_passed: bool,
@@ -96,10 +97,12 @@ fn is_pd_above(m: MatRef<'_, f64>, floor: f64) -> bool {
     is_pd(Mat::from_fn(n, n, |i, j| m[(i, j)] - if i == j { floor } else { 0.0 }).as_ref())
 }
 
-/// A bound on the rounding error of a computed `m × m` matrix whose entries are sums of
-/// products of size `scale` (Frobenius norms), and of its Cholesky factorisation:
-/// `4 (m + 1) u · scale`. Below it, a successful factorisation proves nothing (at
-/// cond(X) ≈ 1e16 a Cholesky of −Ψ can pass by chance).
+/// The rounding-error floor of a computed `m × m` matrix whose entries are sums of
+/// products of size `scale` (Frobenius norms, the γ blocks by their trace), and of its
+/// Cholesky factorisation: `4 (m + 1) u · scale`. A heuristic of the size of the
+/// first-order error bounds (Higham, *Accuracy and Stability of Numerical Algorithms*,
+/// §3.5 and Thm 10.3), with a factor 4 of room, not a proven bound. Below it a successful
+/// factorisation proves nothing (at cond(X) ≈ 1e16 a Cholesky of −Ψ can pass by chance).
 fn rounding_floor(m: usize, scale: f64) -> f64 {
     4.0 * (m as f64 + 1.0) * f64::EPSILON * scale
 }
@@ -157,8 +160,10 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         + frobenius(p.d12()) * frobenius(y)
         + frobenius(p.b1())
         + frobenius(p.d11());
+    let gamma_blocks = (p.b1().ncols() + p.c1().nrows()) as f64;
     let psi_order = x.nrows() + p.b1().ncols() + p.c1().nrows();
-    let psi_floor = |g: f64| rounding_floor(psi_order, products + 2.0 * g.abs());
+    // The −γ I blocks enter by their trace: Cholesky's backward error scales with tr(−Ψ).
+    let psi_floor = |g: f64| rounding_floor(psi_order, products + gamma_blocks * g.abs());
     let neg_pd = |g: f64| is_pd_above((-psi_at(g)).as_ref(), psi_floor(g));
     let mut floor = psi_floor(gamma);
 

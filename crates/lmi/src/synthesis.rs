@@ -31,6 +31,8 @@
 //! the feasible set is unchanged while the last point becomes X̂ = I. One step is bounded
 //! by `X ⪯ 10 X₀`, so that the point stays within what an f64 re-check can decide, and a
 //! step is kept only when its certified level is lower ([`HinfOptions::recentrings`]).
+//! A first solve that ends in a numerical failure (the iterates ran off toward X → ∞) is
+//! retried once with `X ⪯ 1e6 x_min I`, a compact LMI whose solutions solve the original.
 //!
 //! # References
 //! - P. Gahinet and P. Apkarian, *A linear matrix inequality approach to H∞ control*,
@@ -406,15 +408,33 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
     let sp = synthesis_plant(plant)?;
     let mut best = match attempt(&sp, opts, None)? {
         Ok(a) => a,
+        // A numerical failure is not a verdict on feasibility: where the optimum is not
+        // attained the iterates can run off toward X → ∞ until the Newton systems break
+        // down (NN3 with OpenBLAS). The same LMI with X ⪯ 1e6 x_min I is compact, and its
+        // solutions are solutions of the original, which re-centring then improves.
+        Err(info)
+            if info.status == crate::SolveStatus::NumericalError && opts.x_max_eig.is_none() =>
+        {
+            let compact = HinfOptions {
+                x_max_eig: Some(COMPACT_RESTART * opts.x_min_eig),
+                ..opts.clone()
+            };
+            match attempt(&sp, &compact, None)? {
+                Ok(a) => a,
+                Err(_) => return Ok(Synthesis::NoDesign(info)),
+            }
+        }
         Err(info) => return Ok(Synthesis::NoDesign(info)),
     };
     let mut rounds = 0;
-    while rounds < opts.recentrings && best.stalled() {
+    // The paper's Ψ without D11 fails the true-D11 check by formulation, not by stalling.
+    while opts.include_d11 && rounds < opts.recentrings && best.stalled() {
         rounds += 1;
         let Some(frame) = Frame::at(best.design.x.as_ref()) else {
             break;
         };
-        match attempt(&sp, opts, Some(&frame))? {
+        // A failure in this optional step (solver error, singular X) keeps the design.
+        match attempt(&sp, opts, Some(&frame)).unwrap_or_else(|_| Err(best.design.solve)) {
             Ok(mut next) if next.beats(&best) => {
                 next.design.recentrings = rounds;
                 // A small gain is kept but ends the search: each round is a full solve.
@@ -446,6 +466,8 @@ struct Attempt {
 const STALL_CONDITION: f64 = 1e4;
 /// How far one re-centring may move: `X ⪯ τ X₀`.
 const RECENTRE_STEP: f64 = 10.0;
+/// `X ⪯ COMPACT_RESTART · x_min I` for the restart after a numerical failure.
+const COMPACT_RESTART: f64 = 1e6;
 /// The relative gain in γ_c below which re-centring stops.
 const RECENTRE_GAIN: f64 = 1e-3;
 
@@ -517,7 +539,13 @@ fn attempt(
                 let y = &k * &xm;
                 (k, y)
             }
-            None => (gain_from(xm.as_ref(), y_free.as_ref())?, y_free),
+            // The certificate is checked at (X, K X): the point the deployed K induces,
+            // not the solver's Y, which differs from K X by the rounding of Y X⁻¹.
+            None => {
+                let k = gain_from(xm.as_ref(), y_free.as_ref())?;
+                let y = &k * &xm;
+                (k, y)
+            }
         };
         let was_polish = lmi.y.is_none();
         let design = StateFeedbackDesign {
@@ -536,27 +564,24 @@ fn attempt(
             recentrings: 0,
         };
         let cert = check_certificate(&design)?;
-        let excess = cert
-            .gamma_certified
-            .map_or(f64::INFINITY, |gc| gc / design.gamma - 1.0);
         let passes = cert.lmi_checks_passed;
         // The largest violation of the LMIs at the returned point, in units of ε.
         let scale = match opts.margin_scaling {
             MarginScaling::WithGamma => 1.0 + design.gamma.max(0.0),
             MarginScaling::Absolute => 1.0,
         };
-        let violation = (cert
-            .psi_max_eig
-            .max(cert.decay_max_eig.unwrap_or(f64::NEG_INFINITY))
-            + cert.rounding_floor)
-            .max(0.0)
-            / scale;
+        // Ψ's margin is ε·scale, the decay region's plain ε: each violation (with the
+        // check's rounding floor) in its own units.
+        let floor = cert.rounding_floor;
+        let violation = ((cert.psi_max_eig + floor) / scale)
+            .max(cert.decay_max_eig.map_or(f64::NEG_INFINITY, |m| m + floor))
+            .max(0.0);
         if !was_polish {
             last_violation = violation;
         }
         let next_gain = design.k.clone();
         let current = Attempt {
-            certified: design.gamma * (1.0 + excess),
+            certified: cert.gamma_certified.unwrap_or(f64::INFINITY),
             x_condition: cert.x_max_eig / cert.x_min_eig,
             design,
             passes,
@@ -733,8 +758,8 @@ mod tests {
     use super::*;
 
     /// The LMI posed in another frame is the same LMI: on REA2 (a tight reference
-    /// problem) with α, the optimum in the coordinates of X₀ = 3 X* (a full Cholesky
-    /// factor; the step bound X ⪯ 10 X₀ is inactive there) equals the plain optimum, and
+    /// problem) with α, the optimum in the coordinates of an ill-conditioned X₀ (a full
+    /// Cholesky factor; the step bound X ⪯ 10 X₀ is inactive) equals the plain optimum, and
     /// so does the polish with K fixed, to 1e-5: the agreement the bundled reference
     /// calls tight (solver tolerances in other scalings; seen 1.6e-6).
     #[test]
@@ -744,16 +769,22 @@ mod tests {
             decay_rate: Some(0.39),
             ..HinfOptions::default()
         };
-        let solve = |fixed: Option<MatRef<'_, f64>>, frame: Option<&Frame>| {
-            let lmi = BrlProblem::new(&plant, &opts, 1e-7, fixed, frame).unwrap();
+        let solve_eps = |eps: f64, fixed: Option<MatRef<'_, f64>>, frame: Option<&Frame>| {
+            let lmi = BrlProblem::new(&plant, &opts, eps, fixed, frame).unwrap();
             let sol = lmi.problem.solve(&opts.solver).unwrap();
             assert_eq!(sol.info.status, crate::SolveStatus::Optimal);
             let x = sol.symmetric(lmi.x);
             let y = lmi.y.map_or_else(|| Mat::zeros(0, 4), |v| sol.full(v));
             (sol.scalar(lmi.gamma), x, y)
         };
+        let solve = |fixed, frame| solve_eps(1e-7, fixed, frame);
         let (g_plain, x_star, y_star) = solve(None, None);
-        let frame = Frame::at((&x_star * 3.0).as_ref()).unwrap();
+        // X₀ = 3 X* + 1e6 v vᵀ: X* ⪯ 10 X₀ still, and cond(X₀) ≈ 1e6, so a margin or an
+        // x_min bound transformed with the wrong matrix (ε I for ε M, or X₀⁻¹ for M)
+        // would move γ by far more than the tolerance.
+        let v = [0.5, 0.5, -0.5, 0.5];
+        let x0 = Mat::from_fn(4, 4, |i, j| 3.0 * x_star[(i, j)] + 1e6 * v[i] * v[j]);
+        let frame = Frame::at(x0.as_ref()).unwrap();
         // The frame's factor is full, so every coefficient block is transformed.
         assert!(frame.r[(3, 0)].abs() > 1e-6);
         let (g_frame, x_hat, y_hat) = solve(None, Some(&frame));
@@ -761,7 +792,9 @@ mod tests {
             ((g_frame - g_plain) / g_plain).abs() < 1e-5,
             "{g_frame} vs {g_plain}"
         );
-        // The point, back in plant coordinates, passes the independent check there.
+        // The point, back in plant coordinates, passes the independent check there, at a
+        // level within the same 1e-5 (the solver's residual, relative to the frame's
+        // data, grows by up to cond(X₀) on the way back: seen γ_c = γ (1 + 2.6e-6)).
         let (x, y) = frame.to_plant_coordinates(&x_hat, &y_hat);
         let k = gain_from(x.as_ref(), y.as_ref()).unwrap();
         let design = StateFeedbackDesign {
@@ -785,7 +818,11 @@ mod tests {
         };
         let cert = check_certificate(&design).unwrap();
         assert!(cert.lmi_checks_passed, "{:?}", cert.reason);
-        assert!(cert.gamma_certified.unwrap() <= g_frame * (1.0 + 1e-6));
+        let gc = cert.gamma_certified.unwrap();
+        assert!(
+            gc <= g_frame * (1.0 + 1e-5),
+            "γ_c = {gc}, γ = {g_frame}: {cert:?}"
+        );
 
         // The analysis LMI of a fixed gain, in both frames.
         let k_star = gain_from(x_star.as_ref(), y_star.as_ref()).unwrap();
@@ -794,6 +831,15 @@ mod tests {
         assert!(
             ((p_frame - p_plain) / p_plain).abs() < 1e-5,
             "polish {p_frame} vs {p_plain}"
+        );
+
+        // A large margin makes the decay region's ε M matter too (at 1e-7 the region has
+        // slack in the direction v): ε I there would read ε X₀ ≈ 1e3 in plant coordinates.
+        let (g_plain, _, _) = solve_eps(1e-3, None, None);
+        let (g_frame, _, _) = solve_eps(1e-3, None, Some(&frame));
+        assert!(
+            ((g_frame - g_plain) / g_plain).abs() < 1e-5,
+            "ε = 1e-3: {g_frame} vs {g_plain}"
         );
     }
 
