@@ -11,7 +11,9 @@
 //! recomputed ‖T_zw‖∞ and the paper's ‖C1 (sI − A_cl)⁻¹ B1‖∞, H2, Monte Carlo transients
 //! over a horizon of max(20 s, 2.5·T_s) when `--settling-time T_s` is given).
 //!
-//! Where the solver stalls (the optima of NN3 and AC4 are not attained) the LMI is re-solved
+//! `--gain-max G` bounds ‖K‖₂ ≤ G (a sufficient LMI condition, checked on the returned K by
+//! SVD and reported as `gain_norm`). Where the solver stalls (the optima of NN3 and AC4 are
+//! not attained) the LMI is re-solved
 //! in the coordinates of its last point (`--recentrings N`, default 3, 0 for one solve);
 //! the text and the JSON field `resolves` say how many re-solves led to the point.
 //!
@@ -74,6 +76,9 @@ pub struct SynthArgs {
     /// X ⪰ E·I (default 0.1, as the paper).
     #[arg(long, value_name = "E", allow_negative_numbers = true)]
     x_min_eig: Option<f64>,
+    /// Bound on the gain, ‖K‖₂ ≤ G (actuator limits; `HinfOptions::gain_max`).
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
+    gain_max: Option<f64>,
     /// Re-centrings allowed where the solver stalls (default 3; 0: a single solve, as a
     /// plain CVXPY script would do). See `HinfOptions::recentrings`.
     #[arg(long, value_name = "N")]
@@ -104,6 +109,7 @@ impl SynthArgs {
         if let Some(e) = self.x_min_eig {
             o.x_min_eig = e;
         }
+        o.gain_max = self.gain_max;
         if let Some(n) = self.recentrings {
             o.recentrings = n;
         }
@@ -486,6 +492,14 @@ fn text(
         let _ = writeln!(s, "  reason: {reason}");
     }
     write_rows(&mut s, "K", &rows(d.k.as_ref()));
+    match d.gain_max {
+        Some(k) => {
+            let _ = writeln!(s, "  ‖K‖₂ = {:.6} (bound {k})", c.gain_norm);
+        }
+        None => {
+            let _ = writeln!(s, "  ‖K‖₂ = {:.6}", c.gain_norm);
+        }
+    }
     let _ = writeln!(s, "  closed-loop poles (A + B K):");
     for l in &r.poles {
         let _ = writeln!(

@@ -237,6 +237,28 @@ fn nn3_recentring_certifies_below_the_single_solve() {
     assert!(stdout(&o).contains("re-centring(s)"), "{}", stdout(&o));
 }
 
+/// `--gain-max`: the returned gain respects the bound (re-measured here from "K"), the
+/// certificate reports the same norm, and the design stays certified.
+#[test]
+fn gain_max_bounds_the_returned_gain() {
+    let m = design_json(&["synth", "--compleib", "NN3", "--gain-max", "300", "--json"]);
+    assert_status_has_design(&m);
+    let k = matrix(&m["K"]);
+    let norm = k
+        .singular_values()
+        .unwrap()
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
+    assert!(norm <= 300.0 * (1.0 + 1e-6), "‖K‖ = {norm}");
+    let reported = f(&m["certificate"]["gain_norm"]);
+    assert!(
+        ((reported - norm) / norm).abs() < 1e-12,
+        "{reported} vs {norm}"
+    );
+    assert_eq!(m["certificate"]["certified"], true, "{}", m["certificate"]);
+}
+
 /// A bad-input run: exit code 2, nothing on stdout, one `error:` line on stderr.
 fn assert_bad_input(args: &[&str]) -> String {
     let o = s2c(args);
@@ -269,6 +291,8 @@ fn bad_options_exit_2_naming_the_option() {
         "2",
     ]);
     assert!(err.contains("gamma_min"), "{err}");
+    let err = assert_bad_input(&["synth", "--compleib", "NN4", "--gain-max", "-1"]);
+    assert!(err.contains("gain_max"), "{err}");
     // clap: the two ways of giving α conflict.
     assert_bad_input(&[
         "synth",

@@ -7,6 +7,7 @@
 //! X ≻ 0                                   (Cholesky of X)
 //! −Ψ(X, Y, γ′) ≻ 0                        (Cholesky, with the plant's true D11)
 //! −(He(A X + B Y) + 2 α X) ≻ 0            (Cholesky, when α is set)
+//! ‖K‖₂ ≤ gain_max (1 + 1e-6)              (SVD of K, when a gain bound is set)
 //! ```
 //!
 //! The certified level γ_c is the smallest γ′ ≥ γ, found by bisection up to γ·(1 + 1e-3),
@@ -36,6 +37,8 @@ use crate::synthesis::StateFeedbackDesign;
 
 /// How far above the solver's γ the certified level may be sought.
 pub const GAMMA_SEARCH_FACTOR: f64 = 1e-3;
+/// Relative tolerance of the gain check `‖K‖₂ ≤ gain_max (1 + tol)`.
+pub const GAIN_CHECK_TOL: f64 = 1e-6;
 /// Relative tolerance of the H∞ cross-check `‖T_zw‖∞ ≤ γ_c (1 + tol)`.
 pub const HINF_CHECK_TOL: f64 = 1e-8;
 
@@ -55,6 +58,8 @@ pub struct Certificate {
     pub x_max_eig: f64,
     /// λ_max(He(A X + B Y) + 2 α X), when α is set.
     pub decay_max_eig: Option<f64>,
+    /// ‖K‖₂ (largest singular value), checked against the design's `gain_max` if set.
+    pub gain_norm: f64,
     /// The rounding-error floor of the checks: each matrix must stay positive definite
     /// after this is subtracted from its diagonal, since a bare f64 Cholesky can succeed
     /// by chance when the entries are large (X ≈ 1e7, Y ≈ 1e9 on NN3 re-centred) and the
@@ -226,6 +231,19 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         None => None,
     };
 
+    let gain_norm = match design.k.singular_values() {
+        Ok(sv) => sv.iter().copied().fold(0.0, f64::max),
+        Err(_) => f64::NAN,
+    };
+    if let Some(k_max) = design.gain_max {
+        // The LMI holds to the solver's tolerance; nothing else enters ‖K‖.
+        if gain_norm.is_nan() || gain_norm > k_max * (1.0 + GAIN_CHECK_TOL) {
+            reasons.push(format!(
+                "‖K‖₂ = {gain_norm:.6e} exceeds gain_max = {k_max:.6e}"
+            ));
+        }
+    }
+
     let lmi_checks_passed = reasons.is_empty() && gamma_certified.is_some();
     if lmi_checks_passed {
         reasons.push("H∞ norm not recomputed".into());
@@ -237,6 +255,7 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         x_min_eig,
         x_max_eig,
         decay_max_eig,
+        gain_norm,
         rounding_floor: floor,
         lmi_checks_passed,
         hinf_recomputed: None,

@@ -71,6 +71,13 @@ pub struct HinfOptions {
     /// V = xᵀX⁻¹x does not increase (He(A_cl X) ≺ 0 is a block of Ψ ≺ 0), so
     /// ‖x(t)‖ ≤ √κ · e^(−αt) · ‖x(0)‖ and the state-norm overshoot is at most √κ − 1.
     pub x_max_eig: Option<f64>,
+    /// A bound on the gain, `‖K‖₂ ≤ gain_max` (`None`: no bound), for actuator limits.
+    /// Imposed as `[X Yᵀ; Y μ² I] ⪰ 0` with `μ² = gain_max² · x_min_eig`: that is
+    /// `K X Kᵀ ⪯ μ² I`, and with `X ⪰ x_min I` it gives `‖K‖₂ ≤ gain_max` (sufficient,
+    /// so it may cost more γ than the bound alone would; Boyd et al. 1994, §7.2.3).
+    /// Where the optimum is not attained (NN3: ‖K‖ ≈ 1e5 without it) it also makes the
+    /// LMI compact.
+    pub gain_max: Option<f64>,
     /// Strict-inequality margin ε (method.md §2).
     pub strict_margin: f64,
     /// How ε enters the bounded-real-lemma constraint.
@@ -111,6 +118,7 @@ impl Default for HinfOptions {
             gamma_max: None,
             x_min_eig: 0.1,
             x_max_eig: None,
+            gain_max: None,
             strict_margin: 1e-7,
             margin_scaling: MarginScaling::WithGamma,
             refinements: 6,
@@ -183,6 +191,11 @@ impl HinfOptions {
                 );
             }
         }
+        if let Some(k) = self.gain_max {
+            if !(k.is_finite() && k > 0.0) {
+                return bad("gain_max", format!("must be positive and finite, got {k}"));
+            }
+        }
         if !(self.strict_margin.is_finite() && self.strict_margin >= 0.0) {
             return bad(
                 "strict_margin",
@@ -234,6 +247,8 @@ pub struct StateFeedbackDesign {
     pub y: Mat<f64>,
     /// The decay rate α imposed (if any).
     pub decay_rate: Option<f64>,
+    /// The gain bound `‖K‖₂ ≤ gain_max` imposed (if any).
+    pub gain_max: Option<f64>,
     /// Whether Ψ included D11.
     pub include_d11: bool,
     /// The continuous plant the LMI was solved on: the plant itself, or the Tustin image
@@ -555,6 +570,7 @@ fn attempt(
             x: xm,
             y: ym,
             decay_rate: opts.decay_rate,
+            gain_max: opts.gain_max,
             include_d11: opts.include_d11,
             synthesis_plant: sp.clone(),
             discrete: None,
@@ -706,6 +722,12 @@ impl BrlProblem {
                 }
             }
         }
+        if let Some(k) = opts.gain_max {
+            // [X Yᵀ; Y μ² I] ⪰ 0; its congruence by diag(R⁻ᵀ, I) is [X̂ Ŷᵀ; Ŷ μ² I].
+            let mu2 = MatExpr::identity(d.nu, k * k * opts.x_min_eig);
+            let block = MatExpr::sym_block(&[vec![Some(&x)], vec![Some(&y), Some(&mu2)]])?;
+            prob.psd("gain bound", &block, 0.0)?;
+        }
         if let Some(g) = opts.gamma_min {
             prob.scalar_ge(&gamma.expr(), g)?;
         }
@@ -804,6 +826,7 @@ mod tests {
             x,
             y,
             decay_rate: opts.decay_rate,
+            gain_max: None,
             include_d11: true,
             synthesis_plant: plant.clone(),
             discrete: None,

@@ -103,6 +103,7 @@ fn the_check_refuses_a_point_below_the_rounding_floor() {
         x: mat![[x]],
         y: mat![[y]],
         decay_rate: Some(0.5),
+        gain_max: None,
         include_d11: true,
         synthesis_plant: plant.clone(),
         discrete: None,
