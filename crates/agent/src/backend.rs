@@ -3,7 +3,7 @@
 //!
 //! Both map a [`ChatRequest`] to the provider's wire format, send it through the shared
 //! HTTP core (timeouts, bounded retries on 429/5xx, a response-size limit, an optional
-//! on-disk cache) and read the reply text and the token usage:
+//! on-disk cache, all set by [`HttpOptions`]) and read the reply text and the token usage:
 //!
 //! ```text
 //!   OpenAI:     POST {base_url}/chat/completions   → choices[0].message.content, usage.{prompt,completion}_tokens
@@ -20,9 +20,6 @@
 //! - Anthropic API reference, "Messages" (headers `x-api-key`, `anthropic-version:
 //!   2023-06-01`; request `system`, `messages`, `max_tokens`; response `content[]`,
 //!   `usage.input_tokens`, `usage.output_tokens`).
-
-use std::path::PathBuf;
-use std::time::Duration;
 
 use serde_json::{json, Value};
 
@@ -43,18 +40,8 @@ pub struct OpenAiConfig {
     pub api_key_env: Option<String>,
     /// An API key given directly; wins over `api_key_env`. Never logged or cached.
     pub api_key: Option<String>,
-    /// Bound on one HTTP exchange, body included (default 120 s).
-    pub timeout: Duration,
-    /// Retries after a 429 or 5xx reply (default 3).
-    pub max_retries: u32,
-    /// First backoff, doubled per retry (default 1 s).
-    pub backoff: Duration,
-    /// Largest backoff, also the cap on a server's `Retry-After` (default 30 s).
-    pub max_backoff: Duration,
-    /// Largest accepted response body (default 4 MiB).
-    pub max_response_bytes: u64,
-    /// Directory of the response cache; `None` disables it (default).
-    pub cache_dir: Option<PathBuf>,
+    /// Timeout, retries, backoff, size limit and cache (default [`HttpOptions::default`]).
+    pub http: HttpOptions,
     /// Send `max_completion_tokens` and no `temperature`, as OpenAI's reasoning models
     /// (gpt-5, o1, o3, o4) require. [`OpenAiConfig::for_model`] sets it from the name.
     pub reasoning_model: bool,
@@ -70,12 +57,7 @@ impl std::fmt::Debug for OpenAiConfig {
             .field("model", &self.model)
             .field("api_key_env", &self.api_key_env)
             .field("api_key", &self.api_key.as_ref().map(|_| "<redacted>"))
-            .field("timeout", &self.timeout)
-            .field("max_retries", &self.max_retries)
-            .field("backoff", &self.backoff)
-            .field("max_backoff", &self.max_backoff)
-            .field("max_response_bytes", &self.max_response_bytes)
-            .field("cache_dir", &self.cache_dir)
+            .field("http", &self.http)
             .field("reasoning_model", &self.reasoning_model)
             .finish()
     }
@@ -105,25 +87,9 @@ impl OpenAiConfig {
             model: model.into(),
             api_key_env: Some("OPENAI_API_KEY".into()),
             api_key: None,
-            timeout: Duration::from_secs(120),
-            max_retries: 3,
-            backoff: Duration::from_secs(1),
-            max_backoff: Duration::from_secs(30),
-            max_response_bytes: 4 << 20,
-            cache_dir: None,
+            http: HttpOptions::default(),
             reasoning_model: is_reasoning_model(model),
             provider: "openai".into(),
-        }
-    }
-
-    fn http(&self) -> HttpOptions {
-        HttpOptions {
-            timeout: self.timeout,
-            max_retries: self.max_retries,
-            backoff: self.backoff,
-            max_backoff: self.max_backoff,
-            max_response_bytes: self.max_response_bytes,
-            cache_dir: self.cache_dir.clone(),
         }
     }
 }
@@ -226,26 +192,37 @@ fn run(
 
 /// An OpenAI-compatible chat-completions backend (OpenAI, DeepSeek, Together, vLLM,
 /// Ollama).
-#[derive(Debug)]
 pub struct OpenAiCompatible {
     config: OpenAiConfig,
     key: Option<String>,
     core: HttpCore,
 }
 
+// By hand, so that the resolved API key is never printed.
+impl std::fmt::Debug for OpenAiCompatible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OpenAiCompatible")
+            .field("config", &self.config)
+            .field("key", &self.key.as_ref().map(|_| "<redacted>"))
+            .field("core", &self.core)
+            .finish()
+    }
+}
+
 impl OpenAiCompatible {
     /// Builds the backend; reads the API key now.
     ///
     /// # Errors
-    /// [`AgentError::Config`] for a bad URL, an empty model, a zero timeout or size
-    /// limit, or a missing API key variable (naming it).
+    /// [`AgentError::Config`] for a bad URL, an empty model, a missing API key variable
+    /// (naming it) or bad transport options (see [`HttpOptions::validate`]);
+    /// [`AgentError::Io`] for a cache directory that cannot be created.
     pub fn new(config: OpenAiConfig) -> Result<Self, AgentError> {
         let base = check_url(&config.base_url)?;
         if config.model.trim().is_empty() {
             return Err(AgentError::config("model", "is empty"));
         }
         let key = resolve_key(&config.api_key, &config.api_key_env)?;
-        let core = HttpCore::new(config.http())?;
+        let core = HttpCore::new(config.http.clone())?;
         let mut config = config;
         config.base_url = base;
         Ok(Self { config, key, core })
@@ -351,18 +328,8 @@ pub struct AnthropicConfig {
     pub api_version: String,
     /// `max_tokens` when the request sets none (the API requires it; default 4096).
     pub default_max_tokens: u32,
-    /// Bound on one HTTP exchange (default 120 s).
-    pub timeout: Duration,
-    /// Retries after 429/5xx (default 3).
-    pub max_retries: u32,
-    /// First backoff, doubled per retry (default 1 s).
-    pub backoff: Duration,
-    /// Largest backoff (default 30 s).
-    pub max_backoff: Duration,
-    /// Largest accepted response body (default 4 MiB).
-    pub max_response_bytes: u64,
-    /// Directory of the response cache (default none).
-    pub cache_dir: Option<PathBuf>,
+    /// Timeout, retries, backoff, size limit and cache (default [`HttpOptions::default`]).
+    pub http: HttpOptions,
 }
 
 impl std::fmt::Debug for AnthropicConfig {
@@ -372,9 +339,7 @@ impl std::fmt::Debug for AnthropicConfig {
             .field("model", &self.model)
             .field("api_key_env", &self.api_key_env)
             .field("api_key", &self.api_key.as_ref().map(|_| "<redacted>"))
-            .field("timeout", &self.timeout)
-            .field("max_retries", &self.max_retries)
-            .field("cache_dir", &self.cache_dir)
+            .field("http", &self.http)
             .finish_non_exhaustive()
     }
 }
@@ -388,22 +353,27 @@ impl Default for AnthropicConfig {
             api_key: None,
             api_version: "2023-06-01".into(),
             default_max_tokens: 4096,
-            timeout: Duration::from_secs(120),
-            max_retries: 3,
-            backoff: Duration::from_secs(1),
-            max_backoff: Duration::from_secs(30),
-            max_response_bytes: 4 << 20,
-            cache_dir: None,
+            http: HttpOptions::default(),
         }
     }
 }
 
 /// The Anthropic Messages API backend.
-#[derive(Debug)]
 pub struct Anthropic {
     config: AnthropicConfig,
     key: Option<String>,
     core: HttpCore,
+}
+
+// By hand, so that the resolved API key is never printed.
+impl std::fmt::Debug for Anthropic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Anthropic")
+            .field("config", &self.config)
+            .field("key", &self.key.as_ref().map(|_| "<redacted>"))
+            .field("core", &self.core)
+            .finish()
+    }
 }
 
 impl Anthropic {
@@ -417,14 +387,7 @@ impl Anthropic {
             return Err(AgentError::config("model", "is empty"));
         }
         let key = resolve_key(&config.api_key, &config.api_key_env)?;
-        let core = HttpCore::new(HttpOptions {
-            timeout: config.timeout,
-            max_retries: config.max_retries,
-            backoff: config.backoff,
-            max_backoff: config.max_backoff,
-            max_response_bytes: config.max_response_bytes,
-            cache_dir: config.cache_dir.clone(),
-        })?;
+        let core = HttpCore::new(config.http.clone())?;
         let mut config = config;
         config.base_url = base;
         Ok(Self { config, key, core })

@@ -34,19 +34,74 @@ use sha2::{Digest, Sha256};
 use crate::error::AgentError;
 use crate::types::Usage;
 
-/// Transport options common to the HTTP backends.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct HttpOptions {
+/// Transport options shared by the HTTP backends ([`OpenAiConfig::http`] and
+/// [`AnthropicConfig::http`]).
+///
+/// One logical request is sent at most `1 + max_retries` times; when attempt `k` (from
+/// 0) gets HTTP 429 or 5xx, the client sleeps
+/// `min(max_backoff, Retry-After if sent, else backoff · 2^k)` before retrying.
+/// Timeouts, transport errors, other 4xx and oversized bodies are not retried. With a `cache_dir`, a
+/// successful reply is stored under the SHA-256 of provider, URL and request body (never
+/// the API key) and an identical request is answered from disk without an HTTP call.
+///
+/// ```
+/// use std::time::Duration;
+/// use s2c_agent::{HttpOptions, OpenAiConfig};
+///
+/// let http = HttpOptions {
+///     timeout: Duration::from_secs(30),
+///     max_retries: 1,
+///     ..HttpOptions::default()
+/// };
+/// assert!(http.validate().is_ok());
+/// assert_eq!(http.max_response_bytes, 4 << 20); // the default, 4 MiB
+/// let config = OpenAiConfig { http, ..OpenAiConfig::for_model("gpt-5-mini") };
+/// assert_eq!(config.http.timeout, Duration::from_secs(30));
+///
+/// // A zero timeout is refused, naming the field.
+/// let bad = HttpOptions { timeout: Duration::ZERO, ..HttpOptions::default() };
+/// assert!(bad.validate().unwrap_err().to_string().contains("`timeout`"));
+/// ```
+///
+/// [`OpenAiConfig::http`]: crate::OpenAiConfig::http
+/// [`AnthropicConfig::http`]: crate::AnthropicConfig::http
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct HttpOptions {
+    /// Bound on one HTTP exchange, body included (default 120 s); must be positive.
     pub timeout: Duration,
+    /// Retries after a 429 or 5xx reply (default 3; at most 20).
     pub max_retries: u32,
+    /// First backoff, doubled per retry (default 1 s).
     pub backoff: Duration,
+    /// Largest backoff, also the cap on a server's `Retry-After` (default 30 s).
     pub max_backoff: Duration,
+    /// Largest accepted response body in bytes (default 4 MiB); must be positive.
     pub max_response_bytes: u64,
+    /// Directory of the response cache, created when the backend is built; `None`
+    /// disables the cache (default).
     pub cache_dir: Option<PathBuf>,
 }
 
+impl Default for HttpOptions {
+    fn default() -> Self {
+        Self {
+            timeout: Duration::from_secs(120),
+            max_retries: 3,
+            backoff: Duration::from_secs(1),
+            max_backoff: Duration::from_secs(30),
+            max_response_bytes: 4 << 20,
+            cache_dir: None,
+        }
+    }
+}
+
 impl HttpOptions {
-    pub(crate) fn validate(&self) -> Result<(), AgentError> {
+    /// Checks the options; the backends call it when they are built.
+    ///
+    /// # Errors
+    /// [`AgentError::Config`] naming the field: `timeout` or `max_response_bytes` of
+    /// zero, or `max_retries` above 20.
+    pub fn validate(&self) -> Result<(), AgentError> {
         if self.timeout.is_zero() {
             return Err(AgentError::config("timeout", "must be positive"));
         }

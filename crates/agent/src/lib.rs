@@ -31,7 +31,8 @@
 //! - [`traits`] and [`types`]: the traits and the data they exchange.
 //! - [`llm`]: the LLM agents, their prompts and the tolerant JSON extraction.
 //! - [`backend`] and [`replay`]: the chat backends (timeouts, bounded retries, a size
-//!   limit, an on-disk cache, usage accounting; no OpenSSL, rustls with *ring*).
+//!   limit, an on-disk cache — together [`HttpOptions`] — and usage accounting; no
+//!   OpenSSL, rustls with *ring*).
 //! - [`spec`]: configuration by one spec string (`none`, `openai:gpt-5-mini`,
 //!   `ollama:qwen2.5:72b@http://127.0.0.1:11434`, `anthropic:...`, `replay:FILE`).
 //!
@@ -54,6 +55,7 @@ pub mod traits;
 pub mod types;
 
 pub use backend::{Anthropic, AnthropicConfig, OpenAiCompatible, OpenAiConfig};
+pub use http::HttpOptions;
 pub use llm::{LlmAdvisor, LlmInterpreter};
 pub use replay::{Exchange, Recorder, Replay, ReplayLog};
 

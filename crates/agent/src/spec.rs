@@ -98,7 +98,7 @@ pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, Age
         if label != "openai" {
             c.reasoning_model = false;
         }
-        c.cache_dir = cache_dir();
+        c.http.cache_dir = cache_dir();
         OpenAiCompatible::new(c).map(|b| Some(Box::new(b) as Box<dyn ChatBackend>))
     };
     match provider.as_str() {
@@ -125,9 +125,9 @@ pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, Age
         "anthropic" => {
             let mut c = AnthropicConfig {
                 model: model.to_string(),
-                cache_dir: cache_dir(),
                 ..AnthropicConfig::default()
             };
+            c.http.cache_dir = cache_dir();
             if let Some(u) = url {
                 c.base_url = u.to_string();
             }

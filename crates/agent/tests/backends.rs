@@ -14,8 +14,8 @@ use s2c_adapt::{
 };
 use s2c_agent::{
     AdviceRequest, AgentError, Anthropic, AnthropicConfig, ChatBackend, ChatRequest, DesignAdvisor,
-    HeuristicAdvisor, LlmAdvisor, LlmInterpreter, Message, OpenAiCompatible, OpenAiConfig,
-    PlantSummary, Provenance, RuleBasedInterpreter, SpecInterpreter, Usage,
+    HeuristicAdvisor, HttpOptions, LlmAdvisor, LlmInterpreter, Message, OpenAiCompatible,
+    OpenAiConfig, PlantSummary, Provenance, RuleBasedInterpreter, SpecInterpreter, Usage,
 };
 
 const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
@@ -57,12 +57,14 @@ fn openai(server: &TestServer) -> OpenAiConfig {
         model: "qwen2.5:72b".into(),
         api_key_env: None,
         api_key: Some("test-key".into()),
-        timeout: Duration::from_millis(1500),
-        max_retries: 2,
-        backoff: Duration::from_millis(5),
-        max_backoff: Duration::from_millis(20),
-        max_response_bytes: 64 * 1024,
-        cache_dir: None,
+        http: HttpOptions {
+            timeout: Duration::from_millis(1500),
+            max_retries: 2,
+            backoff: Duration::from_millis(5),
+            max_backoff: Duration::from_millis(20),
+            max_response_bytes: 64 * 1024,
+            cache_dir: None,
+        },
         reasoning_model: false,
         provider: "vllm".into(),
     }
@@ -273,7 +275,7 @@ fn silent_server_times_out_and_falls_back() {
     // read would end with the server's close (a transport error), not a timeout.
     let server = TestServer::start(|_, _| Reply::Hang(Duration::from_secs(20)));
     let mut c = openai(&server);
-    c.timeout = Duration::from_millis(300);
+    c.http.timeout = Duration::from_millis(300);
     let agent = LlmInterpreter::new(OpenAiCompatible::new(c).unwrap());
     let out = agent.interpret(NN1, &nn1_plant()).unwrap();
     assert_eq!(out.provenance, Provenance::RuleBased);
@@ -347,7 +349,7 @@ fn cache_answers_an_identical_request_without_http() {
         TestServer::start(|_, _| Reply::json(200, &openai_reply("m", OTHER_REPLY, 70, 30)));
     let dir = temp_dir("cache");
     let mut c = openai(&server);
-    c.cache_dir = Some(dir.clone());
+    c.http.cache_dir = Some(dir.clone());
     let agent = LlmInterpreter::new(OpenAiCompatible::new(c.clone()).unwrap());
     let first = agent.interpret(NN1, &nn1_plant()).unwrap();
     assert_eq!(server.hits(), 1);
@@ -425,11 +427,14 @@ fn anthropic_wire_format_and_usage() {
         model: "claude-sonnet-4-5".into(),
         api_key_env: None,
         api_key: Some("sk-ant-test".into()),
-        timeout: Duration::from_millis(1500),
-        max_retries: 1,
-        backoff: Duration::from_millis(5),
-        max_backoff: Duration::from_millis(20),
-        max_response_bytes: 64 * 1024,
+        http: HttpOptions {
+            timeout: Duration::from_millis(1500),
+            max_retries: 1,
+            backoff: Duration::from_millis(5),
+            max_backoff: Duration::from_millis(20),
+            max_response_bytes: 64 * 1024,
+            cache_dir: None,
+        },
         ..AnthropicConfig::default()
     };
     let agent = LlmInterpreter::new(Anthropic::new(c).unwrap());
@@ -472,7 +477,10 @@ fn anthropic_missing_text_is_a_schema_error() {
     let c = AnthropicConfig {
         base_url: server.url(),
         api_key: Some("k".into()),
-        timeout: Duration::from_millis(1500),
+        http: HttpOptions {
+            timeout: Duration::from_millis(1500),
+            ..HttpOptions::default()
+        },
         ..AnthropicConfig::default()
     };
     let agent = LlmInterpreter::new(Anthropic::new(c).unwrap());
@@ -719,10 +727,103 @@ fn unusable_cache_directory_is_reported_when_building() {
     std::fs::write(&file, "x").unwrap();
     let server = TestServer::start(|_, _| Reply::status(500, "{}"));
     let mut c = openai(&server);
-    c.cache_dir = Some(file.join("sub"));
+    c.http.cache_dir = Some(file.join("sub"));
     match OpenAiCompatible::new(c) {
         Err(AgentError::Io { path, .. }) => assert!(path.ends_with("sub"), "{path}"),
         other => panic!("expected an I/O error, got {other:?}"),
     }
     let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bad_transport_options_are_refused_naming_the_field() {
+    // No server is contacted: validation happens when the backend is built.
+    let cases = [
+        (
+            HttpOptions {
+                timeout: Duration::ZERO,
+                ..HttpOptions::default()
+            },
+            "timeout",
+            "must be positive",
+        ),
+        (
+            HttpOptions {
+                max_response_bytes: 0,
+                ..HttpOptions::default()
+            },
+            "max_response_bytes",
+            "must be positive",
+        ),
+        (
+            HttpOptions {
+                max_retries: 21,
+                ..HttpOptions::default()
+            },
+            "max_retries",
+            "21 is too many (at most 20)",
+        ),
+    ];
+    for (http, field, why) in cases {
+        let expected = format!("configuration error in `{field}`: {why}");
+        assert_eq!(http.validate().unwrap_err().to_string(), expected);
+        let o = OpenAiConfig {
+            api_key: Some("k".into()),
+            http: http.clone(),
+            ..OpenAiConfig::for_model("gpt-5-mini")
+        };
+        let e = OpenAiCompatible::new(o).unwrap_err().to_string();
+        assert_eq!(e, expected);
+        let a = AnthropicConfig {
+            api_key: Some("k".into()),
+            http,
+            ..AnthropicConfig::default()
+        };
+        let e = Anthropic::new(a).unwrap_err().to_string();
+        assert_eq!(e, expected);
+    }
+    // The boundary of the retry limit is accepted.
+    let edge = HttpOptions {
+        max_retries: 20,
+        ..HttpOptions::default()
+    };
+    assert!(edge.validate().is_ok());
+}
+
+#[test]
+fn config_debug_shows_the_transport_options_but_never_the_key() {
+    let secret = "sk-do-not-print-0123456789";
+    let http = HttpOptions {
+        max_retries: 7,
+        ..HttpOptions::default()
+    };
+    let o = OpenAiConfig {
+        api_key: Some(secret.into()),
+        http: http.clone(),
+        ..OpenAiConfig::for_model("gpt-5-mini")
+    };
+    let a = AnthropicConfig {
+        api_key: Some(secret.into()),
+        http,
+        ..AnthropicConfig::default()
+    };
+    for shown in [format!("{o:?}"), format!("{a:?}"), format!("{o:#?}")] {
+        assert!(!shown.contains(secret), "{shown}");
+        assert!(shown.contains("<redacted>"), "{shown}");
+        assert!(
+            shown.contains("http: HttpOptions") && shown.contains("max_retries: 7"),
+            "{shown}"
+        );
+    }
+    // The built backends keep the key out of their Debug output too.
+    let shown = format!("{:?}", OpenAiCompatible::new(o).unwrap());
+    assert!(
+        !shown.contains(secret) && shown.contains("<redacted>"),
+        "{shown}"
+    );
+    let shown = format!("{:?}", Anthropic::new(a).unwrap());
+    assert!(
+        !shown.contains(secret) && shown.contains("<redacted>"),
+        "{shown}"
+    );
 }

@@ -9,8 +9,8 @@ use std::time::Duration;
 use common::{openai_reply, temp_dir, Reply, TestServer};
 use s2c_adapt::Requirements;
 use s2c_agent::{
-    Completion, Exchange, LlmInterpreter, OpenAiCompatible, OpenAiConfig, PlantSummary, Provenance,
-    Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
+    Completion, Exchange, HttpOptions, LlmInterpreter, OpenAiCompatible, OpenAiConfig,
+    PlantSummary, Provenance, Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
 };
 
 const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
@@ -127,7 +127,10 @@ fn recording_over_http_replays_to_the_same_interpretation() {
     let config = OpenAiConfig {
         base_url: format!("{}/v1", server.url()),
         api_key: Some("k".into()),
-        timeout: Duration::from_millis(1500),
+        http: HttpOptions {
+            timeout: Duration::from_millis(1500),
+            ..HttpOptions::default()
+        },
         ..OpenAiConfig::for_model("gpt-5")
     };
     let live = LlmInterpreter::new(Recorder::new(OpenAiCompatible::new(config).unwrap()));
