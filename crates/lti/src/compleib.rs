@@ -31,9 +31,9 @@ use crate::model::Plant;
 macro_rules! bundled {
     ($($name:literal),* $(,)?) => {
         const NAMES: &[&str] = &[$($name),*];
-        // The repository's data folder, three levels up from this file. `cargo package`
-        // would not include it: publishing this crate needs the data copied inside it.
-        const FILES: &[&str] = &[$(include_str!(concat!("../../../data/compleib/", $name, ".json"))),*];
+        // The repository's data folder through the symlink crates/lti/data → ../../data, so
+        // that `cargo package` (which follows it) ships the files inside the crate.
+        const FILES: &[&str] = &[$(include_str!(concat!("../data/compleib/", $name, ".json"))),*];
     };
 }
 
