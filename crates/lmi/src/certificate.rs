@@ -32,7 +32,7 @@ use faer::{Mat, MatRef, Side};
 use s2c_lti::Plant;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
+use crate::error::{LmiError, Result};
 use crate::synthesis::StateFeedbackDesign;
 
 /// How far above the solver's γ the certified level may be sought.
@@ -112,9 +112,52 @@ fn rounding_floor(m: usize, scale: f64) -> f64 {
     4.0 * (m as f64 + 1.0) * f64::EPSILON * scale
 }
 
+/// [`LmiError::Shape`] unless `m` is `rows × cols`, naming it.
+fn check_shape(what: &'static str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
+    if (m.nrows(), m.ncols()) != (rows, cols) {
+        return Err(LmiError::Shape {
+            operation: what,
+            left: (m.nrows(), m.ncols()),
+            right: (rows, cols),
+        });
+    }
+    Ok(())
+}
+
+/// X (nx × nx) and Y (nu × nx) of the plant's dimensions, both finite.
+fn check_point(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Result<()> {
+    let (nx, nu) = (p.a().nrows(), p.b().ncols());
+    check_shape("X of the design against the plant's nx × nx", x, nx, nx)?;
+    check_shape("Y of the design against the plant's nu × nx", y, nu, nx)?;
+    for (what, m) in [("X of the design", x), ("Y of the design", y)] {
+        for j in 0..m.ncols() {
+            for i in 0..m.nrows() {
+                if !m[(i, j)].is_finite() {
+                    return Err(LmiError::NonFinite {
+                        what: format!("{what}, entry ({i}, {j})"),
+                        value: m[(i, j)],
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, for the plant's A, B1, B, C1, D11 and
-/// D12 (the true D11, always).
-pub fn psi_matrix(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, gamma: f64) -> Mat<f64> {
+/// D12 (the true D11, always). Errors: X or Y of the wrong shape or not finite.
+pub fn psi_matrix(
+    p: &Plant,
+    x: MatRef<'_, f64>,
+    y: MatRef<'_, f64>,
+    gamma: f64,
+) -> Result<Mat<f64>> {
+    check_point(p, x, y)?;
+    Ok(psi_unchecked(p, x, y, gamma))
+}
+
+/// [`psi_matrix`] for a point already checked.
+fn psi_unchecked(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, gamma: f64) -> Mat<f64> {
     let (a, b1, b, c1, d11, d12) = (p.a(), p.b1(), p.b(), p.c1(), p.d11(), p.d12());
     let (nx, nw, nz) = (a.nrows(), b1.ncols(), c1.nrows());
     let axby = a * x + b * y;
@@ -154,7 +197,14 @@ pub fn psi_matrix(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, gamma: f64)
 pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
     let p = &design.synthesis_plant;
     let (x, y, gamma) = (design.x.as_ref(), design.y.as_ref(), design.gamma);
-    let psi_at = |g: f64| psi_matrix(p, x, y, g);
+    check_point(p, x, y)?;
+    check_shape(
+        "K of the design against the plant's nu × nx",
+        design.k.as_ref(),
+        p.b().ncols(),
+        p.a().nrows(),
+    )?;
+    let psi_at = |g: f64| psi_unchecked(p, x, y, g);
 
     let (x_min_eig, x_max_eig) = sym_min_max(x);
     let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());

@@ -192,17 +192,32 @@ pub struct Solution {
 }
 
 impl Solution {
-    /// Value of a scalar variable.
-    pub fn scalar(&self, v: Scalar) -> f64 {
-        self.x[v.index]
+    /// [`LmiError::UnknownVariable`] unless the `count` entries from `start` exist (a
+    /// handle from another, larger problem).
+    fn check(&self, start: usize, count: usize) -> Result<()> {
+        let end = start.saturating_add(count);
+        if end > self.x.len() {
+            return Err(LmiError::UnknownVariable {
+                index: end.saturating_sub(1),
+                count: self.x.len(),
+            });
+        }
+        Ok(())
     }
-    /// Value of a symmetric matrix variable.
-    pub fn symmetric(&self, v: SymmetricVar) -> Mat<f64> {
-        Mat::from_fn(v.n, v.n, |i, j| self.x[v.index(i, j)])
+    /// Value of a scalar variable; an error for a handle of another problem.
+    pub fn scalar(&self, v: Scalar) -> Result<f64> {
+        self.check(v.index, 1)?;
+        Ok(self.x[v.index])
     }
-    /// Value of a full matrix variable.
-    pub fn full(&self, v: FullVar) -> Mat<f64> {
-        Mat::from_fn(v.rows, v.cols, |i, j| self.x[v.index(i, j)])
+    /// Value of a symmetric matrix variable; an error for a handle of another problem.
+    pub fn symmetric(&self, v: SymmetricVar) -> Result<Mat<f64>> {
+        self.check(v.offset, v.n * (v.n + 1) / 2)?;
+        Ok(Mat::from_fn(v.n, v.n, |i, j| self.x[v.index(i, j)]))
+    }
+    /// Value of a full matrix variable; an error for a handle of another problem.
+    pub fn full(&self, v: FullVar) -> Result<Mat<f64>> {
+        self.check(v.offset, v.rows * v.cols)?;
+        Ok(Mat::from_fn(v.rows, v.cols, |i, j| self.x[v.index(i, j)]))
     }
 }
 
@@ -232,7 +247,7 @@ struct LinearIneq {
 /// p.psd("t I - M", &f, 0.0).unwrap();
 /// p.minimize(&t.expr()).unwrap();
 /// let sol = p.solve(&SolverSettings::default()).unwrap();
-/// assert!((sol.scalar(t) - 3.0).abs() < 1e-6);
+/// assert!((sol.scalar(t).unwrap() - 3.0).abs() < 1e-6);
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct LmiProblem {

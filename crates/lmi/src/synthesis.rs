@@ -536,9 +536,9 @@ fn attempt(
             // A re-solve with a larger margin that fails keeps the earlier point.
             return Ok(best.ok_or(sol.info));
         }
-        let x_hat = sol.symmetric(lmi.x);
+        let x_hat = sol.symmetric(lmi.x)?;
         let y_hat = match lmi.y {
-            Some(yv) => sol.full(yv),
+            Some(yv) => sol.full(yv)?,
             None => Mat::zeros(0, 0),
         };
         let (xm, y_free) = match frame {
@@ -565,8 +565,8 @@ fn attempt(
         let was_polish = lmi.y.is_none();
         let design = StateFeedbackDesign {
             k,
-            gamma: sol.scalar(lmi.gamma),
-            gamma_solver: sol.scalar(lmi.gamma),
+            gamma: sol.scalar(lmi.gamma)?,
+            gamma_solver: sol.scalar(lmi.gamma)?,
             x: xm,
             y: ym,
             decay_rate: opts.decay_rate,
@@ -765,7 +765,23 @@ fn finish(plant: &Plant, mut design: StateFeedbackDesign) -> Result<Synthesis> {
 }
 
 /// `K = Y X⁻¹`, through the Cholesky factor of X (X ≻ 0 by construction).
+///
+/// Errors: X not square, Y without X's column count, or X not positive definite.
 pub fn gain_from(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Result<Mat<f64>> {
+    if x.nrows() != x.ncols() {
+        return Err(LmiError::Shape {
+            operation: "gain_from: X must be square",
+            left: (x.nrows(), x.ncols()),
+            right: (x.nrows(), x.nrows()),
+        });
+    }
+    if y.ncols() != x.nrows() {
+        return Err(LmiError::Shape {
+            operation: "gain_from: Y must have X's column count",
+            left: (y.nrows(), y.ncols()),
+            right: (y.nrows(), x.nrows()),
+        });
+    }
     let llt = x.llt(Side::Lower).map_err(|_| LmiError::InvalidOption {
         option: "X",
         reason: "the solver's X is not positive definite; K = Y X⁻¹ is undefined".into(),
@@ -795,9 +811,11 @@ mod tests {
             let lmi = BrlProblem::new(&plant, &opts, eps, fixed, frame).unwrap();
             let sol = lmi.problem.solve(&opts.solver).unwrap();
             assert_eq!(sol.info.status, crate::SolveStatus::Optimal);
-            let x = sol.symmetric(lmi.x);
-            let y = lmi.y.map_or_else(|| Mat::zeros(0, 4), |v| sol.full(v));
-            (sol.scalar(lmi.gamma), x, y)
+            let x = sol.symmetric(lmi.x).unwrap();
+            let y = lmi
+                .y
+                .map_or_else(|| Mat::zeros(0, 4), |v| sol.full(v).unwrap());
+            (sol.scalar(lmi.gamma).unwrap(), x, y)
         };
         let solve = |fixed, frame| solve_eps(1e-7, fixed, frame);
         let (g_plain, x_star, y_star) = solve(None, None);

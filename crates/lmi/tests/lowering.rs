@@ -78,7 +78,11 @@ fn max_eigenvalue_sdp() {
     let sol = p.solve(&SolverSettings::default()).unwrap();
     assert_eq!(sol.info.status, SolveStatus::Optimal);
     // Tolerance: clarabel's default gap tolerance 1e-8.
-    assert_relative_eq!(sol.scalar(t), 2.0 + 2f64.sqrt(), max_relative = 1e-7);
+    assert_relative_eq!(
+        sol.scalar(t).unwrap(),
+        2.0 + 2f64.sqrt(),
+        max_relative = 1e-7
+    );
 }
 
 /// A Lyapunov LMI with a matrix variable: min tr(P) s.t. AᵀP + PA ⪯ −I, P ⪰ 0 has the
@@ -115,7 +119,7 @@ fn lyapunov_lmi_matches_lyapunov_equation() {
     p.minimize(&tr).unwrap();
     let sol = p.solve(&SolverSettings::default()).unwrap();
     assert_eq!(sol.info.status, SolveStatus::Optimal);
-    let pm = sol.symmetric(pv);
+    let pm = sol.symmetric(pv).unwrap();
     assert_relative_eq!(pm[(0, 0)], 0.5, max_relative = 1e-6);
     assert_relative_eq!(pm[(1, 1)], 0.25, max_relative = 1e-6);
     assert!(pm[(0, 1)].abs() < 1e-6);
