@@ -59,7 +59,7 @@ use crate::check::{Metric, Severity, Violation};
 use crate::error::{AdaptError, Result};
 use crate::floor::{gamma_floor, transient_severity};
 use crate::guard::{CONDITION_MIN, CONDITION_STEP};
-use crate::memory::DesignMemory;
+use crate::memory::{DesignMemory, MEMORY_CAPACITY};
 use crate::proposal::{Proposal, RelaxationRequest, StopReason, TargetUpdate};
 use crate::requirements::{Priority, Requirements};
 use crate::targets::{Band, DesignTargets, TargetField};
@@ -85,7 +85,8 @@ pub fn step_size(band: Band, severity: Severity) -> f64 {
 pub struct HeuristicOptions {
     /// N_max: at this iteration the adapter stops (default 10, the paper's).
     pub max_iterations: u32,
-    /// Window `w` of the no-improvement test (default 3).
+    /// Window `w` of the no-improvement test (default 3; at least 1 and below
+    /// [`MEMORY_CAPACITY`], since the test needs `w + 1` stored designs).
     pub stagnation_window: usize,
     /// Relative decrease of the largest excess that counts as improvement (default 0.05).
     pub min_improvement: f64,
@@ -122,6 +123,15 @@ impl HeuristicOptions {
         }
         if self.stagnation_window == 0 {
             return bad("stagnation_window", 0.0, "must be at least 1");
+        }
+        // The test compares the last w + 1 designs, and the memory keeps MEMORY_CAPACITY:
+        // a longer window could never fire.
+        if self.stagnation_window >= MEMORY_CAPACITY {
+            return bad(
+                "stagnation_window",
+                self.stagnation_window as f64,
+                "must be below MEMORY_CAPACITY, the number of designs the memory keeps",
+            );
         }
         if !(0.0..1.0).contains(&self.min_improvement) {
             return bad("min_improvement", self.min_improvement, "must be in [0, 1)");
@@ -303,7 +313,8 @@ impl HeuristicAdapter {
     /// An adapter with the given options.
     ///
     /// # Errors
-    /// [`AdaptError::InvalidOption`] for a zero count or `min_improvement` outside [0, 1).
+    /// [`AdaptError::InvalidOption`] for a zero count, `min_improvement` outside [0, 1),
+    /// or `stagnation_window` of [`MEMORY_CAPACITY`] or more.
     pub fn new(options: HeuristicOptions) -> Result<Self> {
         options.validate()?;
         Ok(Self { options })
@@ -609,10 +620,11 @@ impl HeuristicAdapter {
 
     fn stagnation(&self, memory: &DesignMemory) -> Option<String> {
         let w = self.options.stagnation_window;
-        if memory.len() < w + 1 {
+        // Needs w + 1 designs; written without `w + 1`, which overflows for usize::MAX.
+        if memory.len() <= w {
             return None;
         }
-        let recent: Vec<_> = memory.iter().rev().take(w + 1).collect();
+        let recent: Vec<_> = memory.iter().rev().take(w.saturating_add(1)).collect();
         if recent
             .iter()
             .any(|r| !r.has_design() || r.violations.is_empty())
@@ -718,5 +730,55 @@ mod message_tests {
         assert_eq!(significant(0.1 * 100.0), "10");
         assert_eq!(significant(1.0 / 3.0), "0.333333333333");
         assert_eq!(significant(18.0), "18");
+    }
+}
+
+#[cfg(test)]
+mod stagnation_tests {
+    use super::{HeuristicAdapter, HeuristicOptions};
+    use crate::check::{Measurements, SynthesisStatus};
+    use crate::memory::{DesignMemory, DesignRecord};
+    use crate::requirements::Requirements;
+    use crate::targets::DesignTargets;
+
+    /// The window arithmetic itself must not overflow, even for options that bypassed
+    /// validation (the fields are public): `w + 1` with `w = usize::MAX` used to.
+    #[test]
+    fn stagnation_test_does_not_overflow_for_any_window() {
+        let req = Requirements::from_json(
+            r#"{"settling_time": {"target": 16.0, "priority": "medium", "slack": 2.0}}"#,
+        )
+        .unwrap();
+        let t = DesignTargets::from_requirements(&req);
+        let m = Measurements {
+            synthesis: SynthesisStatus::Optimal,
+            stable: true,
+            max_re_eig: -0.5,
+            gamma: 15.0,
+            hinf_tzw: 15.0,
+            hinf_disturbance: 6.0,
+            settling_time_worst: 30.0,
+            settling_time_median: 25.0,
+            overshoot_worst: 0.05,
+            overshoot_median: 0.02,
+            not_settled: 0,
+        };
+        let mut mem = DesignMemory::new();
+        for i in 0..3 {
+            mem.push(DesignRecord::checked(i, t.clone(), m.clone(), &req))
+                .unwrap();
+        }
+        let at = |w| HeuristicAdapter {
+            options: HeuristicOptions {
+                stagnation_window: w,
+                ..HeuristicOptions::default()
+            },
+        };
+        // Three identical violating designs: a window of 2 sees no improvement, any
+        // longer window has too few designs to judge.
+        assert!(at(2).stagnation(&mem).is_some());
+        for w in [3, 4, usize::MAX - 1, usize::MAX] {
+            assert_eq!(at(w).stagnation(&mem), None, "w = {w}");
+        }
     }
 }

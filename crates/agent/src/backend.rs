@@ -169,8 +169,8 @@ fn run(
     let result = core.post(url, headers, body, &mut usage).and_then(|reply| {
         let v = parse_json(&format!("{provider} response"), &reply.body)?;
         let c = read(&v)?;
-        usage.prompt_tokens += c.prompt_tokens;
-        usage.completion_tokens += c.completion_tokens;
+        usage.prompt_tokens = usage.prompt_tokens.saturating_add(c.prompt_tokens);
+        usage.completion_tokens = usage.completion_tokens.saturating_add(c.completion_tokens);
         if let Some(k) = &key {
             // The directory was checked when the backend was built; a later write
             // failure (disk full) must not cost the answer, it only loses the entry.

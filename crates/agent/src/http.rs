@@ -166,10 +166,26 @@ fn excerpt(s: &str, n: usize) -> String {
     e
 }
 
-fn retry_after(resp: &ureq::http::Response<ureq::Body>) -> Option<Duration> {
+/// The delay a `Retry-After` value in seconds asks for, capped at `cap`; `None` for a
+/// value that is not a non-negative finite number (an HTTP-date included, which then
+/// falls back to the exponential backoff).
+fn retry_after_secs(value: &str, cap: Duration) -> Option<Duration> {
+    let secs: f64 = value.trim().parse().ok()?;
+    if !secs.is_finite() {
+        return None;
+    }
+    // `try_from` refuses negatives; a value too large for a `Duration` is capped, since
+    // the server clearly meant "a long time".
+    match Duration::try_from_secs_f64(secs) {
+        Ok(d) => Some(d.min(cap)),
+        Err(_) if secs > 0.0 => Some(cap),
+        Err(_) => None,
+    }
+}
+
+fn retry_after(resp: &ureq::http::Response<ureq::Body>, cap: Duration) -> Option<Duration> {
     let v = resp.headers().get("retry-after")?.to_str().ok()?;
-    let secs: f64 = v.trim().parse().ok()?;
-    (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs))
+    retry_after_secs(v, cap)
 }
 
 impl HttpCore {
@@ -274,12 +290,15 @@ impl HttpCore {
                     Err(e) => return Err(self.map_error(url, e)),
                 };
                 let status = resp.status().as_u16();
-                let wait = retry_after(&resp);
+                let retryable = status == 429 || (500..600).contains(&status);
+                // Retry-After only means something on a reply that is retried.
+                let wait = retryable
+                    .then(|| retry_after(&resp, o.max_backoff))
+                    .flatten();
                 let text = self.read_body(url, &mut resp)?;
                 if (200..300).contains(&status) {
                     return Ok(Reply { body: text });
                 }
-                let retryable = status == 429 || (500..600).contains(&status);
                 if !retryable || attempt >= o.max_retries {
                     return Err(AgentError::Http {
                         status,
@@ -363,5 +382,30 @@ impl HttpCore {
                 message: other.to_string(),
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::retry_after_secs;
+    use std::time::Duration;
+
+    #[test]
+    fn retry_after_values_are_checked_and_capped() {
+        let cap = Duration::from_secs(30);
+        assert_eq!(
+            retry_after_secs(" 2.5 ", cap),
+            Some(Duration::from_millis(2500))
+        );
+        assert_eq!(retry_after_secs("0", cap), Some(Duration::ZERO));
+        assert_eq!(retry_after_secs("120", cap), Some(cap));
+        // Larger than any Duration (this used to panic in Duration::from_secs_f64).
+        assert_eq!(retry_after_secs("1e20", cap), Some(cap));
+        assert_eq!(retry_after_secs("1e308", cap), Some(cap));
+        for bad in ["-1", "-1e20", "NaN", "inf", "-inf", "", "soon"] {
+            assert_eq!(retry_after_secs(bad, cap), None, "{bad:?}");
+        }
+        // An HTTP-date (RFC 9110 §10.2.3) is not a number of seconds: backoff instead.
+        assert_eq!(retry_after_secs("Wed, 21 Oct 2015 07:28:00 GMT", cap), None);
     }
 }

@@ -80,7 +80,7 @@ impl<'de> Deserialize<'de> for Provenance {
     }
 }
 
-/// Cost accounting of model calls; sums componentwise.
+/// Cost accounting of model calls; sums componentwise (the counts saturating).
 ///
 /// `calls` counts HTTP requests actually sent (retries included); a reply served from the
 /// on-disk cache counts as a `cache_hit` with no tokens, since it costs nothing.
@@ -99,18 +99,20 @@ pub struct Usage {
 }
 
 impl Usage {
-    /// Total tokens.
+    /// Total tokens (saturating at `u64::MAX`).
     pub fn total_tokens(&self) -> u64 {
-        self.prompt_tokens + self.completion_tokens
+        self.prompt_tokens.saturating_add(self.completion_tokens)
     }
 }
 
+/// Componentwise; the counts saturate at `u64::MAX`, since token counts come from the
+/// server and an absurd one must not overflow.
 impl AddAssign for Usage {
     fn add_assign(&mut self, o: Usage) {
-        self.calls += o.calls;
-        self.cache_hits += o.cache_hits;
-        self.prompt_tokens += o.prompt_tokens;
-        self.completion_tokens += o.completion_tokens;
+        self.calls = self.calls.saturating_add(o.calls);
+        self.cache_hits = self.cache_hits.saturating_add(o.cache_hits);
+        self.prompt_tokens = self.prompt_tokens.saturating_add(o.prompt_tokens);
+        self.completion_tokens = self.completion_tokens.saturating_add(o.completion_tokens);
         self.latency_seconds += o.latency_seconds;
     }
 }
@@ -300,4 +302,36 @@ pub struct Metered {
     pub result: Result<Completion, AgentError>,
     /// What the attempt cost (requests sent, latency), success or not.
     pub usage: Usage,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Usage;
+
+    fn tokens(prompt: u64, completion: u64) -> Usage {
+        Usage {
+            calls: prompt,
+            cache_hits: completion,
+            prompt_tokens: prompt,
+            completion_tokens: completion,
+            latency_seconds: 0.0,
+        }
+    }
+
+    /// Token counts come from the server; absurd ones must saturate, not overflow.
+    #[test]
+    fn usage_sums_saturate_at_u64_max() {
+        let mut u = tokens(u64::MAX, u64::MAX - 1);
+        u += tokens(1, 5);
+        assert_eq!(u, tokens(u64::MAX, u64::MAX));
+        assert_eq!(
+            tokens(u64::MAX, 0) + tokens(u64::MAX, 0),
+            tokens(u64::MAX, 0)
+        );
+        let s: Usage = [tokens(u64::MAX, 1), tokens(2, 3)].into_iter().sum();
+        assert_eq!(s, tokens(u64::MAX, 4));
+        assert_eq!(tokens(u64::MAX, u64::MAX).total_tokens(), u64::MAX);
+        // Ordinary counts still add exactly.
+        assert_eq!((tokens(812, 96) + tokens(1, 2)).total_tokens(), 911);
+    }
 }

@@ -269,6 +269,45 @@ fn repeated_429_is_bounded_then_falls_back() {
     assert_eq!(agent.backend().usage().calls, 6);
 }
 
+/// A `Retry-After` of 1e20 s (about 3·10¹² years) is larger than any `Duration`; it must
+/// be capped at `max_backoff` (20 ms here), not converted blindly (which panics).
+#[test]
+fn huge_retry_after_on_429_is_capped_and_the_retry_succeeds() {
+    let server = TestServer::start(|k, _| {
+        if k == 0 {
+            Reply::status(429, r#"{"error": {"message": "rate limit"}}"#)
+                .with_header("Retry-After", "1e20")
+        } else {
+            Reply::json(200, &openai_reply("m", OTHER_REPLY, 50, 20))
+        }
+    });
+    let backend = OpenAiCompatible::new(openai(&server)).unwrap();
+    let req = ChatRequest {
+        messages: vec![Message::user("hello")],
+        ..ChatRequest::default()
+    };
+    let c = backend.complete(&req).unwrap();
+    assert_eq!(c.text, OTHER_REPLY);
+    assert_eq!(server.hits(), 2, "one 429, then the retry");
+    assert_eq!((c.usage.calls, c.usage.prompt_tokens), (2, 50));
+}
+
+/// `Retry-After` means nothing on a success; a nonsense value there is ignored.
+#[test]
+fn retry_after_on_a_200_is_ignored() {
+    let server = TestServer::start(|_, _| {
+        Reply::json(200, &openai_reply("m", OTHER_REPLY, 50, 20)).with_header("Retry-After", "1e20")
+    });
+    let backend = OpenAiCompatible::new(openai(&server)).unwrap();
+    let req = ChatRequest {
+        messages: vec![Message::user("hello")],
+        ..ChatRequest::default()
+    };
+    let c = backend.complete(&req).unwrap();
+    assert_eq!(c.text, OTHER_REPLY);
+    assert_eq!((server.hits(), c.usage.calls), (1, 1));
+}
+
 #[test]
 fn silent_server_times_out_and_falls_back() {
     // The server holds the connection for 20 s; without the client's timeout the

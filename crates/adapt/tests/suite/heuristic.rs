@@ -554,6 +554,72 @@ fn bad_iteration_and_options_are_errors() {
     ));
 }
 
+/// A window longer than the memory can hold could never fire; `usize::MAX` used to pass
+/// validation and overflow `w + 1` in the stagnation test.
+#[test]
+fn stagnation_window_beyond_the_memory_is_refused() {
+    for w in [MEMORY_CAPACITY, usize::MAX] {
+        let bad = HeuristicOptions {
+            stagnation_window: w,
+            ..HeuristicOptions::default()
+        };
+        let e = HeuristicAdapter::new(bad.clone()).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                AdaptError::InvalidOption {
+                    option: "stagnation_window",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("`stagnation_window`"), "{e}");
+        // `propose` validates too, for options set after construction.
+        let req = nn1();
+        let t = DesignTargets::from_requirements(&req);
+        let h = HeuristicAdapter { options: bad };
+        assert!(matches!(
+            h.propose(&req, &t, &[], &DesignMemory::new(), 1),
+            Err(AdaptError::InvalidOption {
+                option: "stagnation_window",
+                ..
+            })
+        ));
+    }
+}
+
+/// The largest valid window, with a settling violation at iteration 1 and one design in
+/// memory: no stop for stagnation, and the usual settling step (α up by the band-1 low
+/// step, as in `settling_raises_alpha`).
+#[test]
+fn largest_stagnation_window_proposes_without_stopping() {
+    let req = nn1_no_decay();
+    let t = DesignTargets::from_requirements(&req);
+    let mut mem = DesignMemory::new();
+    let m = Measurements {
+        settling_time_worst: 18.6,
+        ..good()
+    };
+    mem.push(DesignRecord::checked(1, t.clone(), m, &req))
+        .unwrap();
+    let v = mem.last().unwrap().violations.clone();
+    assert_eq!(v.len(), 1);
+    let h = HeuristicAdapter::new(HeuristicOptions {
+        stagnation_window: MEMORY_CAPACITY - 1,
+        ..HeuristicOptions::default()
+    })
+    .unwrap();
+    let p = h.propose(&req, &t, &v, &mem, 1).unwrap();
+    assert_eq!(p.stop, None);
+    let a = apply_with_floor(&t, &p, &req, &v, mem.last_feasible_gamma(), 1).unwrap();
+    assert_relative_eq!(
+        a.targets.alpha() / t.alpha(),
+        1.0 + step(1, Severity::Low),
+        max_relative = 1e-12
+    );
+}
+
 fn meas() -> impl Strategy<Value = Measurements> {
     (
         prop_oneof![
