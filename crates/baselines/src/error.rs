@@ -135,6 +135,19 @@ pub enum BaselineError {
         /// Its time domain.
         time: &'static str,
     },
+    /// The loop gain `L(jω)` cannot be evaluated (`jωI − A_L` singular to working
+    /// precision) at most frequencies of the margin grid, so crossings cannot be located.
+    #[error("loop gain L(jw) cannot be evaluated at {failed} of {points} grid frequencies in [{lo:.3e}, {hi:.3e}] rad/s (jwI - A_L singular to working precision): margins would be unreliable")]
+    LoopNotEvaluable {
+        /// Grid frequencies where the evaluation failed.
+        failed: usize,
+        /// Grid frequencies in all.
+        points: usize,
+        /// Lowest grid frequency (rad/s).
+        lo: f64,
+        /// Highest grid frequency (rad/s).
+        hi: f64,
+    },
 }
 
 /// Result alias for this crate.

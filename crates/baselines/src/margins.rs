@@ -21,12 +21,14 @@
 //!
 //! The crossings are located on a logarithmic grid of 100 points per decade, from
 //! `10⁻⁵·min(1, |λ|)` (the smallest nonzero pole modulus of L) up to the first decade
-//! beyond `10³·max(1, |λ|)` where `|L| < ½` (at most 10¹²), and refined by bisection on
-//! `Im L(jω)` or `ln|L(jω)|` to 1e-14 relative width. A crossing is accepted only if the
-//! refined point satisfies it to 1e-6 (so a sign change through an imaginary-axis pole is
-//! not taken for a crossing). Two crossings closer than a grid cell can be missed; that is
-//! the price of not having a zero solver (faer 0.24 has no reliable generalized
-//! eigensolver).
+//! beyond `10³·max(1, |λ|)` (the largest) where `|L| < ½` (at most 10¹²), with both ends
+//! clamped into `[10⁻³⁰⁰, 10³⁰⁰]` rad/s so that extreme pole moduli (a pole at −10⁻³²⁰ or
+//! at −10³⁰⁶) still give a finite grid; crossings outside the grid are not found. They are
+//! refined by bisection on `Im L(jω)` or `ln|L(jω)|` to 1e-14 relative width. A crossing
+//! is accepted only if the refined point satisfies it to 1e-6 (so a sign change through an
+//! imaginary-axis pole is not taken for a crossing). Two crossings closer than a grid cell
+//! can be missed; that is the price of not having a zero solver (faer 0.24 has no reliable
+//! generalized eigensolver).
 //!
 //! ```
 //! use faer::mat;
@@ -54,6 +56,16 @@ use serde::Serialize;
 
 use crate::error::{BaselineError, Result};
 
+/// Lowest frequency of the crossing grid (rad/s), whatever the pole moduli.
+const W_MIN: f64 = 1e-300;
+/// Highest frequency of the crossing grid (rad/s), whatever the pole moduli.
+const W_MAX: f64 = 1e300;
+/// Grid density.
+const POINTS_PER_DECADE: f64 = 100.0;
+/// Upper bound on the number of grid cells: the 600 decades of `[W_MIN, W_MAX]` at
+/// `POINTS_PER_DECADE`.
+const MAX_GRID_CELLS: usize = 60_000;
+
 /// Margins of a SISO loop (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LoopMargins {
@@ -78,7 +90,8 @@ pub struct LoopMargins {
 /// The margins of the SISO loop gain `l` (see the module docs).
 ///
 /// Errors: `l` not continuous SISO ([`BaselineError::NotSiso`]), `1 + D_L = 0`
-/// ([`BaselineError::IllPosedLoop`]), or an eigenvalue / norm failure.
+/// ([`BaselineError::IllPosedLoop`]), `L(jω)` not computable at most grid frequencies
+/// ([`BaselineError::LoopNotEvaluable`]), or an eigenvalue / norm failure.
 pub fn loop_margins(l: &StateSpace) -> Result<LoopMargins> {
     if l.nu() != 1 || l.ny() != 1 || !l.time().is_continuous() {
         return Err(BaselineError::NotSiso {
@@ -129,20 +142,40 @@ pub fn loop_margins(l: &StateSpace) -> Result<LoopMargins> {
         .collect();
     let pmin = moduli.iter().copied().fold(f64::INFINITY, f64::min);
     let pmax = moduli.iter().copied().fold(0.0_f64, f64::max);
-    let lo = 1e-5 * pmin.min(1.0);
-    let mut hi = 1e3 * pmax.max(1.0);
+    // Pole moduli far outside the normal range (a pole at 1e-320 underflows `lo` to 0, one
+    // at 1e306 overflows `hi` to ∞) would make the grid infinite: clamp both ends into
+    // [W_MIN, W_MAX], which also keeps ω and 1/ω finite. `f64::max`/`min` return the bound
+    // for a NaN operand.
+    let lo = (1e-5 * pmin.min(1.0)).max(W_MIN);
+    let mut hi = (1e3 * pmax.max(1.0)).min(W_MAX);
     while hi < 1e12 {
         match eval(hi) {
             Some(v) if v.norm() < 0.5 => break,
             _ => hi *= 10.0,
         }
     }
-    let decades = (hi / lo).log10();
-    let count = (100.0 * decades).ceil().max(2.0) as usize;
+    // A difference of logs: `hi / lo` itself overflows when both ends sit at the clamps.
+    let decades = hi.log10() - lo.log10();
+    // At most 600 decades after the clamp, so the cap does not thin the grid; it bounds the
+    // allocation even if `decades` were not finite.
+    let count = ((POINTS_PER_DECADE * decades).ceil().max(2.0) as usize).min(MAX_GRID_CELLS);
     let grid: Vec<f64> = (0..=count)
         .map(|k| lo * 10f64.powf(decades * k as f64 / count as f64))
         .collect();
     let values: Vec<Option<Complex64>> = grid.iter().map(|&w| eval(w)).collect();
+    // Points where L(jω) cannot be evaluated (s2c-lti refuses sI − A with rcond < ε) are
+    // skipped below. A few are normal: an imaginary-axis pole, or the decades under a
+    // round-off pole near 0 (about a quarter of the grid on the COMPleib PID loops). When
+    // most of the grid is blind, "no crossing" would be a guess, so say so instead.
+    let failed = values.iter().filter(|v| v.is_none()).count();
+    if 2 * failed > values.len() {
+        return Err(BaselineError::LoopNotEvaluable {
+            failed,
+            points: values.len(),
+            lo,
+            hi,
+        });
+    }
 
     // Phase crossovers: factors k = 1/|L| where L is real negative.
     let mut factors: Vec<(f64, f64)> = Vec::new();

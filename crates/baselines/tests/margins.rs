@@ -171,3 +171,90 @@ fn non_siso_and_ill_posed_loops_are_refused() {
         Err(BaselineError::IllPosedLoop { .. })
     ));
 }
+
+/// `1/(s − a)` as a one-state model.
+fn first_order(a: f64) -> StateSpace {
+    StateSpace::new(
+        mat![[a]],
+        mat![[1.0]],
+        mat![[1.0]],
+        mat![[0.0]],
+        TimeDomain::Continuous,
+    )
+    .unwrap()
+}
+
+#[test]
+fn subnormal_pole_gives_integrator_margins() {
+    // L = 1/(s + 1e-320): the pole modulus used to underflow the grid's lower end to 0 and
+    // overflow the grid size (capacity-overflow panic). Analytically (the crossings are
+    // roots of Im L(jω) = −ω/(ω² + 1e-640) and of |L(jω)|² − 1): L(jω) is real only at
+    // ω = 0, where L(0) = 1e320 > 0, so GM = ∞ and there is no phase crossover; |L(jω)| = 1 at
+    // ω² = 1 − 1e-640, i.e. ω_c = 1 in f64, where ∠L = −atan(1/1e-320) = −90° to 1e-318
+    // rad, so PM = 90°. The closed loop 1/(s + 1) is stable, S = s/(s + 1) with ‖S‖∞ = 1
+    // (at ω → ∞) and T = 1/(s + 1) with ‖T‖∞ = 1 (at ω = 0). Tolerances: 1e-9 relative
+    // for the crossing (bisection width 1e-14), 1e-8 for the H∞ norms (as in
+    // `first_order_loop_has_infinite_gain_margin`).
+    let m = loop_margins(&first_order(-1e-320)).unwrap();
+    assert!(m.gain_margin.is_infinite() && m.gain_margin > 0.0);
+    assert!(m.phase_crossover_frequency.is_none());
+    assert!(m.lower_gain_margin <= 0.0);
+    assert_relative_eq!(m.crossover_frequency.unwrap(), 1.0, max_relative = 1e-9);
+    assert_relative_eq!(m.phase_margin_deg, 90.0, max_relative = 1e-9);
+    assert!(m.closed_loop_stable);
+    assert_relative_eq!(m.sensitivity_peak, 1.0, max_relative = 1e-8);
+    assert_relative_eq!(m.complementary_peak, 1.0, max_relative = 1e-8);
+}
+
+#[test]
+fn huge_pole_gives_infinite_margins() {
+    // L = 1/(s + 1e306): the grid's upper end 1e3·1e306 used to overflow to ∞ (same
+    // panic). Analytically |L(jω)| ≤ 1e-306 < 1, so there is no gain crossover (PM = ∞),
+    // and L(jω) is real only at ω = 0 where L(0) = 1e-306 > 0 (GM = ∞). The closed loop
+    // 1/(s + 1e306 + 1) is stable; S = 1 − 1/(s + 1e306 + 1) has ‖S‖∞ = 1 (its supremum
+    // at ω → ∞) and T = 1/(s + 1e306 + 1) has
+    // ‖T‖∞ = 1/(1e306 + 1) at ω = 0. Tolerance: 1e-8 relative (the H∞ norm's accuracy).
+    let m = loop_margins(&first_order(-1e306)).unwrap();
+    assert!(m.gain_margin.is_infinite() && m.phase_crossover_frequency.is_none());
+    assert!(m.phase_margin_deg.is_infinite() && m.crossover_frequency.is_none());
+    assert!(m.lower_gain_margin <= 0.0);
+    assert!(m.closed_loop_stable);
+    assert_relative_eq!(m.sensitivity_peak, 1.0, max_relative = 1e-8);
+    assert_relative_eq!(
+        m.complementary_peak,
+        1.0 / (1e306 + 1.0),
+        max_relative = 1e-8
+    );
+}
+
+#[test]
+fn subnormal_and_huge_poles_together_are_refused_not_guessed() {
+    // L = 1/(s + 1e-320) + 1/(s + 1e306): both grid ends hit their clamps, so the span
+    // 1e300/1e-300 itself overflows (the grid must still be finite). Analytically PM = 90°
+    // at ω_c = 1 (the first term; the second is below 1e-306 there), but jωI − A =
+    // diag(jω + 1e-320, jω + 1e306) has rcond ≈ ω/1e306 < ε for ω below about 1e290, so
+    // s2c-lti cannot evaluate L on nearly the whole grid. Reporting PM = ∞ would be a
+    // wrong answer; the typed error says why instead.
+    let l = StateSpace::new(
+        mat![[-1e-320, 0.0], [0.0, -1e306]],
+        mat![[1.0], [1.0]],
+        mat![[1.0, 1.0]],
+        mat![[0.0]],
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    match loop_margins(&l) {
+        Err(BaselineError::LoopNotEvaluable {
+            failed,
+            points,
+            lo,
+            hi,
+        }) => {
+            assert!(2 * failed > points && points <= 60_001);
+            // The grid ends are the clamps [1e-300, 1e300].
+            assert_relative_eq!(lo, 1e-300, max_relative = 1e-12);
+            assert_relative_eq!(hi, 1e300, max_relative = 1e-12);
+        }
+        other => panic!("expected LoopNotEvaluable, got {other:?}"),
+    }
+}

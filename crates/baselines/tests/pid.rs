@@ -266,3 +266,40 @@ fn bad_input_gets_typed_errors() {
         "{e}"
     );
 }
+
+#[test]
+fn simulation_step_count_is_bounded() {
+    // horizon/dt is cast to a step count: an overflowing ratio (1e300/1e-300 = ∞) or one
+    // beyond the 1e7-step cap must be a typed error naming `horizon`, not a huge loop or a
+    // saturated cast.
+    let plant = first_order(1.0, 1.0);
+    for (horizon, dt) in [(1e300, 1e-300), (1e8, 1e-1)] {
+        let o = PidOptions {
+            horizon,
+            dt,
+            ..PidOptions::default()
+        };
+        let e = pid_itae(&plant, &gains(1.0, 0.5, 0.1), &o).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                BaselineError::InvalidOption {
+                    option: "horizon",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = tune_pid(&plant, &o).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                BaselineError::InvalidOption {
+                    option: "horizon",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}
