@@ -503,7 +503,7 @@ fn sign_function(mut z: Mat<f64>, opts: &CareOptions) -> Result<(Mat<f64>, usize
     let mut prev = f64::INFINITY;
     let mut scale = true;
     for it in 1..=opts.max_sign_iterations {
-        let (zinv, rcond) = inverse_rcond(z.as_ref());
+        let (zinv, rcond) = inverse_rcond(z.as_ref(), "the Hamiltonian iterate Z")?;
         if !(rcond >= 1e-14) {
             return Err(BaselineError::NoStabilisingSolution {
                 reason: format!(
@@ -660,7 +660,7 @@ pub fn bass_gain(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Mat<f64>> {
     let shifted = Mat::<f64>::from_fn(n, n, |i, j| -a[(i, j)] - if i == j { beta } else { 0.0 });
     let q = 2.0 * (b * b.transpose());
     let p = symmetrise(s2c_verify::lyapunov_continuous(shifted.as_ref(), q.as_ref())?.as_ref());
-    let (pinv, rcond) = inverse_rcond(p.as_ref());
+    let (pinv, rcond) = inverse_rcond(p.as_ref(), "Bass's Gramian P")?;
     if !(rcond > 1e-14) {
         return Err(BaselineError::NoStabilisingSolution {
             reason: format!(

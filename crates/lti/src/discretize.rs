@@ -127,7 +127,7 @@ fn tustin_c2d(s: &Abcd, tau: f64) -> Result<Abcd> {
     let n = s.a.nrows();
     let eye = Mat::<f64>::identity(n, n);
     let ima = &eye - (0.5 * tau) * &s.a;
-    let (nn, rcond) = inverse_rcond(ima.as_ref());
+    let (nn, rcond) = inverse_rcond(ima.as_ref(), "I - (T/2) A")?;
     if rcond.is_nan() || rcond < TUSTIN_MIN_RCOND {
         let pole = 2.0 / tau;
         return Err(LtiError::SingularTustin {
@@ -148,7 +148,7 @@ fn tustin_d2c(s: &Abcd, tau: f64) -> Result<Abcd> {
     let n = s.a.nrows();
     let eye = Mat::<f64>::identity(n, n);
     let ipa = &eye + &s.a;
-    let (m, rcond) = inverse_rcond(ipa.as_ref());
+    let (m, rcond) = inverse_rcond(ipa.as_ref(), "I + A")?;
     if rcond.is_nan() || rcond < TUSTIN_MIN_RCOND {
         return Err(LtiError::SingularTustin {
             eigenvalue: nearest_eigenvalue(s.a.as_ref(), -1.0),
@@ -372,7 +372,7 @@ pub fn discrete_gain(
     check_finite("B_d", b_d)?;
     check_finite("K_c", k_c)?;
     let s = Mat::<f64>::identity(nu, nu) - 0.5 * (k_c * b_d);
-    let (sinv, rcond) = inverse_rcond(s.as_ref());
+    let (sinv, rcond) = inverse_rcond(s.as_ref(), "I - K_c B_d / 2")?;
     if rcond.is_nan() || rcond < TUSTIN_MIN_RCOND {
         return Err(LtiError::Singular {
             matrix: "I - K_c B_d / 2",

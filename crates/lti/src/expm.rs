@@ -47,6 +47,10 @@ const THETA_7: f64 = 9.504_178_996_162_932e-1;
 const THETA_9: f64 = 2.097_847_961_257_068e0;
 const THETA_13: f64 = 5.371_920_351_148_152e0;
 
+/// Largest number of squarings: a finite `‖A‖₁ ≤ f64::MAX` needs at most 1022, and
+/// beyond about 1100 the scale `2^-s` itself underflows.
+const MAX_SQUARINGS: f64 = 1100.0;
+
 /// Padé coefficients b_0..b_m of the [m/m] approximant to e^x (Higham 2005, §2).
 const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
 const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
@@ -153,7 +157,8 @@ impl ExpmWorkspace {
     }
 
     /// Computes `e^A` into the workspace and returns a view of it (valid until the next
-    /// call). Errors: `A` not square, a non-finite entry, or overflow of the result.
+    /// call). Errors: `A` not square, a non-finite entry, or overflow (of `‖A‖₁` or of
+    /// the result).
     pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<MatRef<'_, f64>> {
         if a.nrows() != a.ncols() {
             return Err(LtiError::Dimension {
@@ -183,8 +188,21 @@ impl ExpmWorkspace {
         } else if eta <= THETA_9 {
             (9, 0)
         } else {
-            let s = (eta / THETA_13).log2().ceil().max(0.0) as i32;
-            (13, s)
+            // An infinite 1-norm (finite entries whose column sum overflows) would give
+            // s = i32::MAX and about 2^31 squarings of a zero matrix. A finite η gives
+            // s ≤ 1022; the bound is a second guard against an absurd count.
+            if !eta.is_finite() {
+                return Err(LtiError::Overflow {
+                    operation: "matrix exponential of A (its 1-norm ‖A‖₁ is not representable)",
+                });
+            }
+            let s = (eta / THETA_13).log2().ceil().max(0.0);
+            if s > MAX_SQUARINGS {
+                return Err(LtiError::Overflow {
+                    operation: "matrix exponential of A (too many squarings for ‖A‖₁)",
+                });
+            }
+            (13, s as i32)
         };
         if s > 0 {
             let scale = 2f64.powi(-s);
@@ -306,7 +324,7 @@ impl ExpmWorkspace {
 
         if !crate::linalg::all_finite(self.v.as_ref()) {
             return Err(LtiError::Overflow {
-                operation: "matrix exponential",
+                operation: "matrix exponential of A",
             });
         }
         Ok(self.v.as_ref())

@@ -1,5 +1,6 @@
-//! Small dense helpers. `norm1` and `inverse_rcond` are public for the other s2c crates
-//! (the CARE solver of `s2c-baselines` uses them); the block helpers are internal.
+//! Small dense helpers. `norm1` and `inverse_rcond` are public
+//! for the other s2c crates (the CARE solver of `s2c-baselines` uses them); the block
+//! helpers are internal.
 //!
 //! Operator 1-norm `‖M‖₁ = max_j Σ_i |m_ij|`, inverse with the exact 1-norm reciprocal
 //! condition number `rcond(M) = 1 / (‖M‖₁ ‖M⁻¹‖₁)`, and block assembly.
@@ -10,6 +11,8 @@
 
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef};
+
+use crate::error::{LtiError, Result};
 
 /// Operator 1-norm (largest absolute column sum). faer's `norm_l1` is the entrywise sum,
 /// which is not what the Padé and Tustin thresholds are stated in.
@@ -31,11 +34,25 @@ pub fn norm1(m: MatRef<'_, f64>) -> f64 {
 
 /// `M⁻¹` by LU with partial pivoting, and `rcond₁(M)`. A singular or numerically
 /// singular `M` gives `rcond = 0` (the inverse then holds non-finite entries and must not
-/// be used).
-pub fn inverse_rcond(m: MatRef<'_, f64>) -> (Mat<f64>, f64) {
-    debug_assert_eq!(m.nrows(), m.ncols());
+/// be used); a non-square one is an [`LtiError::Dimension`] error naming it `matrix`.
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::linalg::inverse_rcond;
+/// let (inv, rcond) = inverse_rcond(mat![[2.0, 0.0], [0.0, 4.0]].as_ref(), "M").unwrap();
+/// assert!((inv[(1, 1)] - 0.25).abs() < 1e-15 && (rcond - 0.5).abs() < 1e-15);
+/// assert!(inverse_rcond(faer::Mat::<f64>::zeros(2, 3).as_ref(), "M").is_err());
+/// ```
+pub fn inverse_rcond(m: MatRef<'_, f64>, matrix: &'static str) -> Result<(Mat<f64>, f64)> {
+    if m.nrows() != m.ncols() {
+        return Err(LtiError::Dimension {
+            matrix,
+            expected: (m.nrows(), m.nrows()),
+            actual: (m.nrows(), m.ncols()),
+        });
+    }
     if m.nrows() == 0 {
-        return (Mat::zeros(0, 0), 1.0);
+        return Ok((Mat::zeros(0, 0), 1.0));
     }
     let inv = m.partial_piv_lu().inverse();
     let ni = norm1(inv.as_ref());
@@ -45,7 +62,7 @@ pub fn inverse_rcond(m: MatRef<'_, f64>) -> (Mat<f64>, f64) {
     } else {
         0.0
     };
-    (inv, rcond)
+    Ok((inv, rcond))
 }
 
 /// `[[a, b], [c, d]]` for blocks of compatible shapes.
@@ -106,4 +123,42 @@ pub(crate) fn block(
     cols: usize,
 ) -> Mat<f64> {
     m.submatrix(r0, c0, rows, cols).to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use faer::mat;
+
+    /// A non-square matrix used to reach `.inverse()` past a debug_assert and panic in
+    /// release builds; it is now a Dimension error naming the matrix (checked form) or
+    /// `rcond = 0` with a NaN matrix (unchecked form).
+    #[test]
+    fn non_square_is_a_dimension_error_not_a_panic() {
+        let m = Mat::<f64>::zeros(2, 3);
+        match inverse_rcond(m.as_ref(), "I + A") {
+            Err(LtiError::Dimension {
+                matrix: "I + A",
+                expected: (2, 2),
+                actual: (2, 3),
+            }) => {}
+            other => panic!("expected a Dimension error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn inverse_and_rcond_of_a_2x2() {
+        // [[4, 7], [2, 6]]⁻¹ = [[0.6, −0.7], [−0.2, 0.4]] (det 10); ‖M‖₁ = 13,
+        // ‖M⁻¹‖₁ = 1.1, so rcond = 1/14.3. Tolerance: a few ulps of an LU solve.
+        let m = mat![[4.0, 7.0], [2.0, 6.0]];
+        let (inv, rcond) = inverse_rcond(m.as_ref(), "M").unwrap();
+        let exact = mat![[0.6, -0.7], [-0.2, 0.4]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert_relative_eq!(inv[(i, j)], exact[(i, j)], max_relative = 1e-14);
+            }
+        }
+        assert_relative_eq!(rcond, 1.0 / 14.3, max_relative = 1e-14);
+    }
 }

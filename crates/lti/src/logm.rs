@@ -146,7 +146,7 @@ fn sqrtm_db(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
     let mut scaling = true;
     let mut prev = f64::INFINITY;
     for step in 0..MAX_DB_STEPS {
-        let (minv, rcond) = inverse_rcond(m.as_ref());
+        let (minv, rcond) = inverse_rcond(m.as_ref(), "A")?;
         if rcond == 0.0 || !rcond.is_finite() {
             return Err(LtiError::NoConvergence {
                 method: "Denman–Beavers square root",

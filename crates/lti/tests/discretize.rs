@@ -421,6 +421,30 @@ fn wrong_time_domain_and_bad_parameters() {
     ));
 }
 
+/// ZOH of A = [[−1, −1], [−1, −1]] at T = 1e308: the entries of T·A are finite but its
+/// 1-norm overflows; the matrix exponential used to square about 2^31 times (85 s) and
+/// return a wrong result. Now an Overflow error, for a StateSpace and a Plant alike.
+#[test]
+fn zoh_with_overflowing_norm_is_an_error() {
+    let sys = StateSpace::new(
+        mat![[-1.0, -1.0], [-1.0, -1.0]],
+        mat![[1.0], [0.0]],
+        mat![[1.0, 0.0]],
+        mat![[0.0]],
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    assert!(matches!(
+        sys.c2d(Method::Zoh, 1e308),
+        Err(LtiError::Overflow { .. })
+    ));
+    let p = compleib::plant("NN1").unwrap();
+    assert!(matches!(
+        p.c2d(Method::Zoh, 1e308),
+        Err(LtiError::Overflow { .. }) | Err(LtiError::NonFinite { .. })
+    ));
+}
+
 #[test]
 fn discrete_gain_errors() {
     let ad = mat![[0.5, 0.0], [0.0, 0.2]];

@@ -143,6 +143,30 @@ fn bad_input() {
     ));
 }
 
+/// Finite entries whose column sums overflow (‖A‖₁ = ∞) used to give s = i32::MAX and
+/// about 2^31 squarings ending in Ok(I); they are now an Overflow error at once.
+#[test]
+fn infinite_one_norm_is_an_overflow_error() {
+    for a in [
+        mat![[1e308, 1e308], [1e308, 1e308]],
+        mat![[-1e308, -1e308], [-1e308, -1e308]],
+        mat![[0.0, 1e308], [0.0, 1e308]],
+    ] {
+        assert!(
+            matches!(expm(a.as_ref()), Err(LtiError::Overflow { .. })),
+            "A = {a:?}"
+        );
+    }
+    // A finite norm near f64::MAX is not refused (s = 1022 squarings):
+    // e^{−1e308 I} = e^{−1e308} I underflows to exactly 0, while e^{1e308 I} overflows.
+    let e = expm(mat![[-1e308, 0.0], [0.0, -1e308]].as_ref()).unwrap();
+    assert!(max_abs_diff(e.as_ref(), Mat::<f64>::zeros(2, 2).as_ref()) <= 1e-300);
+    assert!(matches!(
+        expm(mat![[1e308, 0.0], [0.0, 1e308]].as_ref()),
+        Err(LtiError::Overflow { .. })
+    ));
+}
+
 #[test]
 fn empty_matrix() {
     let e = expm(Mat::<f64>::zeros(0, 0).as_ref()).unwrap();

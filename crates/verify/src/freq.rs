@@ -15,13 +15,18 @@
 //! singular value from faer's SVD otherwise.
 //!
 //! A point that is exactly a pole (the shifted Hessenberg matrix has a zero pivot) gives
-//! σ_max = +∞, the limit of |G| there.
+//! σ_max = +∞, the limit of |G| there. The reflectors are scaled by the largest entry of
+//! their column and complex quotients use Smith's algorithm, so that no intermediate
+//! square overflows for entries above 1e154; a NaN that still appears in G is an error,
+//! never dropped.
 //!
 //! # References
 //! - A. J. Laub, "Efficient multivariable frequency response computations", *IEEE Trans.
 //!   Automatic Control* 26(2), 1981 (the Hessenberg method).
 //! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4 (Householder
 //!   reduction to Hessenberg form).
+//! - R. L. Smith, "Algorithm 116: Complex division", *Communications of the ACM* 5(8),
+//!   1962.
 
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
@@ -60,21 +65,22 @@ impl HessenbergRealisation {
         let mut ct = c.to_owned();
         let mut v = vec![0.0; n];
         for k in 0..n.saturating_sub(2) {
-            // Householder vector v that maps h[k+1.., k] onto a multiple of e1.
-            let norm = (k + 1..n)
-                .map(|i| h[(i, k)] * h[(i, k)])
-                .sum::<f64>()
-                .sqrt();
-            if norm == 0.0 {
+            // Householder vector v that maps h[k+1.., k] onto a multiple of e1. The column
+            // is scaled by its largest magnitude first: Σh² overflows for entries ≳ 1e154
+            // (and underflows for tiny ones), while the reflector I − τvvᵀ does not depend
+            // on the scale of v.
+            let big = (k + 1..n).map(|i| h[(i, k)].abs()).fold(0.0, f64::max);
+            if big == 0.0 {
                 continue;
             }
-            let x0 = h[(k + 1, k)];
-            // alpha has the sign opposite to x0, so v[0] = x0 − alpha does not cancel.
-            let alpha = if x0 > 0.0 { -norm } else { norm };
             for i in k + 1..n {
-                v[i] = h[(i, k)];
+                v[i] = h[(i, k)] / big;
             }
+            let norm = (k + 1..n).map(|i| v[i] * v[i]).sum::<f64>().sqrt();
+            // alpha has the sign opposite to x0, so v[0] = x0 − alpha does not cancel.
+            let alpha = if v[k + 1] > 0.0 { -norm } else { norm };
             v[k + 1] -= alpha;
+            let alpha = alpha * big;
             let vv: f64 = (k + 1..n).map(|i| v[i] * v[i]).sum();
             if vv == 0.0 {
                 continue;
@@ -148,7 +154,8 @@ impl HessenbergRealisation {
         }
         let mut x: Vec<Complex64> = self.b.iter().map(|&x| Complex64::new(x, 0.0)).collect();
         for k in 0..n {
-            if k + 1 < n && m[k + 1 + k * n].norm_sqr() > m[k + k * n].norm_sqr() {
+            // |·| by hypot, not norm_sqr: the squares overflow for entries ≳ 1e154.
+            if k + 1 < n && m[k + 1 + k * n].norm() > m[k + k * n].norm() {
                 for j in k..n {
                     m.swap(k + j * n, k + 1 + j * n);
                 }
@@ -161,7 +168,7 @@ impl HessenbergRealisation {
                 return None;
             }
             if k + 1 < n {
-                let l = m[k + 1 + k * n] / pivot;
+                let l = cdiv(m[k + 1 + k * n], pivot);
                 if l != zero {
                     for j in k + 1..n {
                         let u = m[k + j * n];
@@ -180,7 +187,7 @@ impl HessenbergRealisation {
                 for i in k + 1..n {
                     s -= m[k + i * n] * x[i + j * n];
                 }
-                x[k + j * n] = s / m[k + k * n];
+                x[k + j * n] = cdiv(s, m[k + k * n]);
             }
         }
         let mut g = vec![zero; ny * nu];
@@ -214,10 +221,31 @@ impl HessenbergRealisation {
     }
 }
 
-/// Largest singular value of a column-major `ny × nu` complex matrix.
+/// `a / b` by Smith's algorithm. num-complex divides by `|b|²`, which overflows for
+/// `|b| ≳ 1e154` and turns the quotient into 0 or NaN. `b` must be nonzero.
+fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
+    if b.re.abs() >= b.im.abs() {
+        let r = b.im / b.re;
+        let den = b.re + b.im * r;
+        Complex64::new((a.re + a.im * r) / den, (a.im - a.re * r) / den)
+    } else {
+        let r = b.re / b.im;
+        let den = b.re * r + b.im;
+        Complex64::new((a.re * r + a.im) / den, (a.im * r - a.re) / den)
+    }
+}
+
+/// Largest singular value of a column-major `ny × nu` complex matrix. An infinite entry
+/// (overflow, or the limit at a pole) gives +∞; a NaN entry is an error, never dropped.
 pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64> {
     if ny == 0 || nu == 0 {
         return Ok(0.0);
+    }
+    if g.iter().any(|x| x.re.is_nan() || x.im.is_nan()) {
+        return Err(VerifyError::Numerical {
+            operation: "frequency response G",
+            reason: "an entry of G is NaN (overflow in the evaluation)".into(),
+        });
     }
     if ny == 1 || nu == 1 {
         // For a vector σ_max is its 2-norm; scaled to avoid overflow.
@@ -300,7 +328,8 @@ fn check_frequency(time: TimeDomain, index: usize, omega: f64) -> Result<()> {
 ///
 /// A model without inputs or outputs gives zeros; a frequency at an exact pole gives +∞.
 /// A NaN frequency, or an infinite one in discrete time, is an
-/// [`VerifyError::InvalidFrequency`] error naming its position.
+/// [`VerifyError::InvalidFrequency`] error naming its position; a NaN in the evaluated
+/// G (an overflow that no scaling avoids) is a [`VerifyError::Numerical`] error.
 ///
 /// ```
 /// use faer::mat;
@@ -407,6 +436,40 @@ mod tests {
             let s = m.singular_values().unwrap()[0];
             assert_relative_eq!(sigma_max_of(&g, ny, nu).unwrap(), s, max_relative = 1e-14);
         }
+    }
+
+    /// A NaN in G used to be dropped by the max-fold (SISO: σ_max = 0) or reported as +∞
+    /// (MIMO); it is now an error. An infinite entry still gives +∞.
+    #[test]
+    fn nan_in_g_is_an_error() {
+        let nan = Complex64::new(f64::NAN, 0.0);
+        let one = Complex64::new(1.0, 0.0);
+        for (g, ny, nu) in [
+            (vec![nan, one], 2, 1),
+            (vec![one, nan], 1, 2),
+            (vec![one, one, nan, one], 2, 2),
+        ] {
+            assert!(matches!(
+                sigma_max_of(&g, ny, nu),
+                Err(VerifyError::Numerical { .. })
+            ));
+        }
+        let inf = Complex64::new(f64::INFINITY, 0.0);
+        assert!(sigma_max_of(&[inf, one], 2, 1).unwrap().is_infinite());
+    }
+
+    /// Smith's division against closed forms where num-complex's |b|² overflows (its
+    /// quotient is 0 or NaN there) or underflows.
+    #[test]
+    fn complex_division_does_not_overflow() {
+        // (1 + 0j)·1e200 / ((1 + 1j)·1e200) = (1 − j)/2.
+        let q = cdiv(Complex64::new(1e200, 0.0), Complex64::new(1e200, 1e200));
+        assert_relative_eq!(q.re, 0.5, max_relative = 1e-15);
+        assert_relative_eq!(q.im, -0.5, max_relative = 1e-15);
+        // 1e-200j / (1e-200 + 2e-200j) = j/(1 + 2j) = (2 + j)/5.
+        let q = cdiv(Complex64::new(0.0, 1e-200), Complex64::new(1e-200, 2e-200));
+        assert_relative_eq!(q.re, 0.4, max_relative = 1e-15);
+        assert_relative_eq!(q.im, 0.2, max_relative = 1e-15);
     }
 
     #[test]

@@ -40,13 +40,14 @@ pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
     let bbt = sys.b() * sys.b().transpose();
     let p: Mat<f64> = match sys.time() {
         TimeDomain::Continuous => {
-            if poles.iter().any(|p| p.re >= 0.0) || sys.d().norm_max() != 0.0 {
+            // A NaN pole counts as unstable, never as stable.
+            if poles.iter().any(|p| p.re.is_nan() || p.re >= 0.0) || sys.d().norm_max() != 0.0 {
                 return Ok(f64::INFINITY);
             }
             lyapunov_continuous(sys.a(), bbt.as_ref())?
         }
         TimeDomain::Discrete { .. } => {
-            if poles.iter().any(|p| p.norm() >= 1.0) {
+            if poles.iter().any(|p| p.norm().is_nan() || p.norm() >= 1.0) {
                 return Ok(f64::INFINITY);
             }
             lyapunov_discrete(sys.a(), bbt.as_ref())?

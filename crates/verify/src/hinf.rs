@@ -235,7 +235,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
     let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
     match sys.time() {
         TimeDomain::Continuous => {
-            if poles.iter().any(|p| p.re >= 0.0) {
+            // A NaN pole counts as unstable, never as stable.
+            if poles.iter().any(|p| p.re.is_nan() || p.re >= 0.0) {
                 return Ok(unstable);
             }
             let eval = |w: f64| {
@@ -271,7 +272,7 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
             })
         }
         TimeDomain::Discrete { ts } => {
-            if poles.iter().any(|p| p.norm() >= 1.0) {
+            if poles.iter().any(|p| p.norm().is_nan() || p.norm() >= 1.0) {
                 return Ok(unstable);
             }
             let (ac, bc, cc, dc) = bilinear_image(sys.a(), sys.b(), sys.c(), sys.d())?;
@@ -341,17 +342,63 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
 /// Eigenvalues of a real square matrix: the small-matrix Francis iteration
 /// ([`small_eigenvalues`]) up to order [`SMALL_EIG_MAX`], faer's general (real Schur based)
 /// solver above it or when the former does not converge.
+///
+/// A matrix whose largest entry lies outside `[2^-500, 2^500]` is first scaled by a power
+/// of two (exact), so that neither solver overflows or underflows internally, and the
+/// eigenvalues are scaled back. A non-finite eigenvalue (one that is not representable,
+/// or an overflow inside either solver) is never returned: the small solver's result then
+/// goes to faer, and faer's to a [`VerifyError::Numerical`] error, because a NaN pole
+/// would pass every `Re λ ≥ 0` instability test.
 pub(crate) fn eigenvalues(a: MatRef<'_, f64>, operation: &'static str) -> Result<Vec<Complex64>> {
+    let big = a.norm_max();
+    let k = if big.is_finite() && big > 0.0 && !(EIG_SAFE_MIN..=EIG_SAFE_MAX).contains(&big) {
+        big.log2().floor() as i32
+    } else {
+        0
+    };
+    // 2^k in two factors, each representable for any |k| ≤ 1074.
+    let (k1, k2) = (k / 2, k - k / 2);
+    let scaled;
+    let a = if k == 0 {
+        a
+    } else {
+        let f = 2f64.powi(-k1);
+        let g = 2f64.powi(-k2);
+        scaled = Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * f * g);
+        scaled.as_ref()
+    };
+    let unscale = |ev: Vec<Complex64>| -> Vec<Complex64> {
+        if k == 0 {
+            return ev;
+        }
+        let (f, g) = (2f64.powi(k1), 2f64.powi(k2));
+        ev.into_iter().map(|l| l * f * g).collect()
+    };
+    let finite = |ev: &[Complex64]| ev.iter().all(|l| l.re.is_finite() && l.im.is_finite());
     if a.nrows() <= SMALL_EIG_MAX {
         if let Some(ev) = small_eigenvalues(a) {
-            return Ok(ev);
+            let ev = unscale(ev);
+            if finite(&ev) {
+                return Ok(ev);
+            }
         }
     }
-    a.eigenvalues().map_err(|e| VerifyError::Numerical {
+    let ev = unscale(a.eigenvalues().map_err(|e| VerifyError::Numerical {
         operation,
         reason: format!("{e:?}"),
-    })
+    })?);
+    if !finite(&ev) {
+        return Err(VerifyError::Numerical {
+            operation,
+            reason: "an eigenvalue is not finite (not representable, or overflow)".into(),
+        });
+    }
+    Ok(ev)
 }
+
+/// Outside this range of the largest entry, [`eigenvalues`] rescales the matrix first.
+const EIG_SAFE_MIN: f64 = 3.054936363499605e-151; // 2^-500
+const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 
 /// Above this order [`eigenvalues`] hands the matrix to faer's multishift QR; at or below
 /// it the unblocked Francis iteration of [`small_eigenvalues`] is used, whose fixed costs
@@ -389,15 +436,22 @@ fn small_eigenvalues(a: MatRef<'_, f64>) -> Option<Vec<Complex64>> {
 fn hessenberg_in_place(h: &mut [f64], n: usize) {
     let mut v = vec![0.0; n];
     for k in 0..n.saturating_sub(2) {
-        let norm = (k + 1..n).map(|i| h[i + k * n].powi(2)).sum::<f64>().sqrt();
-        if norm == 0.0 {
+        // Scaled by the column's largest magnitude: Σh² overflows for entries ≳ 1e154,
+        // and the reflector I − τvvᵀ does not depend on the scale of v.
+        let big = h[k + 1 + k * n..n + k * n]
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        if big == 0.0 {
             continue;
         }
-        let x0 = h[k + 1 + k * n];
+        for i in k + 1..n {
+            v[i] = h[i + k * n] / big;
+        }
+        let norm = v[k + 1..n].iter().map(|x| x * x).sum::<f64>().sqrt();
         // The sign of alpha opposes x0, so v[k+1] = x0 − alpha does not cancel.
-        let alpha = if x0 > 0.0 { -norm } else { norm };
-        v[k + 1..n].copy_from_slice(&h[k + 1 + k * n..n + k * n]);
+        let alpha = if v[k + 1] > 0.0 { -norm } else { norm };
         v[k + 1] -= alpha;
+        let alpha = alpha * big;
         let vv: f64 = v[k + 1..n].iter().map(|x| x * x).sum();
         if vv == 0.0 {
             continue;
@@ -1233,6 +1287,50 @@ mod tests {
             .iter()
             .all(|l| l.re.abs() < 1e-15 && (l.im.abs() - 1.0).abs() < 1e-15));
         assert!(small_eigenvalues(mat![[f64::NAN]].as_ref()).is_none());
+    }
+
+    /// A non-finite eigenvalue is an error, never returned (a NaN pole would pass the
+    /// `Re λ ≥ 0` instability test), and huge or tiny but representable eigenvalues come
+    /// out right. [[1, 1], [1, 1]]·1e308 has eigenvalues 2e308 (not representable) and 0;
+    /// the Francis path returned +∞ for it.
+    #[test]
+    fn eigenvalues_at_extreme_scales() {
+        let a = mat![[1e308, 1e308], [1e308, 1e308]];
+        match eigenvalues(a.as_ref(), "test") {
+            Err(VerifyError::Numerical { .. }) => {}
+            other => panic!("expected a Numerical error, got {other:?}"),
+        }
+        // [[x, y], [−y, x]] has eigenvalues x ± jy, and diag(−1, −2, −3) conjugated by the
+        // unit lower-triangular L = [[1, 0, 0], [1, 1, 0], [1, 1, 1]] (L·D·L⁻¹) has −1, −2,
+        // −3 (closed forms); scaled by s, the eigenvalues scale by s. Tolerance: a few ulps
+        // of the matrix norm (well-conditioned eigenvalues).
+        let lower = mat![[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0]];
+        let lower_inv = mat![[1.0, 0.0, 0.0], [-1.0, 1.0, 0.0], [0.0, -1.0, 1.0]];
+        let ldl = &lower * mat![[-1.0, 0.0, 0.0], [0.0, -2.0, 0.0], [0.0, 0.0, -3.0]] * &lower_inv;
+        for s in [1e-300, 1e-155, 1.0, 1e155, 1e300] {
+            let ev = eigenvalues(
+                (mat![[-1.0, 1.0], [-1.0, -1.0]] * faer::Scale(s)).as_ref(),
+                "test",
+            )
+            .unwrap();
+            assert_eq!(ev.len(), 2);
+            for l in &ev {
+                assert!((l.re + s).abs() <= 1e-14 * s, "s = {s:e}: {l}");
+                assert!((l.im.abs() - s).abs() <= 1e-14 * s, "s = {s:e}: {l}");
+            }
+            let mut ev: Vec<f64> = eigenvalues((&ldl * faer::Scale(s)).as_ref(), "test")
+                .unwrap()
+                .iter()
+                .map(|l| {
+                    assert!(l.im.abs() <= 1e-12 * s, "s = {s:e}: {l}");
+                    l.re
+                })
+                .collect();
+            ev.sort_by(f64::total_cmp);
+            for (l, exact) in ev.iter().zip([-3.0, -2.0, -1.0]) {
+                assert!((l - exact * s).abs() <= 1e-12 * s, "s = {s:e}: {l:e}");
+            }
+        }
     }
 
     /// The explicit Hamiltonian and the deflated extended pencil have the same eigenvalues

@@ -98,6 +98,19 @@ pub(crate) fn check_horizon(horizon: f64, dt: f64) -> Result<usize> {
     Ok((steps as usize).max(1))
 }
 
+/// The same [`MAX_STEPS`] bound for a step count given directly: memory is one vector per
+/// sample, so a huge count would abort on allocation (and `usize::MAX + 1` overflow).
+fn check_steps(steps: usize) -> Result<()> {
+    if steps > MAX_STEPS {
+        return Err(VerifyError::InvalidOption {
+            option: "steps",
+            value: steps as f64,
+            expected: "at most 1e7 (MAX_STEPS)",
+        });
+    }
+    Ok(())
+}
+
 /// A model sampled exactly: `x[k+1] = Φ x[k] + Γ u[k]`, `y[k] = C x[k] + D u[k]`.
 #[derive(Debug, Clone)]
 pub struct Discretised {
@@ -210,6 +223,7 @@ impl Discretised {
     /// `‖x[k]‖₂` for `k = 0..=steps` from `x0`. Stops early, filling with +∞, if the state
     /// overflows.
     pub(crate) fn state_norms(&self, x0: &[f64], steps: usize, out: &mut Vec<f64>) {
+        // Callers pass a count from check_horizon, which enforces MAX_STEPS.
         out.clear();
         let mut x = x0.to_vec();
         let mut next = vec![0.0; self.n];
@@ -240,7 +254,9 @@ impl Discretised {
     }
 
     /// States `x[k]`, `k = 0..=steps`, from `x0` (validated: length n, finite).
+    /// `steps > MAX_STEPS` is an [`VerifyError::InvalidOption`] error.
     pub fn initial_response(&self, x0: &[f64], steps: usize) -> Result<Response> {
+        check_steps(steps)?;
         check_vector("x0", x0, self.n)?;
         let mut values = Vec::with_capacity(steps + 1);
         let mut x = x0.to_vec();
@@ -255,7 +271,9 @@ impl Discretised {
     }
 
     /// Outputs `y[k]`, `k = 0..=steps`, for a unit step into input `input`, x(0) = 0.
+    /// `steps > MAX_STEPS` is an [`VerifyError::InvalidOption`] error.
     pub fn step_response(&self, input: usize, steps: usize) -> Result<Response> {
+        check_steps(steps)?;
         self.check_input(input)?;
         let mut values = Vec::with_capacity(steps + 1);
         let mut x = vec![0.0; self.n];

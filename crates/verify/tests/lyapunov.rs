@@ -205,3 +205,36 @@ fn largest_supported_size_solves_accurately() {
         r.norm_l2() <= 1e-14 * (n * n) as f64 * (2.0 * a.norm_l2() * p.norm_l2() + q.norm_l2())
     );
 }
+
+/// The uniqueness test |λ_i + λ_j| ≤ 10·n·ε·‖A‖_F is relative to ‖A‖, so a stable A scaled
+/// far up or down is accepted (audit question: A = −1e100·I₂ was suspected of being
+/// refused as singular; it is not). Closed forms: P = Q/(2a) for A = −a·I, and
+/// ‖G‖₂ = √(tr P) = √(n/(2a)) with B = C = I.
+#[test]
+fn uniqueness_test_is_scale_invariant() {
+    for a in [1e-100, 1e100, 1e300] {
+        let am = Mat::<f64>::identity(2, 2) * faer::Scale(-a);
+        let p = lyapunov_continuous(am.as_ref(), Mat::<f64>::identity(2, 2).as_ref()).unwrap();
+        for i in 0..2 {
+            for j in 0..2 {
+                let exact = if i == j { 0.5 / a } else { 0.0 };
+                // One division: rounding only.
+                assert_relative_eq!(p[(i, j)], exact, max_relative = 1e-14, epsilon = 1e-14 / a);
+            }
+        }
+        let eye = Mat::<f64>::identity(2, 2);
+        let sys = StateSpace::new(
+            am.clone(),
+            eye.clone(),
+            eye.clone(),
+            Mat::zeros(2, 2),
+            TimeDomain::Continuous,
+        )
+        .unwrap();
+        assert_relative_eq!(
+            h2_norm(&sys).unwrap(),
+            (1.0 / a).sqrt(),
+            max_relative = 1e-14
+        );
+    }
+}

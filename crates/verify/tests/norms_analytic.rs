@@ -420,3 +420,61 @@ fn too_few_iterations_is_a_typed_error() {
         Err(VerifyError::NoConvergence { .. })
     ));
 }
+
+/// Entries ≳ 1.4e154 overflowed the unscaled Householder norm √(Σh²): the poles came out
+/// NaN and passed the stability test, G(jω) came out NaN, and the NaN was dropped by a
+/// max-fold, so ‖G‖∞ and σ_max(G(j1)) were reported as 0. The values are representable
+/// and now come out right.
+#[test]
+fn huge_but_representable_entries() {
+    // A = [[−1, 0, 0], [0, −1, 0], [1e155, 0, −1]], B = e1, C = e3ᵀ: G(s) = 1e155/(s + 1)²,
+    // |G(jω)| = 1e155/(1 + ω²), so ‖G‖∞ = 1e155 at ω = 0 and σ_max(G(j1)) = 5e154.
+    let sys = ss(
+        &[&[-1.0, 0.0, 0.0], &[0.0, -1.0, 0.0], &[1e155, 0.0, -1.0]],
+        &[&[1.0], &[0.0], &[0.0]],
+        &[&[0.0, 0.0, 1.0]],
+        &[&[0.0]],
+        C,
+    );
+    // Point values: closed form, a few rounding errors (1e-12).
+    assert_relative_eq!(
+        sigma_max_at(&sys, 1.0).unwrap(),
+        5e154,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        sigma_max_at(&sys, 0.0).unwrap(),
+        1e155,
+        max_relative = 1e-12
+    );
+    for h in both(&sys) {
+        // The brief's tolerance 1e-6 (the method guarantees rel_tol = 1e-9).
+        assert_relative_eq!(h.value, 1e155, max_relative = 1e-6);
+    }
+    // A column with two huge entries, so that the reflector is a genuine rotation (its
+    // √(Σh²) overflowed): A = −1e155·S with S = [[2, 1, 1], [1, 2, 1], [1, 1, 2]]
+    // (symmetric, eigenvalues 4, 1, 1, so the poles are well conditioned), B = e1, C = e1ᵀ.
+    // G(jω) = Σ w_i/(jω + a_i) with w_i ≥ 0, a_i > 0, so ‖G‖∞ = G(0) = e1ᵀ S⁻¹ e1 / 1e155
+    // = 0.75e-155 (S⁻¹ = [[3, −1, −1], [−1, 3, −1], [−1, −1, 3]]/4).
+    let s = [[2.0, 1.0, 1.0], [1.0, 2.0, 1.0], [1.0, 1.0, 2.0]];
+    let rows: Vec<Vec<f64>> = s
+        .iter()
+        .map(|r| r.iter().map(|x| -1e155 * x).collect())
+        .collect();
+    let rows: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
+    let sys = ss(
+        &rows,
+        &[&[1.0], &[0.0], &[0.0]],
+        &[&[1.0, 0.0, 0.0]],
+        &[&[0.0]],
+        C,
+    );
+    assert_relative_eq!(
+        sigma_max_at(&sys, 0.0).unwrap(),
+        0.75e-155,
+        max_relative = 1e-12
+    );
+    for h in both(&sys) {
+        assert_relative_eq!(h.value, 0.75e-155, max_relative = 1e-6);
+    }
+}

@@ -153,3 +153,57 @@ fn bad_input_is_a_typed_error() {
         Err(VerifyError::InvalidOption { option: "band", .. })
     ));
 }
+
+/// `Discretised::{initial_response, step_response, step_metrics}` take a raw step count:
+/// 1 << 60 used to abort on the allocation and usize::MAX to overflow `steps + 1`. Both
+/// are now the MAX_STEPS error, and MAX_STEPS itself is not refused by the check.
+#[test]
+fn raw_step_counts_above_max_steps_are_refused() {
+    let sys = ss(&[&[-1.0]], &[&[1.0]], &[&[1.0]], &[&[0.0]], C);
+    let d = Discretised::new(&sys, 0.1).unwrap();
+    for steps in [1 << 60, usize::MAX, s2c_verify::MAX_STEPS + 1] {
+        for result in [
+            d.initial_response(&[1.0], steps).map(|_| ()),
+            d.step_response(0, steps).map(|_| ()),
+            d.step_metrics(0, steps, 0.02).map(|_| ()),
+        ] {
+            assert!(
+                matches!(
+                    result,
+                    Err(VerifyError::InvalidOption {
+                        option: "steps",
+                        ..
+                    })
+                ),
+                "steps = {steps}: {result:?}"
+            );
+        }
+    }
+    // A small count still works: x[3] = e^{-0.3} from x0 = 1 (closed form, 1e-15).
+    let r = d.initial_response(&[1.0], 3).unwrap();
+    assert_eq!(r.values.len(), 4);
+    assert_relative_eq!(r.values[3][0], (-0.3f64).exp(), max_relative = 1e-14);
+}
+
+/// A = [[−1, −1], [−1, −1]] at dt = horizon = 1e308: A·dt is finite but its 1-norm
+/// overflows, which sent the matrix exponential into about 2^31 squarings. Now a typed
+/// Overflow error from s2c-lti, returned at once.
+#[test]
+fn step_response_with_overflowing_exponent_norm_is_an_error() {
+    let sys = ss(
+        &[&[-1.0, -1.0], &[-1.0, -1.0]],
+        &[&[1.0], &[0.0]],
+        &[&[1.0, 0.0]],
+        &[&[0.0]],
+        C,
+    );
+    let opts = SimulationOptions {
+        horizon: 1e308,
+        dt: 1e308,
+    };
+    let r = step_response(&sys, 0, &opts);
+    assert!(
+        matches!(r, Err(VerifyError::Lti(s2c_lti::LtiError::Overflow { .. }))),
+        "{r:?}"
+    );
+}
