@@ -108,15 +108,24 @@ fn check_url(url: &str) -> Result<String, AgentError> {
     }
 }
 
-fn resolve_key(key: &Option<String>, env: &Option<String>) -> Result<Option<String>, AgentError> {
+/// A resolved API key: its `Debug` never shows it, so the backends can derive theirs.
+struct Secret(String);
+
+impl std::fmt::Debug for Secret {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("<redacted>")
+    }
+}
+
+fn resolve_key(key: &Option<String>, env: &Option<String>) -> Result<Option<Secret>, AgentError> {
     if let Some(k) = key {
-        return Ok(Some(k.clone()));
+        return Ok(Some(Secret(k.clone())));
     }
     let Some(var) = env else {
         return Ok(None);
     };
     match std::env::var(var) {
-        Ok(v) if !v.trim().is_empty() => Ok(Some(v.trim().to_string())),
+        Ok(v) if !v.trim().is_empty() => Ok(Some(Secret(v.trim().to_string()))),
         _ => Err(AgentError::config(
             "api_key_env",
             format!("the environment variable {var} holding the API key is not set (or empty); set it, or choose a local backend such as ollama:MODEL or vllm:MODEL@URL"),
@@ -192,21 +201,11 @@ fn run(
 
 /// An OpenAI-compatible chat-completions backend (OpenAI, DeepSeek, Together, vLLM,
 /// Ollama).
+#[derive(Debug)]
 pub struct OpenAiCompatible {
     config: OpenAiConfig,
-    key: Option<String>,
+    key: Option<Secret>,
     core: HttpCore,
-}
-
-// By hand, so that the resolved API key is never printed.
-impl std::fmt::Debug for OpenAiCompatible {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("OpenAiCompatible")
-            .field("config", &self.config)
-            .field("key", &self.key.as_ref().map(|_| "<redacted>"))
-            .field("core", &self.core)
-            .finish()
-    }
 }
 
 impl OpenAiCompatible {
@@ -289,7 +288,7 @@ impl ChatBackend for OpenAiCompatible {
     fn complete_metered(&self, request: &ChatRequest) -> Metered {
         let url = format!("{}/chat/completions", self.config.base_url);
         let mut headers = Vec::new();
-        if let Some(k) = &self.key {
+        if let Some(Secret(k)) = &self.key {
             headers.push(("authorization", format!("Bearer {k}")));
         }
         let body = self.request_body(request);
@@ -359,21 +358,11 @@ impl Default for AnthropicConfig {
 }
 
 /// The Anthropic Messages API backend.
+#[derive(Debug)]
 pub struct Anthropic {
     config: AnthropicConfig,
-    key: Option<String>,
+    key: Option<Secret>,
     core: HttpCore,
-}
-
-// By hand, so that the resolved API key is never printed.
-impl std::fmt::Debug for Anthropic {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Anthropic")
-            .field("config", &self.config)
-            .field("key", &self.key.as_ref().map(|_| "<redacted>"))
-            .field("core", &self.core)
-            .finish()
-    }
 }
 
 impl Anthropic {
@@ -465,7 +454,7 @@ impl ChatBackend for Anthropic {
     fn complete_metered(&self, request: &ChatRequest) -> Metered {
         let url = format!("{}/v1/messages", self.config.base_url);
         let mut headers = vec![("anthropic-version", self.config.api_version.clone())];
-        if let Some(k) = &self.key {
+        if let Some(Secret(k)) = &self.key {
             headers.push(("x-api-key", k.clone()));
         }
         let body = self.request_body(request);

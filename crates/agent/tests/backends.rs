@@ -13,9 +13,10 @@ use s2c_adapt::{
     TargetField,
 };
 use s2c_agent::{
-    AdviceRequest, AgentError, Anthropic, AnthropicConfig, ChatBackend, ChatRequest, DesignAdvisor,
-    HeuristicAdvisor, HttpOptions, LlmAdvisor, LlmInterpreter, Message, OpenAiCompatible,
-    OpenAiConfig, PlantSummary, Provenance, RuleBasedInterpreter, SpecInterpreter, Usage,
+    AdviceRequest, AgentError, Anthropic, AnthropicConfig, ChatBackend, ChatRequest, Completion,
+    DesignAdvisor, HeuristicAdvisor, HttpOptions, LlmAdvisor, LlmInterpreter, Message,
+    OpenAiCompatible, OpenAiConfig, PlantSummary, Provenance, RuleBasedInterpreter,
+    SpecInterpreter, Usage,
 };
 
 const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
@@ -269,6 +270,16 @@ fn repeated_429_is_bounded_then_falls_back() {
     assert_eq!(agent.backend().usage().calls, 6);
 }
 
+/// One "hello" request to the OpenAI-shaped backend of `server`.
+fn complete_hello(server: &TestServer) -> Completion {
+    let backend = OpenAiCompatible::new(openai(server)).unwrap();
+    let req = ChatRequest {
+        messages: vec![Message::user("hello")],
+        ..ChatRequest::default()
+    };
+    backend.complete(&req).unwrap()
+}
+
 /// A `Retry-After` of 1e20 s (about 3·10¹² years) is larger than any `Duration`; it must
 /// be capped at `max_backoff` (20 ms here), not converted blindly (which panics).
 #[test]
@@ -281,12 +292,7 @@ fn huge_retry_after_on_429_is_capped_and_the_retry_succeeds() {
             Reply::json(200, &openai_reply("m", OTHER_REPLY, 50, 20))
         }
     });
-    let backend = OpenAiCompatible::new(openai(&server)).unwrap();
-    let req = ChatRequest {
-        messages: vec![Message::user("hello")],
-        ..ChatRequest::default()
-    };
-    let c = backend.complete(&req).unwrap();
+    let c = complete_hello(&server);
     assert_eq!(c.text, OTHER_REPLY);
     assert_eq!(server.hits(), 2, "one 429, then the retry");
     assert_eq!((c.usage.calls, c.usage.prompt_tokens), (2, 50));
@@ -298,12 +304,7 @@ fn retry_after_on_a_200_is_ignored() {
     let server = TestServer::start(|_, _| {
         Reply::json(200, &openai_reply("m", OTHER_REPLY, 50, 20)).with_header("Retry-After", "1e20")
     });
-    let backend = OpenAiCompatible::new(openai(&server)).unwrap();
-    let req = ChatRequest {
-        messages: vec![Message::user("hello")],
-        ..ChatRequest::default()
-    };
-    let c = backend.complete(&req).unwrap();
+    let c = complete_hello(&server);
     assert_eq!(c.text, OTHER_REPLY);
     assert_eq!((server.hits(), c.usage.calls), (1, 1));
 }
