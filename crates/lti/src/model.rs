@@ -453,10 +453,15 @@ impl Plant {
         let d = self.dims();
         check_shape("K", k, d.nu, d.nx)?;
         check_finite("K", k)?;
+        let a = &self.a + &self.b * k;
+        let c = &self.c1 + &self.d12 * k;
+        // Finite K and B can still overflow the product (K ≈ 1e300).
+        check_finite("A + B K", a.as_ref())?;
+        check_finite("C1 + D12 K", c.as_ref())?;
         Ok(StateSpace {
-            a: &self.a + &self.b * k,
+            a,
             b: self.b1.clone(),
-            c: &self.c1 + &self.d12 * k,
+            c,
             d: self.d11.clone(),
             time: self.time,
         })
@@ -469,8 +474,10 @@ impl Plant {
         let d = self.dims();
         check_shape("K", k, d.nu, d.nx)?;
         check_finite("K", k)?;
+        let a = &self.a + &self.b * k;
+        check_finite("A + B K", a.as_ref())?;
         Ok(StateSpace {
-            a: &self.a + &self.b * k,
+            a,
             b: self.b1.clone(),
             c: self.c1.clone(),
             d: Mat::zeros(d.nz, d.nw),

@@ -90,3 +90,23 @@ fn metadata_round_trip() {
     let q = Plant::from_json_str(&p.to_json_string()).unwrap();
     assert_eq!(q, p);
 }
+
+#[test]
+fn a_closed_loop_that_overflows_names_the_product() {
+    let mut m = matrices();
+    m.b = mat![[0.0], [2.0]];
+    let p = Plant::new("p", m, TimeDomain::Continuous).unwrap();
+    // K is finite, but B K = 2 · f64::MAX overflows: A + B K has an infinite entry.
+    let k = mat![[f64::MAX, f64::MAX]];
+    for result in [p.closed_loop(k.as_ref()), p.disturbance_channel(k.as_ref())] {
+        match result.unwrap_err() {
+            LtiError::NonFinite { matrix, .. } => assert_eq!(matrix, "A + B K"),
+            other => panic!("expected NonFinite, got {other:?}"),
+        }
+    }
+    // An ordinary K gives the closed loop by hand: A + B K = [[0, 1], [-4, -7]] (exact in
+    // binary floating point).
+    let cl = p.closed_loop(mat![[-1.0, -2.0]].as_ref()).unwrap();
+    assert_eq!(cl.a()[(1, 0)].to_bits(), (-4.0f64).to_bits());
+    assert_eq!(cl.a()[(1, 1)].to_bits(), (-7.0f64).to_bits());
+}
