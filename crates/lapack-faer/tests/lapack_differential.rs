@@ -426,17 +426,24 @@ fn syevr_eigenvalues_only_structured_cases_on_this_path() {
     }
     let n = 6;
     let d = [1.0, 1.0, 1.0, 2.0, 2.0, 3.0];
+    let mut a = reflected_diagonal(&d);
+    let e = syevr(b'N', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
+    for (x, y) in e.w.iter().zip(d) {
+        approx::assert_abs_diff_eq!(*x, y, epsilon = 1e-13 * n as f64 * 4.0);
+    }
+}
+
+/// `H diag(d) H` for the symmetric orthogonal reflector `H = I − 2vvᵀ/vᵀv`,
+/// `v = (1, 2, …, n)`: a full matrix with the eigenvalues `d`.
+fn reflected_diagonal(d: &[f64]) -> ColMat {
+    let n = d.len();
     let v: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
     let vv: f64 = v.iter().map(|x| x * x).sum();
     let h = ColMat::from_fn(n, n, n, |i, j| {
         f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv
     });
     let dm = ColMat::from_fn(n, n, n, |i, j| if i == j { d[i] } else { 0.0 });
-    let mut a = matmul(&matmul(&h, &dm), &h);
-    let e = syevr(b'N', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
-    for (x, y) in e.w.iter().zip(d) {
-        approx::assert_abs_diff_eq!(*x, y, epsilon = 1e-13 * n as f64 * 4.0);
-    }
+    matmul(&matmul(&h, &dm), &h)
 }
 
 #[test]
@@ -448,13 +455,7 @@ fn syevr_repeated_eigenvalues_on_this_path() {
     // diag(1, 1, 1, 2, 2, 3) rotated by a symmetric orthogonal reflector H = I − 2vvᵀ/vᵀv.
     let n = 6;
     let d = [1.0, 1.0, 1.0, 2.0, 2.0, 3.0];
-    let v: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
-    let vv: f64 = v.iter().map(|x| x * x).sum();
-    let h = ColMat::from_fn(n, n, n, |i, j| {
-        f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv
-    });
-    let dm = ColMat::from_fn(n, n, n, |i, j| if i == j { d[i] } else { 0.0 });
-    let full = matmul(&matmul(&h, &dm), &h);
+    let full = reflected_diagonal(&d);
     let mut a = full.clone();
     let e = syevr(b'V', b'A', b'L', &mut a, 0.0, 0.0, 0, 0, 0);
     assert_eq!(e.m, n);

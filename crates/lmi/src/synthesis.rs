@@ -537,31 +537,22 @@ fn attempt(
             return Ok(best.ok_or(sol.info));
         }
         let x_hat = sol.symmetric(lmi.x)?;
+        // With a fixed gain there is no Y variable: an empty 0 × nx stands in for it.
         let y_hat = match lmi.y {
             Some(yv) => sol.full(yv)?,
-            None => Mat::zeros(0, 0),
+            None => Mat::zeros(0, x_hat.nrows()),
         };
         let (xm, y_free) = match frame {
             None => (x_hat, y_hat),
-            Some(f) if lmi.y.is_some() => f.to_plant_coordinates(&x_hat, &y_hat),
-            Some(f) => {
-                let n = x_hat.nrows();
-                f.to_plant_coordinates(&x_hat, &Mat::zeros(0, n))
-            }
+            Some(f) => f.to_plant_coordinates(&x_hat, &y_hat),
         };
-        let (k, ym) = match polished {
-            Some(k) => {
-                let y = &k * &xm;
-                (k, y)
-            }
-            // The certificate is checked at (X, K X): the point the deployed K induces,
-            // not the solver's Y, which differs from K X by the rounding of Y X⁻¹.
-            None => {
-                let k = gain_from(xm.as_ref(), y_free.as_ref())?;
-                let y = &k * &xm;
-                (k, y)
-            }
+        let k = match polished {
+            Some(k) => k,
+            None => gain_from(xm.as_ref(), y_free.as_ref())?,
         };
+        // The certificate is checked at (X, K X): the point the deployed K induces, not
+        // the solver's Y, which differs from K X by the rounding of Y X⁻¹.
+        let ym = &k * &xm;
         let was_polish = lmi.y.is_none();
         let design = StateFeedbackDesign {
             k,
@@ -666,6 +657,8 @@ impl BrlProblem {
         let psi = psi_expr(&c, &x, &y, &gamma)?;
         let m = psi.shape().0;
         let with_gamma = opts.margin_scaling == MarginScaling::WithGamma;
+        // The plant-coordinate branch is the frame branch with R = I, written out so that
+        // the single solve lowers exactly as before (term order moves clarabel's iterates).
         match frame {
             None => {
                 // −Ψ − ε(1+γ) I ⪰ 0, or −Ψ − ε I ⪰ 0.
