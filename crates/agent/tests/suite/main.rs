@@ -1,0 +1,9 @@
+//! The crate's integration tests, one binary: each module was its own test target,
+//! and one link per crate keeps the build small (66 binaries filled CI's disk).
+
+mod backends;
+mod common;
+mod json;
+mod replay;
+mod rules;
+mod spec;
