@@ -2,9 +2,10 @@
 //! clarabel, recover K), end to end as a user calls it.
 //!
 //! Groups: `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
-//! `brl_random` on random plants with nx = 4, 8, 16 (nu = nw = 2, z = [x; u]). nx = 32 is
-//! left out: one solve takes about 130 s and ends in a clarabel NumericalError (see
-//! docs/benchmarks.md).
+//! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = max(2, nx/4), nw = 2,
+//! z = [x; u]). Two inputs for 32 states make a plant so nearly uncontrollable that the
+//! solver fails (NumericalError; at nx = 16 it already needs γ ≈ 1.6e4), hence nu grows
+//! with nx (see docs/benchmarks.md).
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -20,7 +21,7 @@ use s2c::lti::{compleib, Plant, PlantMatrices, TimeDomain};
 
 fn random_plant(nx: usize, seed: u64) -> Plant {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (nu, nw) = (2, 2);
+    let (nu, nw) = ((nx / 4).max(2), 2);
     let mut r =
         |rows: usize, cols: usize| Mat::from_fn(rows, cols, |_, _| rng.gen_range(-1.0..1.0));
     let a = r(nx, nx);
@@ -69,7 +70,7 @@ fn bench_random(c: &mut Criterion) {
     let mut g = c.benchmark_group("brl_random");
     g.sample_size(10);
     let opts = HinfOptions::default();
-    for nx in [4, 8, 16] {
+    for nx in [4, 8, 16, 32] {
         let plant = random_plant(nx, 7);
         g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
             bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())

@@ -40,7 +40,7 @@ pub mod problem;
 
 pub use error::{LmiError, Result};
 pub use expr::{FullVar, MatExpr, Scalar, SymmetricVar};
-pub use problem::{LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
+pub use problem::{KktSolver, LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
 pub mod certificate;
 pub mod synthesis;
 

@@ -54,6 +54,40 @@ pub struct SolverSettings {
     pub time_limit: Option<f64>,
     /// Print clarabel's iteration log.
     pub verbose: bool,
+    /// The factorisation of clarabel's KKT systems.
+    pub kkt_solver: KktSolver,
+    /// Threads for the supernodal factorisation (`0`: all of rayon's; `1`: sequential,
+    /// the default, so that a design is bit-for-bit reproducible).
+    pub threads: u32,
+}
+
+/// The sparse LDLᵀ factorisation clarabel uses for its KKT systems.
+///
+/// A PSD cone of order d puts a dense block of order d(d + 1)/2 into the KKT matrix, so an
+/// LMI of order 68 (nx = 32 in the bounded-real lemma) gives a dense 2346 × 2346 block:
+/// QDLDL factors it column by column, faer's supernodal LDLᵀ with blocked kernels.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum KktSolver {
+    /// clarabel's rule: QDLDL when the factor is sparse (fewer than 40 flops per
+    /// non-zero of L under an AMD ordering), faer's supernodal LDLᵀ otherwise.
+    #[default]
+    Auto,
+    /// QDLDL (simplicial LDLᵀ).
+    Qdldl,
+    /// faer's supernodal LDLᵀ.
+    Faer,
+}
+
+impl KktSolver {
+    fn clarabel_name(self) -> &'static str {
+        match self {
+            KktSolver::Auto => "auto",
+            KktSolver::Qdldl => "qdldl",
+            KktSolver::Faer => "faer",
+        }
+    }
 }
 
 impl Default for SolverSettings {
@@ -65,6 +99,8 @@ impl Default for SolverSettings {
             max_iter: 200,
             time_limit: None,
             verbose: false,
+            kkt_solver: KktSolver::Auto,
+            threads: 1,
         }
     }
 }
@@ -108,6 +144,8 @@ impl SolverSettings {
             max_iter: self.max_iter,
             time_limit: self.time_limit.unwrap_or(f64::INFINITY),
             verbose: self.verbose,
+            direct_solve_method: self.kkt_solver.clarabel_name().to_owned(),
+            max_threads: self.threads,
             ..DefaultSettings::default()
         }
     }

@@ -19,7 +19,8 @@
 
 use faer::Mat;
 use s2c_lmi::{
-    check_certificate, hinf_state_feedback, HinfOptions, MarginScaling, StateFeedbackDesign,
+    check_certificate, hinf_state_feedback, HinfOptions, KktSolver, MarginScaling,
+    StateFeedbackDesign,
 };
 use serde_json::Value;
 
@@ -124,6 +125,31 @@ fn plain_brl_matches_reference_on_all_problems() {
         let d = out.design().unwrap_or_else(|| panic!("{name}: no design"));
         check_design(name, d, None);
         failures.extend(default_margin_is_conservative(name, mode, d.gamma, want));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The same comparison with each KKT factorisation forced (the default `Auto` picks per
+/// problem): QDLDL and faer's supernodal LDLᵀ must both meet the reference.
+#[test]
+fn plain_brl_matches_reference_with_each_kkt_factorisation() {
+    let r = reference();
+    let mut failures = Vec::new();
+    for kkt in [KktSolver::Qdldl, KktSolver::Faer] {
+        for prob in r["problems"].as_array().unwrap() {
+            let name = prob["name"].as_str().unwrap();
+            let plant = s2c_lti::compleib::plant(name).unwrap();
+            let want = prob["gamma_clarabel"].as_f64().unwrap();
+            let mode = prob["compare"].as_str().unwrap();
+            let mut o = reference_options(HinfOptions::default());
+            o.solver.kkt_solver = kkt;
+            let out = hinf_state_feedback(&plant, &o).unwrap();
+            let d = out
+                .design()
+                .unwrap_or_else(|| panic!("{name} {kkt:?}: no design: {:?}", out.info()));
+            let gc = check_design(name, d, None);
+            failures.extend(compare(&format!("{name} {kkt:?}"), mode, d.gamma, gc, want));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -5,6 +5,7 @@ mod brl_reference;
 mod conditioning;
 mod gain_bound;
 mod infeasible;
+mod kkt_solver;
 mod lowering;
 mod misuse;
 mod recentring;
