@@ -16,6 +16,8 @@
 //! not attained) the LMI is re-solved
 //! in the coordinates of its last point (`--recentrings N`, default 3, 0 for one solve);
 //! the text and the JSON field `resolves` say how many re-solves led to the point.
+//! `--kkt-solver qdldl|faer` forces clarabel's KKT factorisation (default `auto`), and
+//! `--threads N` lets the supernodal one use N threads.
 //!
 //! A discrete plant is synthesised on its exact Tustin image; the report then also gives
 //! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
@@ -31,10 +33,10 @@
 
 use std::fmt::Write as _;
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use faer::MatRef;
 use s2c_lmi::{
-    check_certificate, hinf_state_feedback, Certificate, HinfOptions, SolveInfo,
+    check_certificate, hinf_state_feedback, Certificate, HinfOptions, KktSolver, SolveInfo,
     StateFeedbackDesign, Synthesis,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
@@ -83,6 +85,13 @@ pub struct SynthArgs {
     /// plain CVXPY script would do). See `HinfOptions::recentrings`.
     #[arg(long, value_name = "N")]
     recentrings: Option<u32>,
+    /// The factorisation of clarabel's KKT systems (default auto: QDLDL for small LMIs,
+    /// faer's supernodal LDLᵀ for large ones). See `SolverSettings::kkt_solver`.
+    #[arg(long, value_enum, value_name = "METHOD")]
+    kkt_solver: Option<KktArg>,
+    /// Threads for the supernodal factorisation (default 1, reproducible; 0: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<u32>,
     /// Also run s2c-verify's verification report of the design (stability, recomputed
     /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
     /// values as the string "inf").
@@ -113,9 +122,30 @@ impl SynthArgs {
         if let Some(n) = self.recentrings {
             o.recentrings = n;
         }
+        if let Some(k) = self.kkt_solver {
+            o.solver.kkt_solver = match k {
+                KktArg::Auto => KktSolver::Auto,
+                KktArg::Qdldl => KktSolver::Qdldl,
+                KktArg::Faer => KktSolver::Faer,
+            };
+        }
+        if let Some(t) = self.threads {
+            o.solver.threads = t;
+        }
         o.validate()?;
         Ok(o)
     }
+}
+
+/// `--kkt-solver` values ([`KktSolver`] is `#[non_exhaustive]`, so clap gets its own).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum KktArg {
+    /// QDLDL when the factor is sparse, faer's supernodal LDLᵀ otherwise.
+    Auto,
+    /// QDLDL (simplicial).
+    Qdldl,
+    /// faer's supernodal LDLᵀ.
+    Faer,
 }
 
 /// The certificate and the closed-loop facts of a returned design.

@@ -258,6 +258,40 @@ fn gain_max_bounds_the_returned_gain() {
     assert_eq!(m["certificate"]["certified"], true, "{}", m["certificate"]);
 }
 
+/// Both KKT factorisations meet the tight reference of NN4 within the bounds the library's
+/// reference test puts on the default margin ([−1e-6, +2e-5] relative), and certify.
+#[test]
+fn kkt_solver_flag_selects_the_factorisation() {
+    // brl.json, NN4 (tight): CVXPY + Clarabel γ = 1.3069347462905756.
+    let want = 1.306_934_746_290_575_6;
+    for kkt in ["qdldl", "faer"] {
+        let m = design_json(&[
+            "synth",
+            "--compleib",
+            "NN4",
+            "--kkt-solver",
+            kkt,
+            "--threads",
+            "2",
+            "--json",
+        ]);
+        assert_status_has_design(&m);
+        let g = f(&m["gamma"]);
+        let rel = (g - want) / want;
+        assert!(
+            (-1e-6..=2e-5).contains(&rel),
+            "{kkt}: γ {g} vs {want} ({rel:.2e})"
+        );
+        assert_eq!(
+            m["certificate"]["certified"], true,
+            "{kkt}: {}",
+            m["certificate"]
+        );
+    }
+    let err = assert_bad_input(&["synth", "--compleib", "NN4", "--kkt-solver", "mumps"]);
+    assert!(err.contains("mumps"), "{err}");
+}
+
 /// A bad-input run: exit code 2, nothing on stdout, one `error:` line on stderr.
 fn assert_bad_input(args: &[&str]) -> String {
     let o = s2c(args);
