@@ -7,7 +7,7 @@
 //!   `(A + BK, B1, C1 + D12 K, D11)` of every bundled COMPleib problem (DIS5: on its
 //!   Tustin image, as shared/reference/hinf.json; `DIS5-discrete`: the discrete loop of
 //!   K_d, discrete-time norm);
-//! - `h2_random/n`: ‖G‖₂ of the same random systems;
+//! - `h2_random/n`: ‖G‖₂ of the same random systems, and of one with n = 256;
 //! - `monte_carlo/NN4`: the Monte Carlo protocol of method.md §4 (default options: 50
 //!   trials, 20 s, dt 0.01 s) on NN4's 4-state BRL loop.
 
@@ -108,7 +108,7 @@ fn bench_hinf_compleib(c: &mut Criterion) {
 
 fn bench_h2_random(c: &mut Criterion) {
     let mut g = c.benchmark_group("h2_random");
-    for n in [4, 16, 64] {
+    for n in [4, 16, 64, 256] {
         let sys = random_stable(n, 11 + n as u64);
         g.bench_with_input(BenchmarkId::from_parameter(n), &sys, |bch, s| {
             bch.iter(|| h2_norm(black_box(s)).unwrap())

@@ -480,7 +480,7 @@ fn hessenberg_in_place(h: &mut [f64], n: usize) {
 /// √(a² + b² + c²), scaled by the largest magnitude only where the squares could overflow
 /// or underflow; libm's `hypot` is several times slower and this is the inner loop of the
 /// QR sweep.
-fn norm3(a: f64, b: f64, c: f64) -> f64 {
+pub(crate) fn norm3(a: f64, b: f64, c: f64) -> f64 {
     let m = a.abs().max(b.abs()).max(c.abs());
     if (1e-150..1e150).contains(&m) {
         // The squares neither overflow nor underflow: no scaling (divisions are slow).
@@ -494,7 +494,7 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
 }
 
 /// Fortran's SIGN(x, y): |x| with the sign of y (+ for y = +0).
-fn sign(x: f64, y: f64) -> f64 {
+pub(crate) fn sign(x: f64, y: f64) -> f64 {
     if y >= 0.0 {
         x.abs()
     } else {

@@ -27,6 +27,7 @@ pub mod h2;
 pub mod hinf;
 pub mod lyapunov;
 pub mod montecarlo;
+mod schur;
 pub mod sim;
 
 pub use design::{verify_design, DiscreteLoopReport, VerificationReport, VerifyOptions};

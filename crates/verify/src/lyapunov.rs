@@ -1,39 +1,65 @@
-//! Lyapunov equations, solved exactly by a packed Kronecker (vectorised) linear system.
+//! Lyapunov equations, solved by the Bartels–Stewart method on the real Schur form.
 //!
 //! ```text
 //! continuous:  A P + P Aᵀ + Q = 0      (unique iff λ_i + λ_j ≠ 0 for all eigenvalues)
 //! discrete:    A P Aᵀ − P + Q = 0      (unique iff λ_i λ_j ≠ 1)
 //! ```
 //!
-//! with Q symmetric, so P is symmetric. faer 0.24 exposes no real Schur form publicly
-//! (its Schur modules are crate-private), so Bartels–Stewart is not available. Instead the
-//! equation is written for the `N = n(n+1)/2` entries `P_kl, k ≤ l`, of the symmetric
-//! solution: equation (i, j), i ≤ j, of the continuous case reads
-//! `Σ_k A_ik P_kj + Σ_k P_ik A_jk = −Q_ij`, of the discrete case
-//! `Σ_{k,l} A_ik P_kl A_jl − P_ij = −Q_ij`. The `N × N` system is solved by LU with
-//! partial pivoting and refined twice by iterative refinement on the matrix residual
-//! (keeping an iterate only when it lowers the residual). This is exact up to rounding, as
-//! Bartels–Stewart is, and costs `O(N³) = O(n⁶/8)` operations and `O(n⁴/4)` memory, which
-//! is why `n ≤` [`LYAPUNOV_MAX_STATES`] is enforced (n = 64 takes about a second).
+//! with Q symmetric, so P is symmetric.
 //!
-//! Before solving, the eigenvalues of A are checked: the equation is refused as singular
-//! when `min |λ_i + λ_j| ≤ 10·n·ε·‖A‖_F` (continuous) or
+//! **Algorithm.** A = U T Uᵀ is the real Schur form (`crate::schur`: Householder–Hessenberg
+//! reduction and LAPACK `dlahqr`'s Francis iteration with the Schur vectors, because faer
+//! 0.24 keeps its real Schur routines crate-private). With `C = Uᵀ Q U` and `X = Uᵀ P U`
+//! the equations become `T X + X Tᵀ + C = 0` and `T X Tᵀ − X + C = 0`, which are solved
+//! block column by block column, from the last to the first, over the 1 × 1 and 2 × 2
+//! diagonal blocks `T_kk` of T. For block column l (all columns to its right, and by
+//! symmetry all rows below it, are known) and block rows k = l, l−1, …:
+//!
+//! ```text
+//! continuous:  T_kk X_kl + X_kl T_llᵀ = −C_kl − Σ_{m>k} T_km X_ml − Σ_{r>l} X_kr T_lrᵀ
+//! discrete:    T_kk X_kl T_llᵀ − X_kl = −C_kl − Σ_{(m,r)≠(k,l), m≥k, r≥l} T_km X_mr T_lrᵀ
+//! ```
+//!
+//! each a Kronecker system of order ≤ 4 solved by Gaussian elimination with complete
+//! pivoting (LAPACK `dlasy2`'s scheme). In the discrete case the double sum is formed
+//! through `Y_ml = Σ_{r≥l} X_mr T_lrᵀ` so that it stays O(n²) per block column (Barraud's
+//! arrangement). The parts of the sums over known blocks are matrix products per block
+//! column; the rest are rank-≤2 updates as each block is solved. Then `P = U X Uᵀ`,
+//! symmetrised, and one step of iterative refinement: the residual `R` of P in the original
+//! coordinates is fed through the same factorisation as a right-hand side, and `P + Δ` is
+//! kept only when it lowers ‖R‖_F.
+//!
+//! **Cost.** About 25n³ flops for the Schur form, 8n³ per transformation pair (`UᵀCU`,
+//! `UXUᵀ`) and ≈ n³ for the quasi-triangular solve, so O(n³) time and O(n²) memory;
+//! n ≤ [`LYAPUNOV_MAX_STATES`] is enforced because the Schur iteration is unblocked.
+//!
+//! **Uniqueness.** The eigenvalues (from the diagonal blocks of T) are checked first: the
+//! equation is refused as singular when `min |λ_i + λ_j| ≤ 10·n·ε·‖A‖_F` (continuous) or
 //! `min |1 − λ_i λ_j| ≤ 10·n·ε·max(1, ‖A‖_F²)` (discrete).
 //!
 //! # References
-//! - R. H. Bartels, G. W. Stewart, "Solution of the matrix equation AX + XB = C",
-//!   *Communications of the ACM* 15(9), 1972 (the Schur method this replaces).
-//! - G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §7.6.3 (Sylvester
-//!   equation and its Kronecker form) and §3.5.3 (iterative refinement).
+//! - R. H. Bartels, G. W. Stewart, "Algorithm 432: Solution of the matrix equation
+//!   AX + XB = C", *Communications of the ACM* 15(9), 820–826, 1972.
+//! - A. Y. Barraud, "A numerical algorithm to solve AᵀXA − X = Q", *IEEE Transactions on
+//!   Automatic Control* 22(5), 883–885, 1977.
+//! - G. Kitagawa, "An algorithm for solving the matrix equation X = F X Fᵀ + S",
+//!   *International Journal of Control* 25(5), 745–753, 1977.
+//! - G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §7.6.3 (Bartels–Stewart)
+//!   and §3.5.3 (iterative refinement).
+//! - LAPACK 3.12, `dtrsyl`, `dlasy2`; SLICOT `SB03MD`.
 
-use faer::prelude::Solve;
-use faer::{Mat, MatRef};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
+use num_complex::Complex64;
 
 use crate::error::{check_finite, Result, VerifyError};
-use crate::hinf::eigenvalues;
+use crate::schur::{real_schur, RealSchur};
 
-/// The largest state dimension the dense Kronecker Lyapunov solver accepts.
-pub const LYAPUNOV_MAX_STATES: usize = 64;
+/// The largest state dimension the Lyapunov solvers accept. The real Schur iteration is
+/// unblocked (O(n³), about 25n³ flops): n = 256 takes about 0.1 s and n = 384 about 0.25 s
+/// in a release build, so larger problems are refused with [`VerifyError::TooLarge`]
+/// rather than left to run for seconds.
+pub const LYAPUNOV_MAX_STATES: usize = 384;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
@@ -65,18 +91,16 @@ pub fn lyapunov_discrete(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f
     solve(a, q, Kind::Discrete)
 }
 
-/// Index of `P_kl` (either order) in the packed upper triangle, row by row:
-/// `Σ_{r<k} (n − r) + (l − k)` for `k ≤ l`.
-fn packed(n: usize, k: usize, l: usize) -> usize {
-    let (k, l) = if k <= l { (k, l) } else { (l, k) };
-    k * n - k * k.saturating_sub(1) / 2 + (l - k)
-}
-
 fn operator(a: MatRef<'_, f64>, p: MatRef<'_, f64>, kind: Kind) -> Mat<f64> {
     match kind {
         Kind::Continuous => a * p + p * a.transpose(),
         Kind::Discrete => a * p * a.transpose() - p,
     }
+}
+
+/// `(M + Mᵀ)/2`, exactly symmetric (floating-point addition commutes).
+fn symmetrised(m: MatRef<'_, f64>) -> Mat<f64> {
+    Mat::<f64>::from_fn(m.nrows(), m.ncols(), |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
 }
 
 fn solve(a: MatRef<'_, f64>, q: MatRef<'_, f64>, kind: Kind) -> Result<Mat<f64>> {
@@ -99,7 +123,7 @@ fn solve(a: MatRef<'_, f64>, q: MatRef<'_, f64>, kind: Kind) -> Result<Mat<f64>>
     check_finite("Lyapunov matrix Q", q)?;
     if n > LYAPUNOV_MAX_STATES {
         return Err(VerifyError::TooLarge {
-            what: "the dense Kronecker Lyapunov solver",
+            what: "the Bartels–Stewart Lyapunov solver",
             n,
             max: LYAPUNOV_MAX_STATES,
         });
@@ -120,69 +144,243 @@ fn solve(a: MatRef<'_, f64>, q: MatRef<'_, f64>, kind: Kind) -> Result<Mat<f64>>
             tolerance,
         });
     }
-    let q = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (q[(i, j)] + q[(j, i)]));
-    check_unique(a, kind)?;
+    let q = symmetrised(q);
+    let schur = real_schur(a).map_err(|iterations| VerifyError::NoConvergence {
+        method: "the real Schur form (Francis QR) of the Lyapunov matrix A",
+        iterations,
+    })?;
+    check_unique(&schur.eigenvalues, a.norm_l2(), kind)?;
 
-    let size = n * (n + 1) / 2;
-    let mut m = Mat::<f64>::zeros(size, size);
-    for i in 0..n {
-        for j in i..n {
-            let row = packed(n, i, j);
-            match kind {
-                Kind::Continuous => {
-                    for k in 0..n {
-                        m[(row, packed(n, k, j))] += a[(i, k)];
-                        m[(row, packed(n, i, k))] += a[(j, k)];
-                    }
-                }
-                Kind::Discrete => {
-                    for k in 0..n {
-                        let aik = a[(i, k)];
-                        if aik == 0.0 {
-                            continue;
-                        }
-                        for l in 0..n {
-                            m[(row, packed(n, k, l))] += aik * a[(j, l)];
-                        }
-                    }
-                    m[(row, row)] -= 1.0;
-                }
-            }
-        }
-    }
-    let lu = m.partial_piv_lu();
-    let vech = |x: MatRef<'_, f64>| {
-        let mut v = Mat::<f64>::zeros(size, 1);
-        for i in 0..n {
-            for j in i..n {
-                v[(packed(n, i, j), 0)] = -x[(i, j)];
-            }
-        }
-        v
-    };
-    let unpack = |v: &Mat<f64>| Mat::<f64>::from_fn(n, n, |i, j| v[(packed(n, i, j), 0)]);
     let residual = |p: &Mat<f64>| operator(a, p.as_ref(), kind) + &q;
-
-    let mut p = unpack(&lu.solve(vech(q.as_ref()).as_ref()));
-    if !p.norm_max().is_finite() {
-        return Err(VerifyError::SingularLyapunov {
-            equation: label(kind),
-            detail: "the packed Kronecker system is numerically singular".into(),
-        });
-    }
-    let mut r = residual(&p);
-    for _ in 0..2 {
-        let delta = unpack(&lu.solve(vech(r.as_ref()).as_ref()));
-        let candidate = &p + &delta;
-        let rc = residual(&candidate);
-        if rc.norm_l2() < r.norm_l2() {
+    let mut p = transformed_solve(&schur, q.as_ref(), kind)?;
+    // One step of iterative refinement (Golub–Van Loan §3.5.3): P + Δ with
+    // op(Δ) + R = 0, kept only if it lowers the residual.
+    let r = residual(&p);
+    let rn = r.norm_l2();
+    if rn > 0.0 {
+        let candidate = &p + transformed_solve(&schur, r.as_ref(), kind)?;
+        if residual(&candidate).norm_l2() < rn {
             p = candidate;
-            r = rc;
-        } else {
-            break;
         }
     }
     Ok(p)
+}
+
+/// Solves `op(P) + Q = 0` through the Schur form: `C = Uᵀ Q U`, the quasi-triangular
+/// equation for X, `P = U X Uᵀ` (symmetrised).
+fn transformed_solve(schur: &RealSchur, q: MatRef<'_, f64>, kind: Kind) -> Result<Mat<f64>> {
+    let u = schur.u.as_ref();
+    let c = symmetrised((u.transpose() * q * u).as_ref());
+    let x = quasi_triangular(schur, c.as_ref(), kind)?;
+    let p = symmetrised((u * x * u.transpose()).as_ref());
+    if !p.norm_max().is_finite() {
+        return Err(VerifyError::SingularLyapunov {
+            equation: label(kind),
+            detail: "the solution overflowed (the operator is numerically singular)".into(),
+        });
+    }
+    Ok(p)
+}
+
+/// Solves `T X + X Tᵀ + C = 0` or `T X Tᵀ − X + C = 0` for symmetric X, T the
+/// quasi-triangular Schur factor, by block columns from the last (module documentation).
+fn quasi_triangular(schur: &RealSchur, c: MatRef<'_, f64>, kind: Kind) -> Result<Mat<f64>> {
+    let t = schur.t.as_ref();
+    let blocks = &schur.blocks;
+    let n = t.nrows();
+    let mut x = Mat::<f64>::zeros(n, n);
+    for (bl, &(l0, q)) in blocks.iter().enumerate().rev() {
+        let le = l0 + q;
+        let tl = t.submatrix(l0, l0, q, q);
+        // Right-hand sides of block column l, rows 0..le, with every known term.
+        let mut r = Mat::<f64>::from_fn(le, q, |i, j| -c[(i, l0 + j)]);
+        if le < n {
+            let x_right = x.submatrix(0, le, n, n - le);
+            let t_right = t.submatrix(l0, le, q, n - le).transpose();
+            match kind {
+                Kind::Continuous => {
+                    // − Σ_{r>l} X_kr T_lrᵀ − Σ_{m>l} T_km X_ml
+                    matmul(
+                        r.as_mut(),
+                        Accum::Add,
+                        x_right.subrows(0, le),
+                        t_right,
+                        -1.0,
+                        Par::Seq,
+                    );
+                    matmul(
+                        r.as_mut(),
+                        Accum::Add,
+                        t.submatrix(0, le, le, n - le),
+                        x.submatrix(le, l0, n - le, q),
+                        -1.0,
+                        Par::Seq,
+                    );
+                }
+                Kind::Discrete => {
+                    // Y_m = Σ_{r>l} X_mr T_lrᵀ (all m) + X_ml T_llᵀ (m > l), then − T Y.
+                    let mut y = Mat::<f64>::zeros(n, q);
+                    matmul(y.as_mut(), Accum::Replace, x_right, t_right, 1.0, Par::Seq);
+                    matmul(
+                        y.as_mut().subrows_mut(le, n - le),
+                        Accum::Add,
+                        x.submatrix(le, l0, n - le, q),
+                        tl.transpose(),
+                        1.0,
+                        Par::Seq,
+                    );
+                    matmul(
+                        r.as_mut(),
+                        Accum::Add,
+                        t.subrows(0, le),
+                        y.as_ref(),
+                        -1.0,
+                        Par::Seq,
+                    );
+                }
+            }
+        }
+        for &(k0, p) in blocks[..=bl].iter().rev() {
+            let tk = t.submatrix(k0, k0, p, p);
+            let mut z = small_solve(tk, tl, r.submatrix(k0, 0, p, q), kind).ok_or_else(|| {
+                VerifyError::SingularLyapunov {
+                    equation: label(kind),
+                    detail: format!(
+                        "the {p}×{q} block equation at Schur blocks ({k0}, {l0}) is not finite"
+                    ),
+                }
+            })?;
+            if k0 == l0 && p == 2 {
+                // X_ll is symmetric in exact arithmetic.
+                let s = 0.5 * (z[0][1] + z[1][0]);
+                z[0][1] = s;
+                z[1][0] = s;
+            }
+            for i in 0..p {
+                for j in 0..q {
+                    x[(k0 + i, l0 + j)] = z[i][j];
+                    x[(l0 + j, k0 + i)] = z[i][j];
+                }
+            }
+            if k0 == 0 {
+                continue;
+            }
+            // Rows above block k: − T_{·k} X_kl (continuous) or − T_{·k} X_kl T_llᵀ.
+            let mut v = z;
+            if kind == Kind::Discrete {
+                for (vi, zi) in v.iter_mut().zip(&z).take(p) {
+                    for (j, vij) in vi.iter_mut().enumerate().take(q) {
+                        *vij = (0..q).map(|b| zi[b] * tl[(j, b)]).sum();
+                    }
+                }
+            }
+            for (m, vm) in v.iter().enumerate().take(p) {
+                let tcol = &t
+                    .col(k0 + m)
+                    .try_as_col_major()
+                    .expect("owned column")
+                    .as_slice()[..k0];
+                for (j, &vmj) in vm.iter().enumerate().take(q) {
+                    let rcol = &mut r.col_as_slice_mut(j)[..k0];
+                    for (ri, ti) in rcol.iter_mut().zip(tcol) {
+                        *ri -= ti * vmj;
+                    }
+                }
+            }
+        }
+    }
+    Ok(x)
+}
+
+/// The `p × q` block equation (p, q ∈ {1, 2}) `T_k Z + Z T_lᵀ = R` or `T_k Z T_lᵀ − Z = R`
+/// as a Kronecker system of order `p q ≤ 4`, solved by Gaussian elimination with complete
+/// pivoting; a pivot below `ε·max|M|` is raised to it, as in LAPACK `dlasy2` (the
+/// uniqueness test has already passed). `None` if the solution is not finite.
+fn small_solve(
+    tk: MatRef<'_, f64>,
+    tl: MatRef<'_, f64>,
+    rhs: MatRef<'_, f64>,
+    kind: Kind,
+) -> Option<[[f64; 2]; 2]> {
+    let (p, q) = (tk.nrows(), tl.nrows());
+    let size = p * q;
+    let mut m = [[0.0f64; 4]; 4];
+    let mut b = [0.0f64; 4];
+    // Unknown Z_ij is number i + p j (column-major vec).
+    for j in 0..q {
+        for i in 0..p {
+            let row = i + p * j;
+            b[row] = rhs[(i, j)];
+            match kind {
+                Kind::Continuous => {
+                    for a in 0..p {
+                        m[row][a + p * j] += tk[(i, a)];
+                    }
+                    for c in 0..q {
+                        m[row][i + p * c] += tl[(j, c)];
+                    }
+                }
+                Kind::Discrete => {
+                    for a in 0..p {
+                        for c in 0..q {
+                            m[row][a + p * c] += tk[(i, a)] * tl[(j, c)];
+                        }
+                    }
+                    m[row][row] -= 1.0;
+                }
+            }
+        }
+    }
+    let big = m
+        .iter()
+        .take(size)
+        .flat_map(|r| r.iter().take(size))
+        .fold(0.0f64, |acc, x| acc.max(x.abs()));
+    let smin = (f64::EPSILON * big).max(f64::MIN_POSITIVE);
+    let mut perm = [0usize, 1, 2, 3];
+    for s in 0..size {
+        let (mut pi, mut pj, mut pv) = (s, s, -1.0);
+        for (i, row) in m.iter().enumerate().take(size).skip(s) {
+            for (j, x) in row.iter().enumerate().take(size).skip(s) {
+                if x.abs() > pv {
+                    (pi, pj, pv) = (i, j, x.abs());
+                }
+            }
+        }
+        m.swap(s, pi);
+        b.swap(s, pi);
+        for row in m.iter_mut() {
+            row.swap(s, pj);
+        }
+        perm.swap(s, pj);
+        if m[s][s].abs() < smin {
+            m[s][s] = smin;
+        }
+        let (top, bottom) = m.split_at_mut(s + 1);
+        let pivot = &top[s];
+        for (i, row) in bottom.iter_mut().enumerate().take(size - s - 1) {
+            let f = row[s] / pivot[s];
+            for (x, pv) in row[s..size].iter_mut().zip(&pivot[s..size]) {
+                *x -= f * pv;
+            }
+            b[s + 1 + i] -= f * b[s];
+        }
+    }
+    let mut y = [0.0f64; 4];
+    for s in (0..size).rev() {
+        let tail: f64 = (s + 1..size).map(|j| m[s][j] * y[j]).sum();
+        y[s] = (b[s] - tail) / m[s][s];
+    }
+    let mut z = [[0.0f64; 2]; 2];
+    for s in 0..size {
+        let unknown = perm[s];
+        let value = y[s];
+        if !value.is_finite() {
+            return None;
+        }
+        z[unknown % p][unknown / p] = value;
+    }
+    Some(z)
 }
 
 fn label(kind: Kind) -> &'static str {
@@ -192,10 +390,8 @@ fn label(kind: Kind) -> &'static str {
     }
 }
 
-fn check_unique(a: MatRef<'_, f64>, kind: Kind) -> Result<()> {
-    let n = a.nrows();
-    let eig = eigenvalues(a, "eigenvalues of the Lyapunov matrix A")?;
-    let norm = a.norm_l2();
+fn check_unique(eig: &[Complex64], norm: f64, kind: Kind) -> Result<()> {
+    let n = eig.len();
     let eps = f64::EPSILON * 10.0 * n as f64;
     for (i, li) in eig.iter().enumerate() {
         for lj in &eig[i..] {
@@ -218,25 +414,4 @@ fn check_unique(a: MatRef<'_, f64>, kind: Kind) -> Result<()> {
         }
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn packed_index_is_a_bijection() {
-        for n in 1..7 {
-            let mut seen = vec![false; n * (n + 1) / 2];
-            for k in 0..n {
-                for l in k..n {
-                    let idx = packed(n, k, l);
-                    assert!(!seen[idx]);
-                    seen[idx] = true;
-                    assert_eq!(idx, packed(n, l, k));
-                }
-            }
-            assert!(seen.iter().all(|&s| s));
-        }
-    }
 }

@@ -43,7 +43,7 @@ proptest! {
         let scale = 2.0 * a.norm_l2() * p.norm_l2() + q.norm_l2();
         prop_assert!(r.norm_l2() <= 1e-14 * (n * n) as f64 * scale,
             "n = {n}: residual {:.3e} vs scale {scale:.3e}", r.norm_l2());
-        // P is assembled from the packed unknowns, so it is exactly symmetric.
+        // P is symmetrised explicitly, so it is exactly symmetric.
         let asym = (0..n).flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| (p[(i, j)] - p[(j, i)]).abs()).fold(0.0, f64::max);
         prop_assert!(asym <= 0.0);
@@ -186,8 +186,8 @@ fn bad_input_is_refused() {
 
 #[test]
 fn largest_supported_size_solves_accurately() {
-    // n = 24 (N = 300 unknowns): a diagonal-dominant stable A, Q = I. Keeps the test fast
-    // while exercising a non-trivial packed system.
+    // n = 24: a diagonal-dominant stable A, Q = I (a mid-sized case with a full Schur
+    // form; larger sizes are in lyapunov_schur.rs).
     let n = 24;
     let a = Mat::<f64>::from_fn(n, n, |i, j| {
         if i == j {

@@ -4,6 +4,7 @@
 mod certification;
 mod common;
 mod lyapunov;
+mod lyapunov_schur;
 mod montecarlo;
 mod norms_analytic;
 mod norms_props;
