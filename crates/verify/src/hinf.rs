@@ -83,9 +83,11 @@
 //!
 //! **Eigenvalues.** The poles and the Hamiltonian's eigenvalues come from an unblocked
 //! Householder–Hessenberg reduction and LAPACK `dlahqr`'s Francis double-shift iteration
-//! (eigenvalues only) up to order 32, which on the 2n × 2n Hamiltonians of small loops is
-//! several times cheaper than faer's general solver; larger matrices, and the (never
-//! observed) case that the iteration does not converge, go to faer.
+//! (`crate::schur`, eigenvalues only: each sweep confined to the active window) up to
+//! order 32, which on the 2n × 2n Hamiltonians of small loops is several times cheaper
+//! than faer's general solver; larger matrices, and the (never observed) case that the
+//! iteration does not converge, go to faer. Badly scaled matrices are first rescaled by an
+//! exact power of two.
 //!
 //! **Conventions.** An unstable model (continuous: some Re λ(A) ≥ 0; discrete: some
 //! |λ(A)| ≥ 1) has `value = +∞` and `peak_frequency = NaN`: the check is on the
@@ -119,6 +121,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
+use crate::schur::eigenvalues_only;
 
 /// The level-set algorithm used by [`hinf_norm`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -340,8 +343,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
 }
 
 /// Eigenvalues of a real square matrix: the small-matrix Francis iteration
-/// ([`small_eigenvalues`]) up to order [`SMALL_EIG_MAX`], faer's general (real Schur based)
-/// solver above it or when the former does not converge.
+/// ([`eigenvalues_only`], `crate::schur`) up to order [`SMALL_EIG_MAX`], faer's general
+/// (real Schur based) solver above it or when the former does not converge.
 ///
 /// A matrix whose largest entry lies outside `[2^-500, 2^500]` is first scaled by a power
 /// of two (exact), so that neither solver overflows or underflows internally, and the
@@ -376,7 +379,7 @@ pub(crate) fn eigenvalues(a: MatRef<'_, f64>, operation: &'static str) -> Result
     };
     let finite = |ev: &[Complex64]| ev.iter().all(|l| l.re.is_finite() && l.im.is_finite());
     if a.nrows() <= SMALL_EIG_MAX {
-        if let Some(ev) = small_eigenvalues(a) {
+        if let Some(ev) = eigenvalues_only(a) {
             let ev = unscale(ev);
             if finite(&ev) {
                 return Ok(ev);
@@ -401,395 +404,10 @@ const EIG_SAFE_MIN: f64 = 3.054936363499605e-151; // 2^-500
 const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 
 /// Above this order [`eigenvalues`] hands the matrix to faer's multishift QR; at or below
-/// it the unblocked Francis iteration of [`small_eigenvalues`] is used, whose fixed costs
+/// it the unblocked Francis iteration of [`eigenvalues_only`] is used, whose fixed costs
 /// are far lower on the 2n × 2n Hamiltonians of small loops (faer's `lahqr` builds each
 /// 3-element reflector through its general SIMD Householder kernel).
 const SMALL_EIG_MAX: usize = 32;
-
-/// Eigenvalues of a small real matrix: Householder reduction to upper Hessenberg form, then
-/// the Francis double-shift QR iteration with LAPACK `dlahqr`'s deflation test, shifts and
-/// exceptional shifts (eigenvalues only, so only the active window is updated), and
-/// `dlanv2`'s standardisation of the final 2 × 2 blocks. `None` when an entry is not finite
-/// or the iteration does not converge within 30·max(10, n) sweeps per eigenvalue; the caller
-/// then falls back to faer.
-///
-/// References: G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4–7.5;
-/// LAPACK 3.12 `dlahqr`, `dlarfg`, `dlanv2`.
-fn small_eigenvalues(a: MatRef<'_, f64>) -> Option<Vec<Complex64>> {
-    let n = a.nrows();
-    let mut h = vec![0.0; n * n];
-    for j in 0..n {
-        for i in 0..n {
-            let x = a[(i, j)];
-            if !x.is_finite() {
-                return None;
-            }
-            h[i + j * n] = x;
-        }
-    }
-    hessenberg_in_place(&mut h, n);
-    francis_eigenvalues(&mut h, n)
-}
-
-/// Reduces the column-major `n × n` matrix `h` to upper Hessenberg form by Householder
-/// similarity transformations (Golub–Van Loan Algorithm 7.4.2, without accumulating Q).
-fn hessenberg_in_place(h: &mut [f64], n: usize) {
-    let mut v = vec![0.0; n];
-    for k in 0..n.saturating_sub(2) {
-        // Scaled by the column's largest magnitude: Σh² overflows for entries ≳ 1e154,
-        // and the reflector I − τvvᵀ does not depend on the scale of v.
-        let big = h[k + 1 + k * n..n + k * n]
-            .iter()
-            .fold(0.0f64, |m, x| m.max(x.abs()));
-        if big == 0.0 {
-            continue;
-        }
-        for i in k + 1..n {
-            v[i] = h[i + k * n] / big;
-        }
-        let norm = v[k + 1..n].iter().map(|x| x * x).sum::<f64>().sqrt();
-        // The sign of alpha opposes x0, so v[k+1] = x0 − alpha does not cancel.
-        let alpha = if v[k + 1] > 0.0 { -norm } else { norm };
-        v[k + 1] -= alpha;
-        let alpha = alpha * big;
-        let vv: f64 = v[k + 1..n].iter().map(|x| x * x).sum();
-        if vv == 0.0 {
-            continue;
-        }
-        let tau = 2.0 / vv;
-        for j in k + 1..n {
-            let col = &mut h[j * n..(j + 1) * n];
-            let s = tau * (k + 1..n).map(|i| v[i] * col[i]).sum::<f64>();
-            for i in k + 1..n {
-                col[i] -= s * v[i];
-            }
-        }
-        for i in 0..n {
-            let s = tau * (k + 1..n).map(|j| h[i + j * n] * v[j]).sum::<f64>();
-            for j in k + 1..n {
-                h[i + j * n] -= s * v[j];
-            }
-        }
-        h[k + 1 + k * n] = alpha;
-        for i in k + 2..n {
-            h[i + k * n] = 0.0;
-        }
-    }
-}
-
-/// √(a² + b² + c²), scaled by the largest magnitude only where the squares could overflow
-/// or underflow; libm's `hypot` is several times slower and this is the inner loop of the
-/// QR sweep.
-pub(crate) fn norm3(a: f64, b: f64, c: f64) -> f64 {
-    let m = a.abs().max(b.abs()).max(c.abs());
-    if (1e-150..1e150).contains(&m) {
-        // The squares neither overflow nor underflow: no scaling (divisions are slow).
-        return (a * a + b * b + c * c).sqrt();
-    }
-    if m == 0.0 || !m.is_finite() {
-        return m;
-    }
-    let (a, b, c) = (a / m, b / m, c / m);
-    m * (a * a + b * b + c * c).sqrt()
-}
-
-/// Fortran's SIGN(x, y): |x| with the sign of y (+ for y = +0).
-pub(crate) fn sign(x: f64, y: f64) -> f64 {
-    if y >= 0.0 {
-        x.abs()
-    } else {
-        -x.abs()
-    }
-}
-
-/// The eigenvalues of an upper Hessenberg matrix by LAPACK `dlahqr` (WANTT = WANTZ =
-/// false), 0-based; `h` is column-major and destroyed.
-fn francis_eigenvalues(h: &mut [f64], n: usize) -> Option<Vec<Complex64>> {
-    let mut w = vec![Complex64::new(0.0, 0.0); n];
-    if n == 0 {
-        return Some(w);
-    }
-    let at = |i: usize, j: usize| i + j * n;
-    let ulp = f64::EPSILON;
-    let smlnum = f64::MIN_POSITIVE * (n as f64 / ulp);
-    let itmax = 30 * n.max(10);
-    const KEXSH: usize = 10;
-    let mut kdefl = 0usize;
-    // i is the last row of the active block, rows/columns l..=i.
-    let mut i_end = n; // one past the active block
-    while i_end > 0 {
-        let i = i_end - 1;
-        let mut l = 0usize;
-        let mut converged = false;
-        for _its in 0..=itmax {
-            // Look for a single small subdiagonal element.
-            let mut k = i;
-            while k > l {
-                let hkk1 = h[at(k, k - 1)].abs();
-                if hkk1 <= smlnum {
-                    break;
-                }
-                let mut tst = h[at(k - 1, k - 1)].abs() + h[at(k, k)].abs();
-                if tst == 0.0 {
-                    if k >= l + 2 {
-                        tst += h[at(k - 1, k - 2)].abs();
-                    }
-                    if k < i {
-                        tst += h[at(k + 1, k)].abs();
-                    }
-                }
-                if hkk1 <= ulp * tst {
-                    // Ahues & Tisseur's conservative deflation criterion (LAWN 122).
-                    let ab = hkk1.max(h[at(k - 1, k)].abs());
-                    let ba = hkk1.min(h[at(k - 1, k)].abs());
-                    let diff = (h[at(k - 1, k - 1)] - h[at(k, k)]).abs();
-                    let aa = h[at(k, k)].abs().max(diff);
-                    let bb = h[at(k, k)].abs().min(diff);
-                    let s = aa + ab;
-                    if ba * (ab / s) <= smlnum.max(ulp * (bb * (aa / s))) {
-                        break;
-                    }
-                }
-                k -= 1;
-            }
-            l = k;
-            if l > 0 {
-                h[at(l, l - 1)] = 0.0;
-            }
-            if l + 1 >= i {
-                converged = true;
-                break;
-            }
-            kdefl += 1;
-            // Shifts: the eigenvalues of the trailing 2 × 2 block, or exceptional ones.
-            let (h11, h12, h21, h22);
-            if kdefl % (2 * KEXSH) == 0 {
-                let s = h[at(i, i - 1)].abs() + h[at(i - 1, i - 2)].abs();
-                h11 = 0.75 * s + h[at(i, i)];
-                h12 = -0.4375 * s;
-                h21 = s;
-                h22 = h11;
-            } else if kdefl % KEXSH == 0 {
-                let s = h[at(l + 1, l)].abs() + h[at(l + 2, l + 1)].abs();
-                h11 = 0.75 * s + h[at(l, l)];
-                h12 = -0.4375 * s;
-                h21 = s;
-                h22 = h11;
-            } else {
-                h11 = h[at(i - 1, i - 1)];
-                h21 = h[at(i, i - 1)];
-                h12 = h[at(i - 1, i)];
-                h22 = h[at(i, i)];
-            }
-            let s = h11.abs() + h12.abs() + h21.abs() + h22.abs();
-            let (rt1r, rt1i, rt2r, rt2i);
-            if s == 0.0 {
-                (rt1r, rt1i, rt2r, rt2i) = (0.0, 0.0, 0.0, 0.0);
-            } else {
-                let (h11, h12, h21, h22) = (h11 / s, h12 / s, h21 / s, h22 / s);
-                let tr = (h11 + h22) / 2.0;
-                let det = (h11 - tr) * (h22 - tr) - h12 * h21;
-                let rtdisc = det.abs().sqrt();
-                if det >= 0.0 {
-                    rt1r = tr * s;
-                    rt2r = rt1r;
-                    rt1i = rtdisc * s;
-                    rt2i = -rt1i;
-                } else {
-                    // Real shifts: use the one closer to h22 twice.
-                    let (r1, r2) = (tr + rtdisc, tr - rtdisc);
-                    let r = if (r1 - h22).abs() <= (r2 - h22).abs() {
-                        r1
-                    } else {
-                        r2
-                    };
-                    rt1r = r * s;
-                    rt2r = rt1r;
-                    rt1i = 0.0;
-                    rt2i = 0.0;
-                }
-            }
-            // Look for two consecutive small subdiagonal elements.
-            let mut v = [0.0f64; 3];
-            let mut m = i - 2;
-            loop {
-                let h21s = h[at(m + 1, m)];
-                let s = (h[at(m, m)] - rt2r).abs() + rt2i.abs() + h21s.abs();
-                let h21s = h21s / s;
-                v[0] = h21s * h[at(m, m + 1)] + (h[at(m, m)] - rt1r) * ((h[at(m, m)] - rt2r) / s)
-                    - rt1i * (rt2i / s);
-                v[1] = h21s * (h[at(m, m)] + h[at(m + 1, m + 1)] - rt1r - rt2r);
-                v[2] = h21s * h[at(m + 2, m + 1)];
-                let s = v[0].abs() + v[1].abs() + v[2].abs();
-                v.iter_mut().for_each(|x| *x /= s);
-                if m == l {
-                    break;
-                }
-                let h00 = h[at(m, m - 1)].abs() * (v[1].abs() + v[2].abs());
-                let h11 = v[0].abs()
-                    * (h[at(m - 1, m - 1)].abs() + h[at(m, m)].abs() + h[at(m + 1, m + 1)].abs());
-                if h00 <= ulp * h11 {
-                    break;
-                }
-                m -= 1;
-            }
-            // The double-shift QR sweep on rows/columns l..=i (eigenvalues only).
-            for k in m..i {
-                let nr = 3.min(i - k + 1);
-                if k > m {
-                    for (r, x) in v.iter_mut().enumerate().take(nr) {
-                        *x = h[at(k + r, k - 1)];
-                    }
-                }
-                // dlarfg: I − τ u uᵀ with u = (1, v₂, v₃) maps v onto (β, 0, 0).
-                let alpha = v[0];
-                let xnorm = if nr == 3 {
-                    norm3(0.0, v[1], v[2])
-                } else {
-                    v[1].abs()
-                };
-                let t1 = if xnorm == 0.0 {
-                    v[1] = 0.0;
-                    v[2] = 0.0;
-                    0.0
-                } else {
-                    let beta = -sign(norm3(alpha, xnorm, 0.0), alpha);
-                    let scale = 1.0 / (alpha - beta);
-                    v[1] *= scale;
-                    v[2] *= scale;
-                    v[0] = beta;
-                    (beta - alpha) / beta
-                };
-                if k > m {
-                    h[at(k, k - 1)] = v[0];
-                    h[at(k + 1, k - 1)] = 0.0;
-                    if k + 2 <= i {
-                        h[at(k + 2, k - 1)] = 0.0;
-                    }
-                } else if m > l {
-                    // LAPACK's guard against underflow of v₂ and v₃.
-                    h[at(k, k - 1)] *= 1.0 - t1;
-                }
-                let v2 = v[1];
-                let t2 = t1 * v2;
-                if nr == 3 {
-                    let v3 = v[2];
-                    let t3 = t1 * v3;
-                    for j in k..=i {
-                        let sum = h[at(k, j)] + v2 * h[at(k + 1, j)] + v3 * h[at(k + 2, j)];
-                        h[at(k, j)] -= sum * t1;
-                        h[at(k + 1, j)] -= sum * t2;
-                        h[at(k + 2, j)] -= sum * t3;
-                    }
-                    for j in l..=i.min(k + 3) {
-                        let sum = h[at(j, k)] + v2 * h[at(j, k + 1)] + v3 * h[at(j, k + 2)];
-                        h[at(j, k)] -= sum * t1;
-                        h[at(j, k + 1)] -= sum * t2;
-                        h[at(j, k + 2)] -= sum * t3;
-                    }
-                } else {
-                    for j in k..=i {
-                        let sum = h[at(k, j)] + v2 * h[at(k + 1, j)];
-                        h[at(k, j)] -= sum * t1;
-                        h[at(k + 1, j)] -= sum * t2;
-                    }
-                    for j in l..=i {
-                        let sum = h[at(j, k)] + v2 * h[at(j, k + 1)];
-                        h[at(j, k)] -= sum * t1;
-                        h[at(j, k + 1)] -= sum * t2;
-                    }
-                }
-            }
-        }
-        if !converged {
-            return None;
-        }
-        if l == i {
-            w[i] = Complex64::new(h[at(i, i)], 0.0);
-        } else {
-            // l == i − 1: a 2 × 2 block.
-            let (p, q) = lanv2(
-                h[at(i - 1, i - 1)],
-                h[at(i - 1, i)],
-                h[at(i, i - 1)],
-                h[at(i, i)],
-            );
-            w[i - 1] = p;
-            w[i] = q;
-        }
-        kdefl = 0;
-        i_end = l;
-    }
-    Some(w)
-}
-
-/// The eigenvalues of the real 2 × 2 block [[a, b], [c, d]] by LAPACK `dlanv2`'s
-/// standardisation (the rotation itself is not needed): a complex pair has equal real
-/// parts and imaginary parts ±√|b|·√|c|.
-fn lanv2(mut a: f64, mut b: f64, mut c: f64, mut d: f64) -> (Complex64, Complex64) {
-    let eps = f64::EPSILON;
-    if c == 0.0 {
-    } else if b == 0.0 {
-        // Swap rows and columns.
-        std::mem::swap(&mut a, &mut d);
-        b = -c;
-        c = 0.0;
-    } else if a - d == 0.0 && b.signum() != c.signum() {
-    } else {
-        let temp = a - d;
-        let mut p = 0.5 * temp;
-        let bcmax = b.abs().max(c.abs());
-        let bcmis = b.abs().min(c.abs()) * b.signum() * c.signum();
-        let scale = p.abs().max(bcmax);
-        let mut z = (p / scale) * p + (bcmax / scale) * bcmis;
-        if z >= 4.0 * eps {
-            // Real eigenvalues.
-            z = p + sign(scale.sqrt() * z.sqrt(), p);
-            a = d + z;
-            d -= (bcmax / z) * bcmis;
-            b -= c;
-            c = 0.0;
-        } else {
-            // Complex or nearly equal real eigenvalues: make the diagonal equal.
-            let sigma = b + c;
-            let tau = sigma.hypot(temp);
-            let cs = (0.5 * (1.0 + sigma.abs() / tau)).sqrt();
-            let sn = -(p / (tau * cs)) * sign(1.0, sigma);
-            let aa = a * cs + b * sn;
-            let bb = -a * sn + b * cs;
-            let cc = c * cs + d * sn;
-            let dd = -c * sn + d * cs;
-            a = aa * cs + cc * sn;
-            b = bb * cs + dd * sn;
-            c = -aa * sn + cc * cs;
-            let temp = 0.5 * (a + (-bb * sn + dd * cs));
-            a = temp;
-            d = temp;
-            if c != 0.0 {
-                if b == 0.0 {
-                    b = -c;
-                    c = 0.0;
-                } else if b.signum() == c.signum() {
-                    // Real eigenvalues after all.
-                    let sab = b.abs().sqrt();
-                    let sac = c.abs().sqrt();
-                    p = sign(sab * sac, c);
-                    a = temp + p;
-                    d = temp - p;
-                    b -= c;
-                    c = 0.0;
-                }
-            }
-        }
-    }
-    let _ = b;
-    if c == 0.0 {
-        (Complex64::new(a, 0.0), Complex64::new(d, 0.0))
-    } else {
-        let im = b.abs().sqrt() * c.abs().sqrt();
-        (Complex64::new(a, im), Complex64::new(d, -im))
-    }
-}
 
 /// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
 /// `s = (z − 1)/(z + 1)`.
@@ -1265,7 +883,7 @@ mod tests {
         ));
         for (a, rel) in &cases {
             let n = a.nrows();
-            let ours = small_eigenvalues(a.as_ref()).expect("converges");
+            let ours = eigenvalues_only(a.as_ref()).expect("converges");
             let theirs = a.eigenvalues().unwrap();
             assert_eq!(ours.len(), n);
             let norm = a.norm_l2().max(1.0);
@@ -1282,11 +900,11 @@ mod tests {
             assert!(gap <= tol, "n = {n}: spectra differ by {gap:e}");
         }
         // [[0, 1], [−1, 0]]: ±j to rounding (dlanv2 keeps the real part at 0).
-        let ev = small_eigenvalues(mat![[0.0, 1.0], [-1.0, 0.0]].as_ref()).unwrap();
+        let ev = eigenvalues_only(mat![[0.0, 1.0], [-1.0, 0.0]].as_ref()).unwrap();
         assert!(ev
             .iter()
             .all(|l| l.re.abs() < 1e-15 && (l.im.abs() - 1.0).abs() < 1e-15));
-        assert!(small_eigenvalues(mat![[f64::NAN]].as_ref()).is_none());
+        assert!(eigenvalues_only(mat![[f64::NAN]].as_ref()).is_none());
     }
 
     /// A non-finite eigenvalue is an error, never returned (a NaN pole would pass the

@@ -1,4 +1,5 @@
-//! The real Schur decomposition of a real square matrix, with the orthogonal Schur vectors.
+//! The real Schur decomposition of a real square matrix, with the orthogonal Schur vectors,
+//! and the eigenvalue-only form of the same iteration.
 //!
 //! ```text
 //! A = U T Uᵀ,   UᵀU = I,   T upper quasi-triangular
@@ -7,22 +8,27 @@
 //! T has 1 × 1 diagonal blocks (real eigenvalues) and 2 × 2 blocks `[[a, b], [c, a]]` with
 //! `b c < 0` (a complex pair `a ± i √|b c|`), in LAPACK's standard form. faer 0.24 keeps
 //! its real Schur routines crate-private, so this module ports LAPACK's unblocked path:
-//! Householder reduction to Hessenberg form with the reflectors accumulated, then `dlahqr`
-//! with `WANTT = WANTZ = true` (the full T and Z are updated by every sweep) and `dlanv2`
-//! with its rotation applied to T and U. The eigenvalue-only variant of the same iteration
-//! is in `crate::hinf`. This one costs about 25n³ flops (Golub–Van Loan §7.5.6), O(n³),
-//! but without LAPACK's blocking and aggressive early deflation (`dhseqr`/`dlaqr0`), so it
-//! is several times slower than those for n in the hundreds.
+//! Householder reduction to Hessenberg form ([`hessenberg`], reflectors accumulated only
+//! when the Schur vectors are wanted), then one port of `dlahqr` ([`francis`]) with its
+//! `WANTT`/`WANTZ` switch ([`Want`]): for the Schur form every sweep updates the full rows
+//! and columns of T and accumulates Z, and `dlanv2`'s rotation is applied to T and U; for
+//! eigenvalues only (the poles and Hamiltonians of `crate::hinf`) every sweep is confined
+//! to the active diagonal window. The Schur form costs about 25n³ flops (Golub–Van Loan
+//! §7.5.6), the eigenvalues about 10n³, both O(n³) but without LAPACK's blocking and
+//! aggressive early deflation (`dhseqr`/`dlaqr0`), so several times slower than those for
+//! n in the hundreds.
 //!
 //! # References
 //! - G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., Algorithm 7.4.2
 //!   (Householder–Hessenberg), §7.5 (Francis double shift), §7.4.1 (real Schur form).
 //! - LAPACK 3.12, `dgehd2`, `dorghr`, `dlahqr`, `dlarfg`, `dlanv2`.
+//! - M. Ahues, F. Tisseur, "A new deflation criterion for the QR algorithm", LAPACK
+//!   Working Note 122, 1997.
+
+use std::ops::Range;
 
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
-
-use crate::hinf::{norm3, sign};
 
 /// `A = U T Uᵀ` with the diagonal blocks of T and their eigenvalues.
 pub(crate) struct RealSchur {
@@ -51,28 +57,20 @@ pub(crate) fn real_schur(a: MatRef<'_, f64>) -> Result<RealSchur, usize> {
     for i in 0..n {
         z[i + i * n] = 1.0;
     }
-    hessenberg_with_vectors(&mut h, &mut z, n);
-    francis_schur(&mut h, &mut z, n)?;
+    hessenberg(&mut h, Some(&mut z), n);
+    let eigenvalues = francis(&mut h, n, Want::Schur(&mut z))?;
     let t = Mat::<f64>::from_fn(n, n, |i, j| if i > j + 1 { 0.0 } else { h[i + j * n] });
     let u = Mat::<f64>::from_fn(n, n, |i, j| z[i + j * n]);
     let mut blocks = Vec::with_capacity(n);
-    let mut eigenvalues = Vec::with_capacity(n);
     let mut i = 0;
     while i < n {
-        if i + 1 < n && t[(i + 1, i)] != 0.0 {
-            let (re, im) = (
-                t[(i, i)],
-                t[(i, i + 1)].abs().sqrt() * t[(i + 1, i)].abs().sqrt(),
-            );
-            eigenvalues.push(Complex64::new(re, im));
-            eigenvalues.push(Complex64::new(re, -im));
-            blocks.push((i, 2));
-            i += 2;
+        let size = if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            2
         } else {
-            eigenvalues.push(Complex64::new(t[(i, i)], 0.0));
-            blocks.push((i, 1));
-            i += 1;
-        }
+            1
+        };
+        blocks.push((i, size));
+        i += size;
     }
     Ok(RealSchur {
         t,
@@ -82,15 +80,36 @@ pub(crate) fn real_schur(a: MatRef<'_, f64>) -> Result<RealSchur, usize> {
     })
 }
 
-/// Reduces the column-major `h` to upper Hessenberg form, `h ← Pᵀ h P`, and accumulates
-/// `z ← z P` (Golub–Van Loan Algorithm 7.4.2). All updates run down columns, which are
-/// contiguous.
-fn hessenberg_with_vectors(h: &mut [f64], z: &mut [f64], n: usize) {
+/// The eigenvalues of the square matrix `a` (Hessenberg reduction, then [`francis`] with
+/// [`Want::Eigenvalues`]). `None` when an entry is not finite or the iteration does not
+/// converge within 30·max(10, n) sweeps per eigenvalue. No rescaling here: the caller
+/// (`crate::hinf::eigenvalues`) brings the entries into range first.
+pub(crate) fn eigenvalues_only(a: MatRef<'_, f64>) -> Option<Vec<Complex64>> {
+    let n = a.nrows();
+    debug_assert_eq!(a.ncols(), n);
+    let mut h = vec![0.0; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            let x = a[(i, j)];
+            if !x.is_finite() {
+                return None;
+            }
+            h[i + j * n] = x;
+        }
+    }
+    hessenberg(&mut h, None, n);
+    francis(&mut h, n, Want::Eigenvalues).ok()
+}
+
+/// Reduces the column-major `n × n` matrix `h` to upper Hessenberg form, `h ← Pᵀ h P`, and,
+/// when `z` is given, accumulates `z ← z P` (Golub–Van Loan Algorithm 7.4.2). All updates
+/// run down columns, which are contiguous.
+pub(crate) fn hessenberg(h: &mut [f64], mut z: Option<&mut [f64]>, n: usize) {
     let mut v = vec![0.0; n];
     let mut w = vec![0.0; n];
     for k in 0..n.saturating_sub(2) {
-        // Scaled by the column's largest magnitude so that Σx² cannot overflow; the
-        // reflector I − τvvᵀ does not depend on the scale of v.
+        // Scaled by the column's largest magnitude so that Σx² cannot overflow (entries
+        // ≳ 1e154); the reflector I − τvvᵀ does not depend on the scale of v.
         let big = h[k + 1 + k * n..n + k * n]
             .iter()
             .fold(0.0f64, |m, x| m.max(x.abs()));
@@ -121,31 +140,56 @@ fn hessenberg_with_vectors(h: &mut [f64], z: &mut [f64], n: usize) {
         for i in k + 2..n {
             h[i + k * n] = 0.0;
         }
-        // Right, on h and on z: M ← M − τ (M v) vᵀ, with M v accumulated by columns.
-        for m in [&mut *h, &mut *z] {
-            w.iter_mut().for_each(|x| *x = 0.0);
-            for j in k + 1..n {
-                let vj = v[j];
-                for (wi, mi) in w.iter_mut().zip(&m[j * n..(j + 1) * n]) {
-                    *wi += mi * vj;
-                }
-            }
-            for j in k + 1..n {
-                let s = tau * v[j];
-                for (mi, wi) in m[j * n..(j + 1) * n].iter_mut().zip(&w) {
-                    *mi -= wi * s;
-                }
-            }
+        reflect_right(h, &mut w, &v, tau, k + 1, n);
+        if let Some(z) = z.as_deref_mut() {
+            reflect_right(z, &mut w, &v, tau, k + 1, n);
         }
     }
 }
 
-/// LAPACK `dlahqr` with `WANTT = WANTZ = true` on the whole matrix (0-based): `h` (upper
-/// Hessenberg, column-major) becomes the standardised real Schur factor T and `z ← z Q`.
-fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
-    if n == 0 {
-        return Ok(());
+/// `M ← M − τ (M v) vᵀ` on the column-major `n × n` matrix `m`, where `v` is zero above
+/// row `first`; `M v` is accumulated by columns into the scratch `w`.
+fn reflect_right(m: &mut [f64], w: &mut [f64], v: &[f64], tau: f64, first: usize, n: usize) {
+    w.iter_mut().for_each(|x| *x = 0.0);
+    for j in first..n {
+        let vj = v[j];
+        for (wi, mi) in w.iter_mut().zip(&m[j * n..(j + 1) * n]) {
+            *wi += mi * vj;
+        }
     }
+    for j in first..n {
+        let s = tau * v[j];
+        for (mi, wi) in m[j * n..(j + 1) * n].iter_mut().zip(&*w) {
+            *mi -= wi * s;
+        }
+    }
+}
+
+/// What [`francis`] computes besides the eigenvalues (LAPACK `dlahqr`'s `WANTT`/`WANTZ`).
+pub(crate) enum Want<'a> {
+    /// Eigenvalues only (`WANTT = WANTZ = false`): each sweep updates only the active
+    /// window `l..=i`, and `h` is left as garbage outside it.
+    Eigenvalues,
+    /// The real Schur form (`WANTT = WANTZ = true`): `h` becomes the standardised T and the
+    /// given column-major `n × n` matrix is multiplied on the right by the Schur vectors.
+    Schur(&'a mut [f64]),
+}
+
+/// LAPACK `dlahqr` on the whole upper Hessenberg, column-major `h` (`ILO = 1`, `IHI = N`,
+/// 0-based here), with its deflation test, shifts, exceptional shifts and `dlanv2`'s
+/// standardisation of the 2 × 2 blocks. Returns the eigenvalues in the order of the
+/// diagonal (a complex pair as `a + ib, a − ib`), or `Err(iterations)` when a block does not
+/// converge within 30·max(10, n) sweeps.
+pub(crate) fn francis(
+    h: &mut [f64],
+    n: usize,
+    mut want: Want<'_>,
+) -> Result<Vec<Complex64>, usize> {
+    let mut w = vec![Complex64::new(0.0, 0.0); n];
+    if n == 0 {
+        return Ok(w);
+    }
+    let want_t = matches!(want, Want::Schur(_));
     let at = |i: usize, j: usize| i + j * n;
     let ulp = f64::EPSILON;
     let smlnum = f64::MIN_POSITIVE * (n as f64 / ulp);
@@ -167,6 +211,7 @@ fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
                 }
                 let mut tst = h[at(k - 1, k - 1)].abs() + h[at(k, k)].abs();
                 if tst == 0.0 {
+                    // Outside the active window these are the zeros left by deflation.
                     if k >= 2 {
                         tst += h[at(k - 1, k - 2)].abs();
                     }
@@ -196,6 +241,10 @@ fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
                 break;
             }
             kdefl += 1;
+            // LAPACK's I1, I2 (i2 exclusive, because `..=` loops optimise worse): reflectors
+            // from the left touch columns ..i2, from the right rows i1..; all of T when it is
+            // wanted, else only the active window.
+            let (i1, i2) = if want_t { (0, n) } else { (l, i + 1) };
             // Shifts: the eigenvalues of the trailing 2 × 2 block, or exceptional ones.
             let (h11, h12, h21, h22);
             if kdefl % (2 * KEXSH) == 0 {
@@ -268,7 +317,7 @@ fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
                 }
                 m -= 1;
             }
-            // The double-shift sweep; T is wanted, so rows run to n and columns from 0.
+            // The double-shift sweep.
             for k in m..i {
                 let nr = 3.min(i - k + 1);
                 if k > m {
@@ -310,31 +359,36 @@ fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
                 if nr == 3 {
                     let v3 = v[2];
                     let t3 = t1 * v3;
-                    for j in k..n {
+                    for j in k..i2 {
                         let sum = h[at(k, j)] + v2 * h[at(k + 1, j)] + v3 * h[at(k + 2, j)];
                         h[at(k, j)] -= sum * t1;
                         h[at(k + 1, j)] -= sum * t2;
                         h[at(k + 2, j)] -= sum * t3;
                     }
-                    let rows = (k + 4).min(i + 1);
-                    rotate3(h, n, k, rows, v2, v3, t1, t2, t3);
-                    rotate3(z, n, k, n, v2, v3, t1, t2, t3);
+                    reflect3(h, n, k, i1..(k + 4).min(i + 1), [v2, v3], [t1, t2, t3]);
+                    if let Want::Schur(z) = &mut want {
+                        reflect3(z, n, k, 0..n, [v2, v3], [t1, t2, t3]);
+                    }
                 } else {
-                    for j in k..n {
+                    for j in k..i2 {
                         let sum = h[at(k, j)] + v2 * h[at(k + 1, j)];
                         h[at(k, j)] -= sum * t1;
                         h[at(k + 1, j)] -= sum * t2;
                     }
-                    rotate2(h, n, k, i + 1, v2, t1, t2);
-                    rotate2(z, n, k, n, v2, t1, t2);
+                    reflect2(h, n, k, i1..i + 1, v2, [t1, t2]);
+                    if let Want::Schur(z) = &mut want {
+                        reflect2(z, n, k, 0..n, v2, [t1, t2]);
+                    }
                 }
             }
         }
         if !converged {
             return Err(itmax);
         }
-        if l + 1 == i {
-            // A 2 × 2 block: standardise it and apply the rotation to the rest of T and U.
+        if l == i {
+            w[i] = Complex64::new(h[at(i, i)], 0.0);
+        } else {
+            // l == i − 1: a 2 × 2 block, standardised.
             let blk = lanv2(
                 h[at(i - 1, i - 1)],
                 h[at(i - 1, i)],
@@ -345,27 +399,63 @@ fn francis_schur(h: &mut [f64], z: &mut [f64], n: usize) -> Result<(), usize> {
             h[at(i - 1, i)] = blk.b;
             h[at(i, i - 1)] = blk.c;
             h[at(i, i)] = blk.d;
-            let (cs, sn) = (blk.cs, blk.sn);
-            for j in i + 1..n {
-                let (x, y) = (h[at(i - 1, j)], h[at(i, j)]);
-                h[at(i - 1, j)] = cs * x + sn * y;
-                h[at(i, j)] = cs * y - sn * x;
+            let im = if blk.c == 0.0 {
+                0.0
+            } else {
+                blk.b.abs().sqrt() * blk.c.abs().sqrt()
+            };
+            w[i - 1] = Complex64::new(blk.a, im);
+            w[i] = Complex64::new(blk.d, -im);
+            if let Want::Schur(z) = &mut want {
+                // The rotation on the rest of T (rows i−1, i to the right, columns i−1, i
+                // above) and on U.
+                let (cs, sn) = (blk.cs, blk.sn);
+                for j in i + 1..n {
+                    let (x, y) = (h[at(i - 1, j)], h[at(i, j)]);
+                    h[at(i - 1, j)] = cs * x + sn * y;
+                    h[at(i, j)] = cs * y - sn * x;
+                }
+                rotate_pair(h, n, i - 1, 0..i - 1, cs, sn);
+                rotate_pair(z, n, i - 1, 0..n, cs, sn);
             }
-            rotate_pair(h, n, i - 1, i - 1, cs, sn);
-            rotate_pair(z, n, i - 1, n, cs, sn);
         }
         kdefl = 0;
         i_end = l;
     }
-    Ok(())
+    Ok(w)
 }
 
-/// Columns `k, k+1` of the column-major `m`, rows `0..rows`: `M ← M R` with the
+/// √(a² + b² + c²), scaled by the largest magnitude only where the squares could overflow
+/// or underflow; libm's `hypot` is several times slower and this is the inner loop of the
+/// QR sweep.
+fn norm3(a: f64, b: f64, c: f64) -> f64 {
+    let m = a.abs().max(b.abs()).max(c.abs());
+    if (1e-150..1e150).contains(&m) {
+        // The squares neither overflow nor underflow: no scaling (divisions are slow).
+        return (a * a + b * b + c * c).sqrt();
+    }
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    let (a, b, c) = (a / m, b / m, c / m);
+    m * (a * a + b * b + c * c).sqrt()
+}
+
+/// Fortran's SIGN(x, y): |x| with the sign of y (+ for y = +0).
+fn sign(x: f64, y: f64) -> f64 {
+    if y >= 0.0 {
+        x.abs()
+    } else {
+        -x.abs()
+    }
+}
+
+/// Columns `k, k+1` of the column-major `m`, the given rows: `M ← M R` with the
 /// rotation `R = [[cs, −sn], [sn, cs]]` (BLAS `drot`).
-fn rotate_pair(m: &mut [f64], n: usize, k: usize, rows: usize, cs: f64, sn: f64) {
+fn rotate_pair(m: &mut [f64], n: usize, k: usize, rows: Range<usize>, cs: f64, sn: f64) {
     let (head, tail) = m.split_at_mut((k + 1) * n);
-    let x = &mut head[k * n..k * n + rows];
-    let y = &mut tail[..rows];
+    let x = &mut head[k * n + rows.start..k * n + rows.end];
+    let y = &mut tail[rows];
     for (x, y) in x.iter_mut().zip(y.iter_mut()) {
         let (xv, yv) = (*x, *y);
         *x = cs * xv + sn * yv;
@@ -373,42 +463,31 @@ fn rotate_pair(m: &mut [f64], n: usize, k: usize, rows: usize, cs: f64, sn: f64)
     }
 }
 
-/// Columns `k, k+1, k+2` of the column-major `m`, rows `0..rows`: `M ← M (I − τ u uᵀ)`
-/// with `u = (1, v₂, v₃)`, `t_r = τ u_r`.
-#[allow(clippy::too_many_arguments)]
-fn rotate3(
-    m: &mut [f64],
-    n: usize,
-    k: usize,
-    rows: usize,
-    v2: f64,
-    v3: f64,
-    t1: f64,
-    t2: f64,
-    t3: f64,
-) {
+/// Columns `k, k+1, k+2` of the column-major `m`, the given rows: `M ← M (I − τ u uᵀ)`
+/// with `u = (1, v₂, v₃)` and `t_r = τ u_r`.
+fn reflect3(m: &mut [f64], n: usize, k: usize, rows: Range<usize>, v: [f64; 2], t: [f64; 3]) {
     let (head, tail) = m.split_at_mut((k + 1) * n);
     let (mid, tail) = tail.split_at_mut(n);
-    let c0 = &mut head[k * n..k * n + rows];
-    let c1 = &mut mid[..rows];
-    let c2 = &mut tail[..rows];
+    let c0 = &mut head[k * n + rows.start..k * n + rows.end];
+    let c1 = &mut mid[rows.clone()];
+    let c2 = &mut tail[rows];
     for ((x, y), w) in c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()) {
-        let sum = *x + v2 * *y + v3 * *w;
-        *x -= sum * t1;
-        *y -= sum * t2;
-        *w -= sum * t3;
+        let sum = *x + v[0] * *y + v[1] * *w;
+        *x -= sum * t[0];
+        *y -= sum * t[1];
+        *w -= sum * t[2];
     }
 }
 
-/// Columns `k, k+1` of `m`, rows `0..rows`: the two-element reflector of [`rotate3`].
-fn rotate2(m: &mut [f64], n: usize, k: usize, rows: usize, v2: f64, t1: f64, t2: f64) {
+/// Columns `k, k+1` of `m`, the given rows: the two-element reflector of [`reflect3`].
+fn reflect2(m: &mut [f64], n: usize, k: usize, rows: Range<usize>, v2: f64, t: [f64; 2]) {
     let (head, tail) = m.split_at_mut((k + 1) * n);
-    let c0 = &mut head[k * n..k * n + rows];
-    let c1 = &mut tail[..rows];
+    let c0 = &mut head[k * n + rows.start..k * n + rows.end];
+    let c1 = &mut tail[rows];
     for (x, y) in c0.iter_mut().zip(c1.iter_mut()) {
         let sum = *x + v2 * *y;
-        *x -= sum * t1;
-        *y -= sum * t2;
+        *x -= sum * t[0];
+        *y -= sum * t[1];
     }
 }
 
