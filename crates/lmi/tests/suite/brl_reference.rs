@@ -106,8 +106,8 @@ fn compare_with(
     }
 }
 
-#[test]
-fn plain_brl_matches_reference_on_all_problems() {
+/// Plain BRL with options `o` on every problem against the reference; the failures.
+fn plain_comparison(o: &HinfOptions, label: &str) -> Vec<String> {
     let r = reference();
     let mut failures = Vec::new();
     for prob in r["problems"].as_array().unwrap() {
@@ -115,12 +115,24 @@ fn plain_brl_matches_reference_on_all_problems() {
         let plant = s2c_lti::compleib::plant(name).unwrap();
         let want = prob["gamma_clarabel"].as_f64().unwrap();
         let mode = prob["compare"].as_str().unwrap();
-        let out = hinf_state_feedback(&plant, &reference_options(HinfOptions::default())).unwrap();
+        let out = hinf_state_feedback(&plant, o).unwrap();
         let d = out
             .design()
-            .unwrap_or_else(|| panic!("{name}: no design: {:?}", out.info()));
+            .unwrap_or_else(|| panic!("{name}{label}: no design: {:?}", out.info()));
         let gc = check_design(name, d, None);
-        failures.extend(compare(name, mode, d.gamma, gc, want));
+        failures.extend(compare(&format!("{name}{label}"), mode, d.gamma, gc, want));
+    }
+    failures
+}
+
+#[test]
+fn plain_brl_matches_reference_on_all_problems() {
+    let mut failures = plain_comparison(&reference_options(HinfOptions::default()), "");
+    for prob in reference()["problems"].as_array().unwrap() {
+        let name = prob["name"].as_str().unwrap();
+        let plant = s2c_lti::compleib::plant(name).unwrap();
+        let want = prob["gamma_clarabel"].as_f64().unwrap();
+        let mode = prob["compare"].as_str().unwrap();
         let out = hinf_state_feedback(&plant, &HinfOptions::default()).unwrap();
         let d = out.design().unwrap_or_else(|| panic!("{name}: no design"));
         check_design(name, d, None);
@@ -133,23 +145,11 @@ fn plain_brl_matches_reference_on_all_problems() {
 /// problem): QDLDL and faer's supernodal LDLᵀ must both meet the reference.
 #[test]
 fn plain_brl_matches_reference_with_each_kkt_factorisation() {
-    let r = reference();
     let mut failures = Vec::new();
     for kkt in [KktSolver::Qdldl, KktSolver::Faer] {
-        for prob in r["problems"].as_array().unwrap() {
-            let name = prob["name"].as_str().unwrap();
-            let plant = s2c_lti::compleib::plant(name).unwrap();
-            let want = prob["gamma_clarabel"].as_f64().unwrap();
-            let mode = prob["compare"].as_str().unwrap();
-            let mut o = reference_options(HinfOptions::default());
-            o.solver.kkt_solver = kkt;
-            let out = hinf_state_feedback(&plant, &o).unwrap();
-            let d = out
-                .design()
-                .unwrap_or_else(|| panic!("{name} {kkt:?}: no design: {:?}", out.info()));
-            let gc = check_design(name, d, None);
-            failures.extend(compare(&format!("{name} {kkt:?}"), mode, d.gamma, gc, want));
-        }
+        let mut o = reference_options(HinfOptions::default());
+        o.solver.kkt_solver = kkt;
+        failures.extend(plain_comparison(&o, &format!(" {kkt:?}")));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -52,6 +52,12 @@ fn rel_diff(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
     (x - y).norm_l2() / y.norm_l2()
 }
 
+/// `‖p − exact‖_F ≤ tol ‖exact‖_F`, naming the equation on failure.
+fn assert_close(p: &Mat<f64>, exact: &Mat<f64>, tol: f64, what: &str) {
+    let d = rel_diff(p, exact);
+    assert!(d <= tol, "{what}: relative difference {d:e} > {tol:e}");
+}
+
 fn continuous_residual(a: &Mat<f64>, p: &Mat<f64>, q: &Mat<f64>) -> f64 {
     let r = a * p + p * a.transpose() + q;
     r.norm_l2() / (2.0 * a.norm_l2() * p.norm_l2() + q.norm_l2())
@@ -182,11 +188,7 @@ fn complex_pairs_have_closed_forms() {
     let a = &v * &d * v.transpose();
     let p = lyapunov_continuous(a.as_ref(), eye.as_ref()).unwrap();
     let exact = &v * &p0 * v.transpose();
-    assert!(
-        rel_diff(&p, &exact) <= 1e-12,
-        "continuous: {:e}",
-        rel_diff(&p, &exact)
-    );
+    assert_close(&p, &exact, 1e-12, "continuous");
 
     let radii = [0.9, 0.5, 0.99, 0.2];
     let drot = |k: usize| {
@@ -207,11 +209,7 @@ fn complex_pairs_have_closed_forms() {
     let p = lyapunov_discrete(a.as_ref(), eye.as_ref()).unwrap();
     let exact = &v * &p0 * v.transpose();
     // 1/(1 − 0.99²) ≈ 50 amplifies rounding; still far below 1e-11.
-    assert!(
-        rel_diff(&p, &exact) <= 1e-11,
-        "discrete: {:e}",
-        rel_diff(&p, &exact)
-    );
+    assert_close(&p, &exact, 1e-11, "discrete");
 }
 
 /// Diagonalisable A = V D Vᵀ with Q = V Q₀ Vᵀ: P = V P₀ Vᵀ with the closed forms
@@ -230,20 +228,12 @@ fn diagonal_closed_form_under_similarity() {
     let p0 = Mat::<f64>::from_fn(n, n, |i, j| -q0[(i, j)] / (dc[i] + dc[j]));
     let p = lyapunov_continuous(a.as_ref(), q.as_ref()).unwrap();
     let exact = &v * &p0 * v.transpose();
-    assert!(
-        rel_diff(&p, &exact) <= 1e-12,
-        "continuous: {:e}",
-        rel_diff(&p, &exact)
-    );
+    assert_close(&p, &exact, 1e-12, "continuous");
     let a = &v * Mat::<f64>::from_fn(n, n, |i, j| if i == j { dd[i] } else { 0.0 }) * v.transpose();
     let p0 = Mat::<f64>::from_fn(n, n, |i, j| q0[(i, j)] / (1.0 - dd[i] * dd[j]));
     let p = lyapunov_discrete(a.as_ref(), q.as_ref()).unwrap();
     let exact = &v * &p0 * v.transpose();
-    assert!(
-        rel_diff(&p, &exact) <= 1e-12,
-        "discrete: {:e}",
-        rel_diff(&p, &exact)
-    );
+    assert_close(&p, &exact, 1e-12, "discrete");
 }
 
 /// A 2 × 2 Jordan block A = [[−a, 1], [0, −a]] (defective) with Q = I. Solving the three
