@@ -5,7 +5,9 @@
 
 use std::time::Duration;
 
-use crate::common::{anthropic_reply, openai_reply, temp_dir, Reply, TestServer};
+use crate::common::{
+    anthropic_reply, openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY,
+};
 use s2c_adapt::{
     DesignMemory, DesignRecord, DesignTargets, Measurements, Requirements, SynthesisStatus,
     TargetField,
@@ -16,19 +18,6 @@ use s2c_agent::{
     OpenAiCompatible, OpenAiConfig, PlantSummary, Provenance, RuleBasedInterpreter,
     SpecInterpreter, Usage,
 };
-
-const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
-requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time \
-(target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than \
-20); Ensure adequate stability margins with decay rate α ≥ 0.25.";
-
-/// The paper's GPT-5 SpecInt output for NN1 (s2c-paper.tex, Appendix "NN1 Showcase").
-const NN1_REPLY: &str = r#"{
-  "settling_time": {"target": 16.0, "priority": "medium", "slack": 2.0},
-  "overshoot": {"target": 0.1, "priority": "high", "slack": 0.05},
-  "h_infinity_norm": {"target": 20.0, "priority": "high", "slack": 2.0},
-  "decay_rate": {"target": 0.25, "priority": "medium"}
-}"#;
 
 /// A model answer that differs from the rule-based reading, so that success and
 /// fallback can be told apart.
@@ -128,12 +117,13 @@ fn openai_success_uses_the_model_answer() {
 
 #[test]
 fn nn1_reply_of_the_paper_gives_the_paper_values() {
-    let server =
-        TestServer::start(|_, _| Reply::json(200, &openai_reply("gpt-5", NN1_REPLY, 900, 120)));
+    let server = TestServer::start(|_, _| {
+        Reply::json(200, &openai_reply("gpt-5", NN1_PAPER_REPLY, 900, 120))
+    });
     let out = interp(&server).interpret(NN1, &nn1_plant()).unwrap();
     assert_eq!(
         out.requirements,
-        Requirements::from_json(NN1_REPLY).unwrap()
+        Requirements::from_json(NN1_PAPER_REPLY).unwrap()
     );
     // The paper's LLM answer and the rule-based reading agree on NN1 (method.md §7).
     assert_eq!(out.requirements, rule_based(NN1));
@@ -562,7 +552,7 @@ struct Nn1State {
 
 impl Nn1State {
     fn new() -> Self {
-        let req = Requirements::from_json(NN1_REPLY).unwrap();
+        let req = Requirements::from_json(NN1_PAPER_REPLY).unwrap();
         let targets = DesignTargets::from_requirements(&req);
         let m = Measurements {
             synthesis: SynthesisStatus::Optimal,

@@ -11,6 +11,23 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+/// The paper's NN1 sentence (s2c-paper.tex, Appendix "NN1 Showcase", "Natural Language
+/// Requirements"), with the LaTeX `$\alpha \geq 0.25$` written as Unicode.
+pub const NN1: &str =
+    "Design a robust H-infinity controller for the NN1 system with the following \
+requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time \
+(target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than \
+20); Ensure adequate stability margins with decay rate α ≥ 0.25.";
+
+/// The paper's GPT-5 SpecInt output for NN1, verbatim (same appendix, "SpecIntAgent
+/// Output").
+pub const NN1_PAPER_REPLY: &str = r#"{
+  "settling_time": {"target": 16.0, "priority": "medium", "slack": 2.0},
+  "overshoot": {"target": 0.1, "priority": "high", "slack": 0.05},
+  "h_infinity_norm": {"target": 20.0, "priority": "high", "slack": 2.0},
+  "decay_rate": {"target": 0.25, "priority": "medium"}
+}"#;
+
 /// Longest lifetime of a server, whatever the test does.
 const MAX_LIFETIME: Duration = Duration::from_secs(60);
 

@@ -4,26 +4,12 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use crate::common::{openai_reply, temp_dir, Reply, TestServer};
+use crate::common::{openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY};
 use s2c_adapt::Requirements;
 use s2c_agent::{
     Completion, Exchange, HttpOptions, LlmInterpreter, OpenAiCompatible, OpenAiConfig,
     PlantSummary, Provenance, Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
 };
-
-const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
-requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time \
-(target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than \
-20); Ensure adequate stability margins with decay rate α ≥ 0.25.";
-
-/// The paper's GPT-5 SpecInt output for NN1, verbatim (s2c-paper.tex, Appendix "NN1
-/// Showcase", "SpecIntAgent Output").
-const PAPER_REPLY: &str = r#"{
-  "settling_time": {"target": 16.0, "priority": "medium", "slack": 2.0},
-  "overshoot": {"target": 0.1, "priority": "high", "slack": 0.05},
-  "h_infinity_norm": {"target": 20.0, "priority": "high", "slack": 2.0},
-  "decay_rate": {"target": 0.25, "priority": "medium"}
-}"#;
 
 fn nn1_plant() -> PlantSummary {
     PlantSummary {
@@ -60,7 +46,7 @@ fn expected_log() -> ReplayLog {
         exchanges: vec![Exchange {
             request: probe.request(NN1, &nn1_plant()),
             completion: Completion {
-                text: PAPER_REPLY.into(),
+                text: NN1_PAPER_REPLY.into(),
                 usage: Usage { calls: 1, ..Usage::default() },
                 model: "gpt-5".into(),
             },
@@ -89,10 +75,10 @@ fn recorded_nn1_exchange_is_reproduced_exactly() {
             model: "gpt-5".into()
         }
     );
-    assert_eq!(out.raw_reply.as_deref(), Some(PAPER_REPLY));
+    assert_eq!(out.raw_reply.as_deref(), Some(NN1_PAPER_REPLY));
     assert_eq!(
         out.requirements,
-        Requirements::from_json(PAPER_REPLY).unwrap()
+        Requirements::from_json(NN1_PAPER_REPLY).unwrap()
     );
     assert_eq!(
         out.usage,
@@ -120,7 +106,10 @@ fn replay_miss_falls_back_with_the_reason() {
 #[test]
 fn recording_over_http_replays_to_the_same_interpretation() {
     let server = TestServer::start(|_, _| {
-        Reply::json(200, &openai_reply("gpt-5-2025-08-07", PAPER_REPLY, 911, 97))
+        Reply::json(
+            200,
+            &openai_reply("gpt-5-2025-08-07", NN1_PAPER_REPLY, 911, 97),
+        )
     });
     let config = OpenAiConfig {
         base_url: format!("{}/v1", server.url()),

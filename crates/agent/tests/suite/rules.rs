@@ -6,20 +6,7 @@ use proptest::prelude::*;
 use s2c_adapt::{Priority, RequirementKind, Requirements};
 use s2c_agent::{experiment_sentence, AgentError, RuleBasedInterpreter};
 
-/// The paper's NN1 sentence (s2c-paper.tex, Appendix "NN1 Showcase", "Natural Language
-/// Requirements"), with the LaTeX `$\alpha \geq 0.25$` written as Unicode.
-const NN1: &str = "Design a robust H-infinity controller for the NN1 system with the following \
-requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time \
-(target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than \
-20); Ensure adequate stability margins with decay rate α ≥ 0.25.";
-
-/// The paper's SpecInt output for NN1 (same appendix, "SpecIntAgent Output").
-const NN1_PAPER_JSON: &str = r#"{
-  "settling_time": {"target": 16.0, "priority": "medium", "slack": 2.0},
-  "overshoot": {"target": 0.1, "priority": "high", "slack": 0.05},
-  "h_infinity_norm": {"target": 20.0, "priority": "high", "slack": 2.0},
-  "decay_rate": {"target": 0.25, "priority": "medium"}
-}"#;
+use crate::common::{NN1, NN1_PAPER_REPLY};
 
 fn parse(text: &str) -> Result<Requirements, AgentError> {
     RuleBasedInterpreter.parse(text)
@@ -34,7 +21,7 @@ fn get(r: &Requirements, k: RequirementKind) -> (f64, f64, Priority) {
 #[test]
 fn nn1_sentence_gives_the_papers_specint_values() {
     let got = parse(NN1).unwrap();
-    let want = Requirements::from_json(NN1_PAPER_JSON).unwrap();
+    let want = Requirements::from_json(NN1_PAPER_REPLY).unwrap();
     // Exact: the defaults of method.md §7 are chosen to reproduce the paper's JSON.
     assert_eq!(got, want);
     let (t, s, p) = get(&got, RequirementKind::SettlingTime);

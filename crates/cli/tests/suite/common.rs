@@ -3,6 +3,7 @@
 
 use std::process::{Command, Output};
 
+use faer::Mat;
 use serde_json::{Map, Value};
 
 /// Runs `s2c` with `args`.
@@ -29,4 +30,23 @@ pub fn json_object(o: &Output) -> Map<String, Value> {
         Ok(Value::Object(m)) => m,
         other => panic!("not one JSON object: {other:?}; stderr: {}", stderr(o)),
     }
+}
+
+/// Runs `s2c` with `args`, asserts exit code 0 and returns its one JSON object.
+pub fn ok_json(args: &[&str]) -> Map<String, Value> {
+    let o = s2c(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: stderr {}", stderr(&o));
+    json_object(&o)
+}
+
+/// A JSON number.
+pub fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// A JSON array of rows as a matrix.
+pub fn matrix(v: &Value) -> Mat<f64> {
+    let rows = v.as_array().expect("matrix rows");
+    let n = rows[0].as_array().unwrap().len();
+    Mat::from_fn(rows.len(), n, |i, j| f(&rows[i][j]))
 }

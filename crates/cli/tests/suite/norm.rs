@@ -10,30 +10,14 @@ use std::process::Output;
 use faer::Mat;
 use s2c_lti::{compleib, Plant, PlantMatrices, TimeDomain};
 use s2c_verify::{h2_norm, hinf_norm, sigma_max_at, HinfMethod, HinfNormOptions};
-use serde_json::{Map, Value};
+use serde_json::Value;
 
-use crate::common::{json_object, s2c, stderr, stdout};
+use crate::common::{f, matrix, ok_json, s2c, stderr, stdout};
 
 fn temp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("s2c-norm-test-{}-{tag}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn ok_json(args: &[&str]) -> Map<String, Value> {
-    let o = s2c(args);
-    assert_eq!(o.status.code(), Some(0), "{args:?}: stderr {}", stderr(&o));
-    json_object(&o)
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn matrix(v: &Value) -> Mat<f64> {
-    let rows = v.as_array().expect("matrix rows");
-    let n = rows[0].as_array().unwrap().len();
-    Mat::from_fn(rows.len(), n, |i, j| f(&rows[i][j]))
 }
 
 fn rel(x: f64, reference: f64) -> f64 {

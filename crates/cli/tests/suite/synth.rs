@@ -5,28 +5,11 @@
 //! and against a second algorithm (H∞ norm by Hamiltonian bisection instead of the
 //! two-step method the CLI uses), never against this binary's own earlier output.
 
-use faer::Mat;
 use s2c_lti::{compleib, spectral_abscissa, spectral_radius};
 use s2c_verify::{hinf_norm, HinfMethod, HinfNormOptions};
 use serde_json::{Map, Value};
 
-use crate::common::{json_object, s2c, stderr, stdout};
-
-fn design_json(args: &[&str]) -> Map<String, Value> {
-    let o = s2c(args);
-    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
-    json_object(&o)
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn matrix(v: &Value) -> Mat<f64> {
-    let rows = v.as_array().expect("matrix rows");
-    let n = rows[0].as_array().unwrap().len();
-    Mat::from_fn(rows.len(), n, |i, j| f(&rows[i][j]))
-}
+use crate::common::{f, json_object, matrix, ok_json, s2c, stderr, stdout};
 
 fn assert_status_has_design(m: &Map<String, Value>) {
     let s = m["status"].as_str().unwrap();
@@ -37,7 +20,7 @@ fn assert_status_has_design(m: &Map<String, Value>) {
 
 #[test]
 fn nn4_matches_the_reference_and_is_certified() {
-    let m = design_json(&["synth", "--compleib", "NN4", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "NN4", "--json"]);
     assert_status_has_design(&m);
     let gamma = f(&m["gamma"]);
     // brl.json, NN4 (compare: "tight"): CVXPY + Clarabel γ = 1.3069347462905756 with a fixed
@@ -104,7 +87,7 @@ fn nn4_matches_the_reference_and_is_certified() {
 
 #[test]
 fn nn1_settling_time_meets_the_decay_rate() {
-    let m = design_json(&[
+    let m = ok_json(&[
         "synth",
         "--compleib",
         "NN1",
@@ -135,7 +118,7 @@ fn nn1_settling_time_meets_the_decay_rate() {
 
 #[test]
 fn dis5_is_certified_on_its_tustin_image_only() {
-    let m = design_json(&["synth", "--compleib", "DIS5", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "DIS5", "--json"]);
     assert_status_has_design(&m);
     let cert = &m["certificate"];
     assert_eq!(cert["certified"], false);
@@ -209,9 +192,9 @@ fn gamma_max_below_the_optimum_is_infeasible_with_exit_1() {
 #[test]
 fn nn3_recentring_certifies_below_the_single_solve() {
     let level = |m: &Map<String, Value>| f(&m["certificate"]["gamma_certified"]);
-    let single = design_json(&["synth", "--compleib", "NN3", "--recentrings", "0", "--json"]);
+    let single = ok_json(&["synth", "--compleib", "NN3", "--recentrings", "0", "--json"]);
     assert_eq!(single["resolves"]["recentrings"], 0);
-    let m = design_json(&["synth", "--compleib", "NN3", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "NN3", "--json"]);
     assert_status_has_design(&m);
     assert!(
         m["resolves"]["recentrings"].as_u64().unwrap() >= 1,
@@ -240,7 +223,7 @@ fn nn3_recentring_certifies_below_the_single_solve() {
 /// certificate reports the same norm, and the design stays certified.
 #[test]
 fn gain_max_bounds_the_returned_gain() {
-    let m = design_json(&["synth", "--compleib", "NN3", "--gain-max", "300", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "NN3", "--gain-max", "300", "--json"]);
     assert_status_has_design(&m);
     let k = matrix(&m["K"]);
     let norm = k
@@ -265,7 +248,7 @@ fn kkt_solver_flag_selects_the_factorisation() {
     // brl.json, NN4 (tight): CVXPY + Clarabel γ = 1.3069347462905756.
     let want = 1.306_934_746_290_575_6;
     for kkt in ["qdldl", "faer"] {
-        let m = design_json(&[
+        let m = ok_json(&[
             "synth",
             "--compleib",
             "NN4",
@@ -353,7 +336,7 @@ fn text_summary_and_verify_flag() {
     assert!(!text.contains("verification"), "{text}");
 
     // --verify: s2c-verify's report of the printed design.
-    let m = design_json(&["synth", "--compleib", "NN4", "--verify", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "NN4", "--verify", "--json"]);
     let v = &m["verification"];
     assert_eq!(v["stable"], true, "{v}");
     assert_eq!(v["certified"], true, "{v}");
@@ -406,7 +389,7 @@ fn text_summary_and_verify_flag() {
 #[test]
 fn verify_uses_the_settling_requirement_and_writes_inf() {
     // --settling-time 10: method.md §4 extends the horizon to max(20 s, 2.5 · 10 s) = 25 s.
-    let m = design_json(&[
+    let m = ok_json(&[
         "synth",
         "--compleib",
         "NN1",
@@ -420,11 +403,11 @@ fn verify_uses_the_settling_requirement_and_writes_inf() {
     assert!(f(&v["decay_rate"]) >= 0.39 * (1.0 - 1e-6), "{v}");
     // AC4 has D11 ≠ 0, so its loop's continuous H2 norm is infinite (hinf.json gives "inf"
     // for both AC4 loops); JSON has no infinity, the report says "inf".
-    let m = design_json(&["synth", "--compleib", "AC4", "--verify", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "AC4", "--verify", "--json"]);
     assert_eq!(m["verification"]["h2"], "inf", "{}", m["verification"]);
     assert_eq!(m["verification"]["certified"], true);
     // A discrete plant: the report carries its own loop, verified but not LMI-certified.
-    let m = design_json(&["synth", "--compleib", "DIS5", "--verify", "--json"]);
+    let m = ok_json(&["synth", "--compleib", "DIS5", "--verify", "--json"]);
     let v = &m["verification"];
     assert_eq!(v["certified"], false);
     assert_eq!(v["certified_image"], true);
