@@ -6,7 +6,7 @@
 use std::time::Duration;
 
 use crate::common::{
-    anthropic_reply, openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY,
+    anthropic_reply, nn1_plant, openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY,
 };
 use s2c_adapt::{
     DesignMemory, DesignRecord, DesignTargets, Measurements, Requirements, SynthesisStatus,
@@ -23,21 +23,6 @@ use s2c_agent::{
 /// fallback can be told apart.
 const OTHER_REPLY: &str =
     r#"{"overshoot": {"target": 0.08, "priority": "critical", "slack": 0.01}}"#;
-
-fn nn1_plant() -> PlantSummary {
-    // COMPleib NN1 dimensions (data/compleib/NN1.json); open-loop pole +3.606 per the
-    // paper's Figure "Pole migration for NN1".
-    PlantSummary {
-        name: "NN1".into(),
-        nx: 3,
-        nu: 1,
-        nw: 3,
-        nz: 3,
-        discrete_ts: None,
-        open_loop_stable: false,
-        spectral_abscissa: 3.606,
-    }
-}
 
 fn openai(server: &TestServer) -> OpenAiConfig {
     OpenAiConfig {

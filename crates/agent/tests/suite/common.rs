@@ -28,6 +28,21 @@ pub const NN1_PAPER_REPLY: &str = r#"{
   "decay_rate": {"target": 0.25, "priority": "medium"}
 }"#;
 
+/// COMPleib NN1's summary (data/compleib/NN1.json dimensions; open-loop pole +3.606 per the
+/// paper's Figure "Pole migration for NN1").
+pub fn nn1_plant() -> s2c_agent::PlantSummary {
+    s2c_agent::PlantSummary {
+        name: "NN1".into(),
+        nx: 3,
+        nu: 1,
+        nw: 3,
+        nz: 3,
+        discrete_ts: None,
+        open_loop_stable: false,
+        spectral_abscissa: 3.606,
+    }
+}
+
 /// Longest lifetime of a server, whatever the test does.
 const MAX_LIFETIME: Duration = Duration::from_secs(60);
 

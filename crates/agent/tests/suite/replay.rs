@@ -4,25 +4,12 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use crate::common::{openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY};
+use crate::common::{nn1_plant, openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY};
 use s2c_adapt::Requirements;
 use s2c_agent::{
-    Completion, Exchange, HttpOptions, LlmInterpreter, OpenAiCompatible, OpenAiConfig,
-    PlantSummary, Provenance, Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
+    Completion, Exchange, HttpOptions, LlmInterpreter, OpenAiCompatible, OpenAiConfig, Provenance,
+    Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
 };
-
-fn nn1_plant() -> PlantSummary {
-    PlantSummary {
-        name: "NN1".into(),
-        nx: 3,
-        nu: 1,
-        nw: 3,
-        nz: 3,
-        discrete_ts: None,
-        open_loop_stable: false,
-        spectral_abscissa: 3.606,
-    }
-}
 
 fn fixture() -> PathBuf {
     PathBuf::from(concat!(
