@@ -4,5 +4,6 @@
 mod broken_llm;
 mod codegen;
 mod designer;
+mod docs_refs;
 mod experiment;
 mod overshoot_bound;
