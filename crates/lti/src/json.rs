@@ -21,6 +21,13 @@
 //! Writing uses the same layout as the bundled files (one matrix row per line) and
 //! shortest round-trip number formatting, so save → load gives back an identical plant.
 //!
+//! [`Plant`] also implements serde's `Serialize` and `Deserialize` in this same schema
+//! (matrices as nested row arrays, `[]` for an empty one), so a plant can be a field of
+//! a larger serde type. Deserialising runs exactly the checks above, through the same
+//! code (`sample_time` must then be in the data for a discrete plant), and reports the
+//! [`LtiError`] text as serde's error message. Every entry is finite by construction
+//! ([`Plant::new`] refuses NaN and ±∞), so matrices are plain JSON numbers.
+//!
 //! ```
 //! use s2c_lti::{LtiError, Plant, PlantReadOptions};
 //! let text = r#"{"name": "tiny", "time": "discrete", "sample_time": null,
@@ -41,17 +48,22 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use faer::{Mat, MatRef};
-use serde::Deserialize;
+use serde::ser::SerializeSeq;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::{LtiError, Result};
 use crate::model::{Plant, PlantDims, PlantMatrices, TimeDomain};
 
 /// Options for reading a plant file.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+///
+/// Serde: `{"sample_time": null | T}`; a missing field takes its default.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct PlantReadOptions {
     /// Sample time for a discrete plant whose file has `"sample_time": null`. Ignored for
     /// continuous plants. If the file gives a sample time as well, the two must agree
     /// (to 1e-12 relative), otherwise reading fails naming `sample_time`.
+    #[serde(with = "s2c_json::float_opt")]
     pub sample_time: Option<f64>,
 }
 
@@ -73,7 +85,7 @@ struct RawPlant {
     #[serde(default)]
     description: Option<String>,
     time: RawTime,
-    #[serde(default)]
+    #[serde(default, with = "s2c_json::float_opt")]
     sample_time: Option<f64>,
     dims: PlantDims,
     #[serde(rename = "A")]
@@ -176,6 +188,90 @@ impl Plant {
             path: path.display().to_string(),
             source,
         })
+    }
+}
+
+/// A matrix as a nested row array, `[]` when it has no rows or no columns (as
+/// [`Plant::to_json_string`] writes it).
+struct Rows<'a>(MatRef<'a, f64>);
+
+impl Serialize for Rows<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let m = self.0;
+        let nrows = if m.ncols() == 0 { 0 } else { m.nrows() };
+        let mut seq = s.serialize_seq(Some(nrows))?;
+        for i in 0..nrows {
+            let row: Vec<f64> = (0..m.ncols()).map(|j| m[(i, j)]).collect();
+            seq.serialize_element(&row)?;
+        }
+        seq.end()
+    }
+}
+
+/// The serde shape of a plant on output: the fields of [`RawPlant`], in the order of the
+/// bundled files.
+#[derive(Serialize)]
+struct PlantOut<'a> {
+    name: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    source: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    description: Option<&'a str>,
+    time: &'static str,
+    #[serde(with = "s2c_json::float_opt")]
+    sample_time: Option<f64>,
+    dims: PlantDims,
+    #[serde(rename = "A")]
+    a: Rows<'a>,
+    #[serde(rename = "B1")]
+    b1: Rows<'a>,
+    #[serde(rename = "B")]
+    b: Rows<'a>,
+    #[serde(rename = "C1")]
+    c1: Rows<'a>,
+    #[serde(rename = "C")]
+    c: Rows<'a>,
+    #[serde(rename = "D11")]
+    d11: Rows<'a>,
+    #[serde(rename = "D12")]
+    d12: Rows<'a>,
+    #[serde(rename = "D21")]
+    d21: Rows<'a>,
+    #[serde(rename = "D22")]
+    d22: Rows<'a>,
+}
+
+/// The COMPleib schema of the module docs, the same fields as
+/// [`Plant::to_json_string`] writes.
+impl Serialize for Plant {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        PlantOut {
+            name: self.name(),
+            source: self.source(),
+            description: self.description(),
+            time: self.time().label(),
+            sample_time: self.time().sample_time(),
+            dims: self.dims(),
+            a: Rows(self.a()),
+            b1: Rows(self.b1()),
+            b: Rows(self.b()),
+            c1: Rows(self.c1()),
+            c: Rows(self.c()),
+            d11: Rows(self.d11()),
+            d12: Rows(self.d12()),
+            d21: Rows(self.d21()),
+            d22: Rows(self.d22()),
+        }
+        .serialize(s)
+    }
+}
+
+/// The COMPleib schema of the module docs, with the checks of [`Plant::from_json_str`]
+/// (the same code); a check that fails is a serde error with the [`LtiError`] text.
+impl<'de> Deserialize<'de> for Plant {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let raw = RawPlant::deserialize(d)?;
+        from_raw(raw, &PlantReadOptions::default()).map_err(serde::de::Error::custom)
     }
 }
 

@@ -37,6 +37,10 @@ pub mod linalg;
 pub mod logm;
 pub mod model;
 
+/// The faer version whose `Mat` and `MatRef` appear in this crate's API (and in the other
+/// s2c crates'); use `s2c_lti::faer` to build matrices without a version mismatch.
+pub use faer;
+
 pub use analysis::{eigenvalues, spectral_abscissa, spectral_radius};
 pub use discretize::{c2d, d2c, discrete_gain, Method, TUSTIN_MIN_RCOND};
 pub use error::{LtiError, Result};

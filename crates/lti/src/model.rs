@@ -29,16 +29,42 @@ use serde::{Deserialize, Serialize};
 use crate::error::{LtiError, Result};
 
 /// The time domain of a model.
+///
+/// Serialises as `"continuous"` or `{"discrete": {"ts": T}}`; reading checks the sample
+/// time as [`TimeDomain::discrete`] does, so JSON with `ts` ≤ 0, `"inf"` or `"nan"` is an
+/// error, never an invalid value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", try_from = "RawTimeDomain")]
 pub enum TimeDomain {
     /// Continuous time, `dx/dt = A x + ...`.
     Continuous,
     /// Discrete time with sample time `ts` seconds, `x[k+1] = A x[k] + ...`.
     Discrete {
         /// Sample time in seconds (positive, finite).
+        #[serde(with = "s2c_json::float")]
         ts: f64,
     },
+}
+
+/// The serde shape of [`TimeDomain`] before the sample time is checked.
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum RawTimeDomain {
+    Continuous,
+    Discrete {
+        #[serde(with = "s2c_json::float")]
+        ts: f64,
+    },
+}
+
+impl TryFrom<RawTimeDomain> for TimeDomain {
+    type Error = LtiError;
+    fn try_from(raw: RawTimeDomain) -> Result<Self> {
+        match raw {
+            RawTimeDomain::Continuous => Ok(TimeDomain::Continuous),
+            RawTimeDomain::Discrete { ts } => TimeDomain::discrete(ts),
+        }
+    }
 }
 
 impl TimeDomain {

@@ -8,3 +8,4 @@ mod discretize;
 mod expm;
 mod json;
 mod model;
+mod serde_roundtrip;
