@@ -23,13 +23,15 @@
 
 use serde_json::{json, Value};
 
+use crate::digest::cache_key;
 use crate::error::AgentError;
-use crate::http::{cache_key, CachedCompletion, HttpCore, HttpOptions};
+use crate::http::{CachedCompletion, HttpCore, HttpOptions};
 use crate::traits::ChatBackend;
 use crate::types::{ChatRequest, Completion, Metered, Role, Usage};
 
 /// Configuration of [`OpenAiCompatible`].
 #[derive(Clone, PartialEq)]
+#[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct OpenAiConfig {
     /// Base URL up to and including `/v1` (default `https://api.openai.com/v1`).
     pub base_url: String,
@@ -202,6 +204,7 @@ fn run(
 /// An OpenAI-compatible chat-completions backend (OpenAI, DeepSeek, Together, vLLM,
 /// Ollama).
 #[derive(Debug)]
+#[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct OpenAiCompatible {
     config: OpenAiConfig,
     key: Option<Secret>,
@@ -314,6 +317,7 @@ impl ChatBackend for OpenAiCompatible {
 
 /// Configuration of [`Anthropic`].
 #[derive(Clone, PartialEq)]
+#[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct AnthropicConfig {
     /// Base URL without `/v1` (default `https://api.anthropic.com`).
     pub base_url: String,
@@ -359,6 +363,7 @@ impl Default for AnthropicConfig {
 
 /// The Anthropic Messages API backend.
 #[derive(Debug)]
+#[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct Anthropic {
     config: AnthropicConfig,
     key: Option<Secret>,

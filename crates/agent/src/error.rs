@@ -1,8 +1,8 @@
 //! The error type of `s2c-agent`.
 //!
 //! Two families of errors live here. *Input* errors ([`AgentError::Unreadable`],
-//! [`AgentError::Config`]) are the user's to fix and always name the phrase or setting at
-//! fault. *Model* errors (transport, timeout, HTTP status, oversized, invalid or
+//! [`AgentError::Config`], [`AgentError::FeatureDisabled`]) are the user's to fix and
+//! always name the phrase or setting at fault. *Model* errors (transport, timeout, HTTP status, oversized, invalid or
 //! schema-violating replies) come from a language model or its server; the LLM agents of
 //! this crate never pass them on but fall back to the deterministic agents and record the
 //! error's text as the fallback reason.
@@ -32,6 +32,18 @@ pub enum AgentError {
         setting: String,
         /// What is wrong, with a hint where one helps.
         message: String,
+    },
+    /// A spec string names a backend that this build does not include: the HTTP backends
+    /// (`openai`, `deepseek`, `together`, `vllm`, `ollama`, `anthropic`) need the `http`
+    /// feature of s2c-agent (the `llm` feature of s2c).
+    #[error("the `{provider}` backend of `{spec}` needs the `{feature}` feature of s2c-agent (the `llm` feature of s2c), and this build has it off; rebuild with it, or use `none` or `replay:FILE`")]
+    FeatureDisabled {
+        /// The spec string as given.
+        spec: String,
+        /// The provider it names, lowercase.
+        provider: String,
+        /// The cargo feature of s2c-agent that provides it (`http`).
+        feature: &'static str,
     },
     /// The request could not be sent or the reply not received (connection refused, reset,
     /// DNS, TLS).

@@ -17,7 +17,8 @@
 //!
 //! (the API key is never part of it), and an identical request is answered from disk
 //! without any HTTP call. SHA-256 is used because the key must be stable across Rust
-//! releases, which `std`'s `DefaultHasher` is not.
+//! releases, which `std`'s `DefaultHasher` is not (the key lives in `digest.rs`, since a
+//! replay miss reports it too).
 //!
 //! # References
 //! - The S2C paper's §"Limitations" names the cost of uncached LLM calls.
@@ -29,7 +30,6 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use crate::error::AgentError;
 use crate::types::Usage;
@@ -66,6 +66,7 @@ use crate::types::Usage;
 /// [`OpenAiConfig::http`]: crate::OpenAiConfig::http
 /// [`AnthropicConfig::http`]: crate::AnthropicConfig::http
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct HttpOptions {
     /// Bound on one HTTP exchange, body included (default 120 s); must be positive.
     pub timeout: Duration,
@@ -144,18 +145,6 @@ impl std::fmt::Debug for HttpCore {
             .field("options", &self.options)
             .finish_non_exhaustive()
     }
-}
-
-/// The hex SHA-256 cache key of a request.
-pub(crate) fn cache_key(provider: &str, url: &str, body: &serde_json::Value) -> String {
-    let mut h = Sha256::new();
-    h.update(b"s2c-agent cache v1\n");
-    h.update(provider.as_bytes());
-    h.update(b"\n");
-    h.update(url.as_bytes());
-    h.update(b"\n");
-    h.update(body.to_string().as_bytes());
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
 fn excerpt(s: &str, n: usize) -> String {

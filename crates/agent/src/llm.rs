@@ -284,6 +284,17 @@ pub fn parse_proposal_reply(text: &str, r: &AdviceRequest<'_>) -> Result<Proposa
     Ok(p)
 }
 
+/// The provenance of a used answer: the model the reply names, else (a server that sent
+/// an empty name) the backend's.
+fn answered_by(reported: String, backend: &impl ChatBackend) -> Provenance {
+    let model = if reported.trim().is_empty() {
+        backend.model()
+    } else {
+        reported
+    };
+    Provenance::Llm { model }
+}
+
 fn add(totals: &Mutex<Usage>, u: Usage) {
     if let Ok(mut t) = totals.lock() {
         *t += u;
@@ -340,7 +351,7 @@ impl<B: ChatBackend> SpecInterpreter for LlmInterpreter<B> {
         match outcome {
             Ok((requirements, model)) => Ok(Interpretation {
                 requirements,
-                provenance: Provenance::Llm { model },
+                provenance: answered_by(model, &self.backend),
                 raw_reply: raw,
                 fallback: None,
                 usage: m.usage,
@@ -412,7 +423,7 @@ impl<B: ChatBackend> DesignAdvisor for LlmAdvisor<B> {
         match outcome {
             Ok((proposal, model)) => Ok(Advice {
                 proposal,
-                proposer: Provenance::Llm { model },
+                proposer: answered_by(model, &self.backend),
                 raw_reply: raw,
                 fallback: None,
                 usage: m.usage,

@@ -32,8 +32,8 @@ use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
+use crate::digest::cache_key;
 use crate::error::AgentError;
-use crate::http::cache_key;
 use crate::traits::ChatBackend;
 use crate::types::{ChatRequest, Completion, Metered, Usage};
 

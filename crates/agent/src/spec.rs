@@ -19,10 +19,16 @@
 //! path gets `/v1` appended for the OpenAI-compatible providers. When the environment
 //! variable `S2C_LLM_CACHE` names a directory, replies are cached there.
 //!
+//! The providers of the table need the `http` feature (on by default). Without it the
+//! parser still reads their specs (an empty model or URL is still a configuration error)
+//! and answers with [`AgentError::FeatureDisabled`] naming the feature; `none` and
+//! `replay:FILE` always work.
+//!
 //! # References
 //! - The issue "Agents with pluggable LLM backends" (spec strings); the providers'
 //!   OpenAI-compatible endpoints (DeepSeek, Together AI, vLLM, Ollama under `/v1`).
 
+#[cfg(feature = "http")]
 use crate::backend::{Anthropic, AnthropicConfig, OpenAiCompatible, OpenAiConfig};
 use crate::error::AgentError;
 use crate::heuristic::HeuristicAdvisor;
@@ -33,6 +39,17 @@ use crate::traits::{ChatBackend, DesignAdvisor, SpecInterpreter};
 
 const PROVIDERS: &str = "none, openai, deepseek, together, vllm, ollama, anthropic, replay";
 
+/// The providers served over HTTP (the `http` feature).
+const HTTP_PROVIDERS: [&str; 6] = [
+    "openai",
+    "deepseek",
+    "together",
+    "vllm",
+    "ollama",
+    "anthropic",
+];
+
+#[cfg(feature = "http")]
 fn with_v1(url: &str) -> String {
     let u = url.trim().trim_end_matches('/');
     let after_scheme = u.split_once("://").map_or(u, |(_, r)| r);
@@ -43,6 +60,7 @@ fn with_v1(url: &str) -> String {
     }
 }
 
+#[cfg(feature = "http")]
 fn cache_dir() -> Option<std::path::PathBuf> {
     std::env::var_os("S2C_LLM_CACHE")
         .filter(|v| !v.is_empty())
@@ -52,16 +70,22 @@ fn cache_dir() -> Option<std::path::PathBuf> {
 /// Builds a chat backend from a spec string; `"none"` gives `Ok(None)`.
 ///
 /// ```
-/// assert!(s2c_agent::backend_from_spec("none")?.is_none());
-/// let b = s2c_agent::backend_from_spec("ollama:qwen2.5:72b@http://127.0.0.1:11434")?.unwrap();
-/// assert_eq!(b.model(), "qwen2.5:72b");
-/// assert!(s2c_agent::backend_from_spec("gpt5").is_err());
-/// # Ok::<(), s2c_agent::AgentError>(())
+/// use s2c_agent::{backend_from_spec, AgentError};
+/// assert!(backend_from_spec("none")?.is_none());
+/// assert!(backend_from_spec("gpt5").is_err());
+/// let ollama = backend_from_spec("ollama:qwen2.5:72b@http://127.0.0.1:11434");
+/// if cfg!(feature = "http") {
+///     assert_eq!(ollama?.unwrap().model(), "qwen2.5:72b");
+/// } else {
+///     assert!(matches!(ollama, Err(AgentError::FeatureDisabled { feature: "http", .. })));
+/// }
+/// # Ok::<(), AgentError>(())
 /// ```
 ///
 /// # Errors
 /// [`AgentError::Config`] naming the spec for an unknown provider, an empty model, a bad
-/// URL or a missing API key variable; [`AgentError::Io`] for an unreadable replay file.
+/// URL or a missing API key variable; [`AgentError::Io`] for an unreadable replay file;
+/// [`AgentError::FeatureDisabled`] for an HTTP provider when the `http` feature is off.
 pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, AgentError> {
     let spec = spec.trim();
     if spec.is_empty() || spec == "none" {
@@ -90,6 +114,38 @@ pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, Age
     if url.is_some_and(str::is_empty) {
         return Err(AgentError::config(spec, "the URL after @ is empty"));
     }
+    if !HTTP_PROVIDERS.contains(&provider.as_str()) {
+        return Err(unknown_provider(spec, &provider));
+    }
+    #[cfg(feature = "http")]
+    {
+        http_backend(spec, &provider, model, url).map(Some)
+    }
+    #[cfg(not(feature = "http"))]
+    {
+        Err(AgentError::FeatureDisabled {
+            spec: spec.to_string(),
+            provider,
+            feature: "http",
+        })
+    }
+}
+
+fn unknown_provider(spec: &str, provider: &str) -> AgentError {
+    AgentError::config(
+        spec,
+        format!("unknown provider {provider:?} (known: {PROVIDERS})"),
+    )
+}
+
+/// Builds one of [`HTTP_PROVIDERS`] (the spec's model and URL parts already checked).
+#[cfg(feature = "http")]
+fn http_backend(
+    spec: &str,
+    provider: &str,
+    model: &str,
+    url: Option<&str>,
+) -> Result<Box<dyn ChatBackend>, AgentError> {
     let openai = |base: &str, key_env: Option<&str>, label: &str| {
         let mut c = OpenAiConfig::for_model(model);
         c.base_url = url.map_or_else(|| base.to_string(), with_v1);
@@ -99,9 +155,9 @@ pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, Age
             c.reasoning_model = false;
         }
         c.http.cache_dir = cache_dir();
-        OpenAiCompatible::new(c).map(|b| Some(Box::new(b) as Box<dyn ChatBackend>))
+        OpenAiCompatible::new(c).map(|b| Box::new(b) as Box<dyn ChatBackend>)
     };
-    match provider.as_str() {
+    match provider {
         "openai" => openai(
             "https://api.openai.com/v1",
             Some("OPENAI_API_KEY"),
@@ -131,12 +187,9 @@ pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, Age
             if let Some(u) = url {
                 c.base_url = u.to_string();
             }
-            Ok(Some(Box::new(Anthropic::new(c)?)))
+            Ok(Box::new(Anthropic::new(c)?))
         }
-        other => Err(AgentError::config(
-            spec,
-            format!("unknown provider {other:?} (known: {PROVIDERS})"),
-        )),
+        other => Err(unknown_provider(spec, other)),
     }
 }
 

@@ -21,18 +21,30 @@ use crate::error::AgentError;
 
 /// Who produced an interpretation or a proposal.
 ///
-/// Displays and serialises as `rule-based` or `llm:<model>`.
+/// Displays and serialises as its stable text: `rule-based`, `given` or `llm:<model>`
+/// (a JSON string, e.g. `"llm:gpt-5-mini"`); [`FromStr`] and deserialisation read the
+/// same text back, so every value round-trips. New variants may be added (the enum is
+/// `#[non_exhaustive]`); [`Provenance::model`] reads the model without a `match`.
 ///
 /// ```
 /// use s2c_agent::Provenance;
 /// let p: Provenance = "llm:gpt-5-mini".parse().unwrap();
 /// assert_eq!(p, Provenance::Llm { model: "gpt-5-mini".into() });
+/// assert_eq!(p.model(), Some("gpt-5-mini"));
 /// assert_eq!(Provenance::RuleBased.to_string(), "rule-based");
+/// assert_eq!(serde_json::to_string(&p).unwrap(), r#""llm:gpt-5-mini""#);
+/// let back: Provenance = serde_json::from_str(r#""given""#).unwrap();
+/// assert_eq!(back, Provenance::Given);
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Provenance {
-    /// The deterministic agents of this crate.
+    /// The deterministic agents of this crate (the [`crate::RuleBasedInterpreter`] and the
+    /// [`crate::HeuristicAdvisor`]).
     RuleBased,
+    /// Given directly by the caller (requirements passed as data, not read from text); no
+    /// agent of this crate returns it, it is there for reports.
+    Given,
     /// A language model.
     Llm {
         /// The model name as the backend reports it.
@@ -40,29 +52,49 @@ pub enum Provenance {
     },
 }
 
+impl Provenance {
+    /// The model's name, for [`Provenance::Llm`].
+    pub fn model(&self) -> Option<&str> {
+        match self {
+            Provenance::Llm { model } => Some(model),
+            Provenance::RuleBased | Provenance::Given => None,
+        }
+    }
+
+    /// True when a language model produced it.
+    pub fn is_llm(&self) -> bool {
+        self.model().is_some()
+    }
+}
+
 impl fmt::Display for Provenance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Provenance::RuleBased => f.write_str("rule-based"),
+            Provenance::Given => f.write_str("given"),
             Provenance::Llm { model } => write!(f, "llm:{model}"),
         }
     }
 }
 
+/// The inverse of `Display`: `rule-based`, `given`, or `llm:` followed by the model name
+/// verbatim (everything after the first `:`, possibly empty, so that every
+/// [`Provenance`] round-trips).
 impl FromStr for Provenance {
     type Err = AgentError;
     fn from_str(s: &str) -> Result<Self, AgentError> {
-        if s == "rule-based" {
-            Ok(Provenance::RuleBased)
-        } else if let Some(model) = s.strip_prefix("llm:").filter(|m| !m.is_empty()) {
-            Ok(Provenance::Llm {
-                model: model.to_string(),
-            })
-        } else {
-            Err(AgentError::config(
-                "provenance",
-                format!("{s:?} is neither \"rule-based\" nor \"llm:<model>\""),
-            ))
+        match s {
+            "rule-based" => Ok(Provenance::RuleBased),
+            "given" => Ok(Provenance::Given),
+            _ => match s.strip_prefix("llm:") {
+                Some(model) => Ok(Provenance::Llm {
+                    model: model.to_string(),
+                }),
+                None => Err(AgentError::config(
+                    "provenance",
+                    format!("{s:?} is none of \"rule-based\", \"given\" and \"llm:<model>\""),
+                )),
+            },
         }
     }
 }
@@ -211,8 +243,12 @@ pub struct Advice {
 }
 
 /// The author of a chat message.
+///
+/// `#[non_exhaustive]`: chat APIs add roles (tools, developer messages), so a backend
+/// outside this crate maps the roles it knows and needs an arm for the rest.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Role {
     /// Instructions.
     System,
@@ -306,7 +342,44 @@ pub struct Metered {
 
 #[cfg(test)]
 mod tests {
-    use super::Usage;
+    use super::{Provenance, Usage};
+
+    /// One value of each variant; the exhaustive `match` makes a new variant a compile
+    /// error here until it is added (and so round-trip tested).
+    fn one_of_each() -> Vec<Provenance> {
+        let all = vec![
+            Provenance::RuleBased,
+            Provenance::Given,
+            Provenance::Llm {
+                model: "gpt-5-mini".into(),
+            },
+        ];
+        for p in &all {
+            match p {
+                Provenance::RuleBased | Provenance::Given | Provenance::Llm { .. } => {}
+            }
+        }
+        all
+    }
+
+    #[test]
+    fn every_provenance_variant_round_trips_as_its_display_text() {
+        for p in one_of_each() {
+            let json = serde_json::to_string(&p).unwrap();
+            assert_eq!(json, format!("\"{p}\""));
+            assert_eq!(serde_json::from_str::<Provenance>(&json).unwrap(), p);
+            assert_eq!(p.to_string().parse::<Provenance>().unwrap(), p);
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_model_name_round_trips(model in "\\PC{0,40}") {
+            let p = Provenance::Llm { model };
+            let json = serde_json::to_string(&p).unwrap();
+            proptest::prop_assert_eq!(serde_json::from_str::<Provenance>(&json).unwrap(), p);
+        }
+    }
 
     fn tokens(prompt: u64, completion: u64) -> Usage {
         Usage {

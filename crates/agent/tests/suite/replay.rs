@@ -2,13 +2,12 @@
 //! over HTTP replays to the same interpretation.
 
 use std::path::PathBuf;
-use std::time::Duration;
 
-use crate::common::{nn1_plant, openai_reply, temp_dir, Reply, TestServer, NN1, NN1_PAPER_REPLY};
+use crate::common::{nn1_plant, temp_dir, NN1, NN1_PAPER_REPLY};
 use s2c_adapt::Requirements;
 use s2c_agent::{
-    Completion, Exchange, HttpOptions, LlmInterpreter, OpenAiCompatible, OpenAiConfig, Provenance,
-    Recorder, Replay, ReplayLog, SpecInterpreter, Usage,
+    ChatBackend, Completion, Exchange, LlmInterpreter, Provenance, Recorder, Replay, ReplayLog,
+    SpecInterpreter, Usage,
 };
 
 fn fixture() -> PathBuf {
@@ -91,7 +90,12 @@ fn replay_miss_falls_back_with_the_reason() {
 }
 
 #[test]
+#[cfg(feature = "http")]
 fn recording_over_http_replays_to_the_same_interpretation() {
+    use crate::common::{openai_reply, Reply, TestServer};
+    use s2c_agent::{HttpOptions, OpenAiCompatible, OpenAiConfig};
+    use std::time::Duration;
+
     let server = TestServer::start(|_, _| {
         Reply::json(
             200,
@@ -137,4 +141,46 @@ fn bad_replay_files_are_configuration_errors() {
         .to_string();
     assert!(e.contains("missing.json"), "{e}");
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Without any HTTP: a recording of a replay (a recorder over any backend) replays to the
+/// same interpretation.
+#[test]
+fn recording_a_replay_round_trips_without_http() {
+    let live = LlmInterpreter::new(Recorder::new(Replay::open(fixture()).unwrap()));
+    let a = live.interpret(NN1, &nn1_plant()).unwrap();
+    assert_eq!(a.fallback, None);
+    let log = live.backend().log();
+    assert_eq!(log.exchanges.len(), 1);
+    let b = LlmInterpreter::new(Replay::from_log(log, "-"))
+        .interpret(NN1, &nn1_plant())
+        .unwrap();
+    assert_eq!(a, b);
+    assert_eq!(b.provenance.model(), Some("gpt-5"));
+}
+
+/// A reply that names no model is credited to the backend's model, not to `llm:`.
+#[test]
+fn a_reply_without_a_model_name_is_credited_to_the_backend() {
+    struct Nameless;
+    impl ChatBackend for Nameless {
+        fn complete(
+            &self,
+            _: &s2c_agent::ChatRequest,
+        ) -> Result<Completion, s2c_agent::AgentError> {
+            Ok(Completion {
+                text: NN1_PAPER_REPLY.into(),
+                usage: Usage::default(),
+                model: String::new(),
+            })
+        }
+        fn model(&self) -> String {
+            "local-model".into()
+        }
+    }
+    let out = LlmInterpreter::new(Nameless)
+        .interpret(NN1, &nn1_plant())
+        .unwrap();
+    assert_eq!(out.fallback, None);
+    assert_eq!(out.provenance.to_string(), "llm:local-model");
 }
