@@ -63,7 +63,8 @@ impl SynthesisStatus {
 ///
 /// When [`Self::synthesis`] has no design, the numeric fields are ignored (use
 /// [`Measurements::failed`]). Infinite values are allowed where they are meaningful (an
-/// unstable loop has infinite norms); note that JSON writes ∞ and NaN as `null`.
+/// unstable loop has infinite norms); JSON carries them by the `s2c_json` convention
+/// (`"inf"`, `"-inf"`, `"nan"`), so they read back as they were.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measurements {
     /// Synthesis outcome.
@@ -71,20 +72,28 @@ pub struct Measurements {
     /// Closed-loop stability as the verifier decided it.
     pub stable: bool,
     /// max Re λ(A_cl); for a discrete loop `ln ρ(A_cl) / T` (method.md §3).
+    #[serde(with = "s2c_json::float")]
     pub max_re_eig: f64,
     /// γ returned by synthesis (the certified level when the certificate check passed).
+    #[serde(with = "s2c_json::float")]
     pub gamma: f64,
     /// ‖T_zw‖∞ of the closed loop, recomputed (method.md §4).
+    #[serde(with = "s2c_json::float")]
     pub hinf_tzw: f64,
     /// The paper's disturbance-rejection metric ‖H_cl‖∞, H_cl = C1 (sI − A_cl)⁻¹ B1.
+    #[serde(with = "s2c_json::float")]
     pub hinf_disturbance: f64,
     /// Worst settling time over the trials that settled, seconds.
+    #[serde(with = "s2c_json::float")]
     pub settling_time_worst: f64,
     /// Median settling time, seconds (∞ when more than half did not settle).
+    #[serde(with = "s2c_json::float")]
     pub settling_time_median: f64,
     /// Worst overshoot over the trials, a fraction.
+    #[serde(with = "s2c_json::float")]
     pub overshoot_worst: f64,
     /// Median overshoot, a fraction.
+    #[serde(with = "s2c_json::float")]
     pub overshoot_median: f64,
     /// Number of Monte Carlo trials that never settled within the horizon.
     pub not_settled: usize,
@@ -250,12 +259,16 @@ pub struct Violation {
     /// The measured value: the metric's value for requirements (∞ for a never-settled
     /// trial), max Re λ for [`Metric::Stability`], ∞ (no finite γ) for
     /// [`Metric::Synthesis`].
+    #[serde(with = "s2c_json::float")]
     pub measured: f64,
     /// The requirement's target (0 for stability: max Re λ < 0; ∞ for synthesis).
+    #[serde(with = "s2c_json::float")]
     pub target: f64,
     /// The requirement's slack (0 for stability and synthesis).
+    #[serde(with = "s2c_json::float")]
     pub slack: f64,
     /// The relative excess `r` (∞ for stability and synthesis).
+    #[serde(with = "s2c_json::float")]
     pub excess: f64,
     /// Severity class.
     pub severity: Severity,

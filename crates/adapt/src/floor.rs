@@ -61,16 +61,22 @@ pub fn history_multiplier(severity: Severity) -> f64 {
 
 /// The terms of one floor update, for tests and reports.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct GammaFloor {
     /// γ_base.
+    #[serde(with = "s2c_json::float")]
     pub base: f64,
     /// The iteration factor 1 + 0.1 · min(i − 1, 5).
+    #[serde(with = "s2c_json::float")]
     pub iteration_factor: f64,
     /// γ_hist (`None` without a feasible design).
+    #[serde(with = "s2c_json::float_opt")]
     pub hist: Option<f64>,
     /// The cap 0.9 γ_target.
+    #[serde(with = "s2c_json::float")]
     pub cap: f64,
     /// The new γ_min.
+    #[serde(with = "s2c_json::float")]
     pub value: f64,
 }
 

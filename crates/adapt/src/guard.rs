@@ -142,13 +142,15 @@ pub struct Clamped {
     /// The update as proposed.
     pub update: ProposedUpdate,
     /// The value actually applied.
+    #[serde(with = "s2c_json::float")]
     pub applied: f64,
     /// The limit that bound it.
     pub rule: Rule,
 }
 
 /// What [`apply`] did with a proposal.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Applied {
     /// The new design targets (with history and relaxations recorded).
     pub targets: DesignTargets,

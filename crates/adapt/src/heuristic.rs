@@ -55,6 +55,8 @@
 //!   "NN1 Showcase" (iteration history, "accept current design").
 //! - method.md §5.
 
+use serde::{Deserialize, Serialize};
+
 use crate::check::{Metric, Severity, Violation};
 use crate::error::{AdaptError, Result};
 use crate::floor::{gamma_floor, transient_severity};
@@ -81,7 +83,10 @@ pub fn step_size(band: Band, severity: Severity) -> f64 {
 }
 
 /// Options of [`HeuristicAdapter`].
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Serde: every field is optional in JSON and takes its default when missing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct HeuristicOptions {
     /// N_max: at this iteration the adapter stops (default 10, the paper's).
     pub max_iterations: u32,
@@ -89,6 +94,7 @@ pub struct HeuristicOptions {
     /// [`MEMORY_CAPACITY`], since the test needs `w + 1` stored designs).
     pub stagnation_window: usize,
     /// Relative decrease of the largest excess that counts as improvement (default 0.05).
+    #[serde(with = "s2c_json::float")]
     pub min_improvement: f64,
     /// Designs in a row a violation must persist before a relaxation is proposed
     /// (default 3).
@@ -147,7 +153,8 @@ impl HeuristicOptions {
 }
 
 /// The deterministic adapter of the module docs.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct HeuristicAdapter {
     /// Its options.
     pub options: HeuristicOptions,

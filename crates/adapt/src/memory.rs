@@ -21,7 +21,7 @@
 
 use std::collections::VecDeque;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::check::{check, Measurements, Violation};
 use crate::error::{AdaptError, Result};
@@ -32,7 +32,7 @@ use crate::targets::DesignTargets;
 pub const MEMORY_CAPACITY: usize = 20;
 
 /// One design as the loop saw it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DesignRecord {
     /// Iteration that produced the design (the paper's table starts at 0).
     pub iteration: u32,
@@ -74,10 +74,46 @@ impl DesignRecord {
 }
 
 /// A bounded history of designs, oldest first.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+///
+/// Deserialising checks what [`DesignMemory::push`] keeps: a capacity of at least 1, no
+/// more records than it, and increasing iterations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawDesignMemory")]
 pub struct DesignMemory {
     records: VecDeque<DesignRecord>,
     capacity: usize,
+}
+
+/// The serde shape of [`DesignMemory`] before its invariants are checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDesignMemory {
+    records: VecDeque<DesignRecord>,
+    capacity: usize,
+}
+
+impl TryFrom<RawDesignMemory> for DesignMemory {
+    type Error = AdaptError;
+    fn try_from(raw: RawDesignMemory) -> Result<Self> {
+        if raw.capacity == 0 || raw.records.len() > raw.capacity {
+            return Err(AdaptError::InvalidValue {
+                field: "capacity".into(),
+                value: raw.capacity as f64,
+                reason: format!(
+                    "a memory must keep at least 1 record and hold at most its capacity ({} records given)",
+                    raw.records.len()
+                ),
+            });
+        }
+        let mut memory = DesignMemory {
+            records: VecDeque::with_capacity(raw.capacity),
+            capacity: raw.capacity,
+        };
+        for r in raw.records {
+            memory.push(r)?;
+        }
+        Ok(memory)
+    }
 }
 
 impl Default for DesignMemory {

@@ -36,6 +36,7 @@ pub struct TargetUpdate {
     /// The knob.
     pub field: TargetField,
     /// Its proposed new value.
+    #[serde(with = "s2c_json::float")]
     pub value: f64,
     /// Why.
     #[serde(default)]
@@ -49,6 +50,7 @@ pub struct RelaxationRequest {
     /// The requirement.
     pub requirement: RequirementKind,
     /// Its proposed new target.
+    #[serde(with = "s2c_json::float")]
     pub target: f64,
     /// Why.
     #[serde(default)]

@@ -18,6 +18,12 @@
 //!   "decay_rate":      {"target": 0.25, "priority": "medium"} }
 //! ```
 //!
+//! Serialising writes this shape with every default filled in; deserialising (serde, or
+//! [`Requirements::from_json`]) runs the validation below, so invalid JSON is an error
+//! naming the field, never an invalid value. A single [`Requirement`] serialises on its
+//! own as `{"kind": "settling_time", "target": .., "priority": .., "slack": ..}`, read
+//! through [`Requirement::new`].
+//!
 //! Every requirement is optional, but at least one must be present. Inside one, only
 //! `target` is required; a missing (or `null`) `priority` or `slack` takes the defaults of
 //! method.md §7:
@@ -52,7 +58,8 @@
 //! - method.md §4 (severity, slack as tolerance), §5 (two layers: requirements are
 //!   fixed) and §7 (SpecInt defaults).
 
-use serde::{Deserialize, Serialize};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Serialize, Serializer};
 use serde_json::Value;
 
 use crate::error::{AdaptError, Result};
@@ -190,12 +197,48 @@ impl std::fmt::Display for RequirementKind {
 }
 
 /// One validated requirement: `{ target, priority, slack }` on one metric.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+///
+/// On its own it serialises with its `kind`; deserialising goes through
+/// [`Requirement::new`] (a missing or `null` priority or slack takes the default), so an
+/// invalid value is an error naming the field. Inside [`Requirements`] the kind is the key.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawRequirement")]
 pub struct Requirement {
-    #[serde(skip)]
     kind: RequirementKind,
+    #[serde(with = "s2c_json::float")]
     target: f64,
     priority: Priority,
+    #[serde(with = "s2c_json::float")]
+    slack: f64,
+}
+
+/// The serde shape of a [`Requirement`] before validation.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRequirement {
+    kind: RequirementKind,
+    #[serde(with = "s2c_json::float")]
+    target: f64,
+    #[serde(default)]
+    priority: Option<Priority>,
+    #[serde(default, with = "s2c_json::float_opt")]
+    slack: Option<f64>,
+}
+
+impl TryFrom<RawRequirement> for Requirement {
+    type Error = AdaptError;
+    fn try_from(r: RawRequirement) -> Result<Self> {
+        Requirement::new(r.kind, r.target, r.priority, r.slack)
+    }
+}
+
+/// A requirement inside [`Requirements`]: the kind is the key, so it is left out.
+#[derive(Serialize)]
+struct Spec {
+    #[serde(with = "s2c_json::float")]
+    target: f64,
+    priority: Priority,
+    #[serde(with = "s2c_json::float")]
     slack: f64,
 }
 
@@ -327,18 +370,29 @@ impl Requirement {
 ///
 /// Deserialises (through `serde_json::Value`) from the paper's SpecInt JSON with the
 /// validation of [`Requirements::from_value`]; serialises to the same shape with every
-/// default filled in.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// default filled in, the requirements in the order of [`RequirementKind::ALL`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(try_from = "serde_json::Value")]
 pub struct Requirements {
-    #[serde(skip_serializing_if = "Option::is_none")]
     h_infinity_norm: Option<Requirement>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     settling_time: Option<Requirement>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     overshoot: Option<Requirement>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     decay_rate: Option<Requirement>,
+}
+
+impl Serialize for Requirements {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.iter().count()))?;
+        for r in self.iter() {
+            let spec = Spec {
+                target: r.target,
+                priority: r.priority,
+                slack: r.slack,
+            };
+            map.serialize_entry(r.kind.name(), &spec)?;
+        }
+        map.end()
+    }
 }
 
 const TOP_KEYS: &str = "h_infinity_norm, settling_time, overshoot, decay_rate";

@@ -29,6 +29,9 @@
 //! finite; `gamma_target > 0` when set; `0 ≤ gamma_min ≤ 0.9 gamma_target`, and
 //! `gamma_min = 0` when there is no `gamma_target`; `alpha ≥ 0`; `x_min_eig > 0`; `condition_bound ≥ 1` when set.
 //!
+//! Deserialising [`DesignTargets`] checks these invariants too (an error names the field);
+//! the recorded history is taken as it is.
+//!
 //! Every change is recorded as a [`TargetChange`] with its reason and iteration, and every
 //! accepted requirement relaxation as a [`Relaxation`], so that the report can show the
 //! history. The fields are private and [`TargetField`] is `#[non_exhaustive]`, so later
@@ -103,8 +106,10 @@ pub struct TargetChange {
     /// The knob.
     pub field: TargetField,
     /// Value before (`None`: unset, only for `gamma_target`).
+    #[serde(with = "s2c_json::float_opt")]
     pub old: Option<f64>,
     /// Value after.
+    #[serde(with = "s2c_json::float_opt")]
     pub new: Option<f64>,
     /// Why, in words (which rule or proposal, with the numbers).
     pub reason: String,
@@ -120,10 +125,13 @@ pub struct Relaxation {
     /// Its priority (never critical).
     pub priority: Priority,
     /// The user's original target.
+    #[serde(with = "s2c_json::float")]
     pub original: f64,
     /// The target before this relaxation.
+    #[serde(with = "s2c_json::float")]
     pub old: f64,
     /// The target after it.
+    #[serde(with = "s2c_json::float")]
     pub new: f64,
     /// Why.
     pub reason: String,
@@ -174,15 +182,65 @@ impl Band {
 }
 
 /// The knobs of the synthesis problem, with their change history.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+///
+/// Deserialising checks the invariants of the module docs (see [`DesignTargets::new`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawDesignTargets")]
 pub struct DesignTargets {
+    #[serde(with = "s2c_json::float_opt")]
     gamma_target: Option<f64>,
+    #[serde(with = "s2c_json::float")]
     gamma_min: f64,
+    #[serde(with = "s2c_json::float")]
     alpha: f64,
+    #[serde(with = "s2c_json::float")]
     x_min_eig: f64,
+    #[serde(with = "s2c_json::float_opt")]
     condition_bound: Option<f64>,
     history: Vec<TargetChange>,
     relaxations: Vec<Relaxation>,
+}
+
+/// The serde shape of [`DesignTargets`] before the invariants are checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDesignTargets {
+    #[serde(default, with = "s2c_json::float_opt")]
+    gamma_target: Option<f64>,
+    #[serde(with = "s2c_json::float")]
+    gamma_min: f64,
+    #[serde(with = "s2c_json::float")]
+    alpha: f64,
+    #[serde(with = "s2c_json::float")]
+    x_min_eig: f64,
+    #[serde(default, with = "s2c_json::float_opt")]
+    condition_bound: Option<f64>,
+    #[serde(default)]
+    history: Vec<TargetChange>,
+    #[serde(default)]
+    relaxations: Vec<Relaxation>,
+}
+
+impl TryFrom<RawDesignTargets> for DesignTargets {
+    type Error = AdaptError;
+    fn try_from(r: RawDesignTargets) -> Result<Self> {
+        check_values(
+            r.gamma_target,
+            r.gamma_min,
+            r.alpha,
+            r.x_min_eig,
+            r.condition_bound,
+        )?;
+        Ok(Self {
+            gamma_target: r.gamma_target,
+            gamma_min: r.gamma_min,
+            alpha: r.alpha,
+            x_min_eig: r.x_min_eig,
+            condition_bound: r.condition_bound,
+            history: r.history,
+            relaxations: r.relaxations,
+        })
+    }
 }
 
 fn invalid(field: &str, value: f64, reason: &str) -> AdaptError {
@@ -191,6 +249,73 @@ fn invalid(field: &str, value: f64, reason: &str) -> AdaptError {
         value,
         reason: reason.to_string(),
     }
+}
+
+/// The invariants of the module docs, naming the first field that breaks one.
+fn check_values(
+    gamma_target: Option<f64>,
+    gamma_min: f64,
+    alpha: f64,
+    x_min_eig: f64,
+    condition_bound: Option<f64>,
+) -> Result<()> {
+    if let Some(g) = gamma_target {
+        if !(g.is_finite() && g > 0.0) {
+            return Err(invalid(
+                "gamma_target",
+                g,
+                "must be positive and finite (None lets synthesis minimise γ freely)",
+            ));
+        }
+    }
+    if !(gamma_min.is_finite() && gamma_min >= 0.0) {
+        return Err(invalid(
+            "gamma_min",
+            gamma_min,
+            "must be non-negative and finite",
+        ));
+    }
+    match gamma_target {
+        Some(g) if gamma_min > GAMMA_CAP_FRACTION * g => {
+            return Err(invalid(
+                "gamma_min",
+                gamma_min,
+                "must not exceed 0.9 gamma_target (method.md §5)",
+            ))
+        }
+        None if gamma_min > 0.0 => {
+            return Err(invalid(
+                "gamma_min",
+                gamma_min,
+                "must be 0 without a gamma_target: the floor's cap 0.9 gamma_target is undefined",
+            ))
+        }
+        _ => {}
+    }
+    if !(alpha.is_finite() && alpha >= 0.0) {
+        return Err(invalid(
+            "alpha",
+            alpha,
+            "must be non-negative and finite (0 = no decay region)",
+        ));
+    }
+    if !(x_min_eig.is_finite() && x_min_eig > 0.0) {
+        return Err(invalid(
+            "x_min_eig",
+            x_min_eig,
+            "must be positive and finite",
+        ));
+    }
+    if let Some(k) = condition_bound {
+        if !(k.is_finite() && k >= 1.0) {
+            return Err(invalid(
+                "condition_bound",
+                k,
+                "must be finite and at least 1 (cond(X) ≥ 1)",
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl DesignTargets {
@@ -205,51 +330,7 @@ impl DesignTargets {
         alpha: f64,
         x_min_eig: f64,
     ) -> Result<Self> {
-        if let Some(g) = gamma_target {
-            if !(g.is_finite() && g > 0.0) {
-                return Err(invalid(
-                    "gamma_target",
-                    g,
-                    "must be positive and finite (None lets synthesis minimise γ freely)",
-                ));
-            }
-        }
-        if !(gamma_min.is_finite() && gamma_min >= 0.0) {
-            return Err(invalid(
-                "gamma_min",
-                gamma_min,
-                "must be non-negative and finite",
-            ));
-        }
-        match gamma_target {
-            Some(g) if gamma_min > GAMMA_CAP_FRACTION * g => {
-                return Err(invalid(
-                    "gamma_min",
-                    gamma_min,
-                    "must not exceed 0.9 gamma_target (method.md §5)",
-                ))
-            }
-            None if gamma_min > 0.0 => return Err(invalid(
-                "gamma_min",
-                gamma_min,
-                "must be 0 without a gamma_target: the floor's cap 0.9 gamma_target is undefined",
-            )),
-            _ => {}
-        }
-        if !(alpha.is_finite() && alpha >= 0.0) {
-            return Err(invalid(
-                "alpha",
-                alpha,
-                "must be non-negative and finite (0 = no decay region)",
-            ));
-        }
-        if !(x_min_eig.is_finite() && x_min_eig > 0.0) {
-            return Err(invalid(
-                "x_min_eig",
-                x_min_eig,
-                "must be positive and finite",
-            ));
-        }
+        check_values(gamma_target, gamma_min, alpha, x_min_eig, None)?;
         let mut t = Self {
             gamma_target,
             gamma_min,

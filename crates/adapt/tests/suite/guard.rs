@@ -400,6 +400,12 @@ fn check_invariants(t: &DesignTargets) -> std::result::Result<(), TestCaseError>
     prop_assert!(t.gamma_min().is_finite() && t.gamma_min() >= 0.0);
     prop_assert!(t.alpha().is_finite() && t.alpha() >= 0.0);
     prop_assert!(t.x_min_eig().is_finite() && t.x_min_eig() > 0.0);
+    // Deserialising checks these invariants too, so whatever the guardrails produce must
+    // read back, equal (history and relaxations included).
+    let text = serde_json::to_string(t).unwrap();
+    let back: DesignTargets =
+        serde_json::from_str(&text).map_err(|e| TestCaseError::fail(format!("{e}: {text}")))?;
+    prop_assert_eq!(&back, t);
     Ok(())
 }
 

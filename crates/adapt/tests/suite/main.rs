@@ -6,4 +6,5 @@ mod guard;
 mod heuristic;
 mod json;
 mod memory;
+mod serde_roundtrip;
 mod severity;
