@@ -46,5 +46,6 @@ pub mod synthesis;
 
 pub use certificate::{check_certificate, Certificate};
 pub use synthesis::{
-    hinf_state_feedback, DiscreteGain, HinfOptions, MarginScaling, StateFeedbackDesign, Synthesis,
+    hinf_state_feedback, DiscreteGain, HinfConstraints, HinfOptions, MarginScaling,
+    StateFeedbackDesign, Synthesis, SynthesisSettings,
 };

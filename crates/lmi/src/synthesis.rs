@@ -30,7 +30,7 @@
 //! `F ⪰ 0` becomes the congruence `Tᵀ F T` with `T = diag(R⁻ᵀ, I)`, margins included, so
 //! the feasible set is unchanged while the last point becomes X̂ = I. One step is bounded
 //! by `X ⪯ 10 X₀`, so that the point stays within what an f64 re-check can decide, and a
-//! step is kept only when its certified level is lower ([`HinfOptions::recentrings`]).
+//! step is kept only when its certified level is lower ([`SynthesisSettings::recentrings`]).
 //! A first solve that ends in a numerical failure (the iterates ran off toward X → ∞) is
 //! retried once with `X ⪯ 1e6 x_min I`, a compact LMI whose solutions solve the original.
 //!
@@ -54,22 +54,31 @@ use crate::problem::{LmiProblem, SolveInfo, SolverSettings};
 /// The settling-time rule of the paper: α = 3.9 / T_s (2 % settling of e^{−αt}).
 pub const SETTLING_TIME_FACTOR: f64 = 3.9;
 
-/// Options of [`hinf_state_feedback`].
+/// *What* [`hinf_state_feedback`] solves: the constraints of the LMI (module docs).
+///
+/// These are the design targets a loop sets per iteration ([`HinfOptions::constraints`]);
+/// *how* the LMI is solved lives apart in [`SynthesisSettings`], so that a caller who sets
+/// one never overwrites the other.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
-pub struct HinfOptions {
+pub struct HinfConstraints {
     /// Decay rate α of the LMI region (`None`: no decay constraint).
+    #[serde(with = "s2c_json::float_opt")]
     pub decay_rate: Option<f64>,
     /// Lower bound on γ (the gamma floor).
+    #[serde(with = "s2c_json::float_opt")]
     pub gamma_min: Option<f64>,
     /// Upper bound on γ (the requirement).
+    #[serde(with = "s2c_json::float_opt")]
     pub gamma_max: Option<f64>,
     /// `X ⪰ x_min_eig · I` (the paper's 0.1).
+    #[serde(with = "s2c_json::float")]
     pub x_min_eig: f64,
     /// `X ⪯ x_max_eig · I` (`None`: no bound). With `x_min_eig` it bounds cond(X) by
     /// κ = x_max_eig / x_min_eig, and with it the transient peak of every trajectory:
     /// V = xᵀX⁻¹x does not increase (He(A_cl X) ≺ 0 is a block of Ψ ≺ 0), so
     /// ‖x(t)‖ ≤ √κ · e^(−αt) · ‖x(0)‖ and the state-norm overshoot is at most √κ − 1.
+    #[serde(with = "s2c_json::float_opt")]
     pub x_max_eig: Option<f64>,
     /// A bound on the gain, `‖K‖₂ ≤ gain_max` (`None`: no bound), for actuator limits.
     /// Imposed as `[X Yᵀ; Y μ² I] ⪰ 0` with `μ² = gain_max² · x_min_eig`: that is
@@ -77,8 +86,35 @@ pub struct HinfOptions {
     /// so it may cost more γ than the bound alone would; Boyd et al. 1994, §7.2.3).
     /// Where the optimum is not attained (NN3: ‖K‖ ≈ 1e5 without it) it also makes the
     /// LMI compact.
+    #[serde(with = "s2c_json::float_opt")]
     pub gain_max: Option<f64>,
-    /// Strict-inequality margin ε (method.md §2).
+    /// Include D11 in Ψ. `false` is the paper's Ψ; its result is only certified when the
+    /// check with the true D11 passes.
+    pub include_d11: bool,
+}
+
+impl Default for HinfConstraints {
+    fn default() -> Self {
+        Self {
+            decay_rate: None,
+            gamma_min: None,
+            gamma_max: None,
+            x_min_eig: 0.1,
+            x_max_eig: None,
+            gain_max: None,
+            include_d11: true,
+        }
+    }
+}
+
+/// *How* [`hinf_state_feedback`] solves its LMI: margins, re-solves and the conic
+/// solver. None of these change what is certified; they change whether and how tightly
+/// the certificate is reached.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SynthesisSettings {
+    /// Strict-inequality margin ε (docs/method.md §2).
+    #[serde(with = "s2c_json::float")]
     pub strict_margin: f64,
     /// How ε enters the bounded-real-lemma constraint.
     pub margin_scaling: MarginScaling,
@@ -103,28 +139,43 @@ pub struct HinfOptions {
     /// what an f64 re-check can decide. A round that gains less than 1e-3 in γ_c is kept
     /// but ends the search. `0` gives the plain single solve.
     pub recentrings: u32,
-    /// Include D11 in Ψ. `false` is the paper's Ψ; its result is only certified when the
-    /// check with the true D11 passes.
-    pub include_d11: bool,
     /// Conic solver settings.
     pub solver: SolverSettings,
 }
 
-impl Default for HinfOptions {
+impl Default for SynthesisSettings {
     fn default() -> Self {
         Self {
-            decay_rate: None,
-            gamma_min: None,
-            gamma_max: None,
-            x_min_eig: 0.1,
-            x_max_eig: None,
-            gain_max: None,
             strict_margin: 1e-7,
             margin_scaling: MarginScaling::WithGamma,
             refinements: 6,
             recentrings: 3,
-            include_d11: true,
             solver: SolverSettings::default(),
+        }
+    }
+}
+
+/// Options of [`hinf_state_feedback`]: what is solved and how.
+///
+/// ```
+/// use s2c_lmi::{HinfConstraints, HinfOptions};
+/// let o = HinfOptions::from(HinfConstraints { gamma_max: Some(20.0), ..Default::default() });
+/// assert_eq!(o.settings, Default::default());
+/// ```
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct HinfOptions {
+    /// The LMI's constraints (γ bounds, α, X bounds, gain bound, D11).
+    pub constraints: HinfConstraints,
+    /// Margins, re-solves and solver settings.
+    pub settings: SynthesisSettings,
+}
+
+impl From<HinfConstraints> for HinfOptions {
+    fn from(constraints: HinfConstraints) -> Self {
+        Self {
+            constraints,
+            settings: SynthesisSettings::default(),
         }
     }
 }
@@ -134,7 +185,7 @@ impl HinfOptions {
     ///
     /// ```
     /// let o = s2c_lmi::HinfOptions::from_settling_time(10.0).unwrap();
-    /// assert!((o.decay_rate.unwrap() - 0.39).abs() < 1e-15);
+    /// assert!((o.constraints.decay_rate.unwrap() - 0.39).abs() < 1e-15);
     /// assert!(s2c_lmi::HinfOptions::from_settling_time(-1.0).is_err());
     /// ```
     pub fn from_settling_time(ts: f64) -> Result<Self> {
@@ -144,17 +195,18 @@ impl HinfOptions {
                 reason: format!("must be positive and finite, got {ts}"),
             });
         }
-        Ok(Self {
+        Ok(HinfConstraints {
             decay_rate: Some(SETTLING_TIME_FACTOR / ts),
-            ..Self::default()
-        })
+            ..HinfConstraints::default()
+        }
+        .into())
     }
 
     /// Checks every option, naming the bad one.
     pub fn validate(&self) -> Result<()> {
         let bad =
             |option: &'static str, reason: String| Err(LmiError::InvalidOption { option, reason });
-        if let Some(a) = self.decay_rate {
+        if let Some(a) = self.constraints.decay_rate {
             if !(a.is_finite() && a >= 0.0) {
                 return bad(
                     "decay_rate",
@@ -162,46 +214,46 @@ impl HinfOptions {
                 );
             }
         }
-        for (option, g) in [("gamma_min", self.gamma_min), ("gamma_max", self.gamma_max)] {
+        for (option, g) in [("gamma_min", self.constraints.gamma_min), ("gamma_max", self.constraints.gamma_max)] {
             if let Some(g) = g {
                 if !(g.is_finite() && g > 0.0) {
                     return bad(option, format!("must be positive and finite, got {g}"));
                 }
             }
         }
-        if let (Some(lo), Some(hi)) = (self.gamma_min, self.gamma_max) {
+        if let (Some(lo), Some(hi)) = (self.constraints.gamma_min, self.constraints.gamma_max) {
             if lo > hi {
                 return bad("gamma_min", format!("{lo} exceeds gamma_max {hi}"));
             }
         }
-        if !(self.x_min_eig.is_finite() && self.x_min_eig > 0.0) {
+        if !(self.constraints.x_min_eig.is_finite() && self.constraints.x_min_eig > 0.0) {
             return bad(
                 "x_min_eig",
-                format!("must be positive and finite, got {}", self.x_min_eig),
+                format!("must be positive and finite, got {}", self.constraints.x_min_eig),
             );
         }
-        if let Some(hi) = self.x_max_eig {
-            if !(hi.is_finite() && hi > self.x_min_eig) {
+        if let Some(hi) = self.constraints.x_max_eig {
+            if !(hi.is_finite() && hi > self.constraints.x_min_eig) {
                 return bad(
                     "x_max_eig",
                     format!(
                         "must be finite and above x_min_eig = {}, got {hi}",
-                        self.x_min_eig
+                        self.constraints.x_min_eig
                     ),
                 );
             }
         }
-        if let Some(k) = self.gain_max {
+        if let Some(k) = self.constraints.gain_max {
             if !(k.is_finite() && k > 0.0) {
                 return bad("gain_max", format!("must be positive and finite, got {k}"));
             }
         }
-        if !(self.strict_margin.is_finite() && self.strict_margin >= 0.0) {
+        if !(self.settings.strict_margin.is_finite() && self.settings.strict_margin >= 0.0) {
             return bad(
                 "strict_margin",
                 format!(
                     "must be non-negative and finite, got {}",
-                    self.strict_margin
+                    self.settings.strict_margin
                 ),
             );
         }
@@ -261,9 +313,9 @@ pub struct StateFeedbackDesign {
     /// The strict margin ε of the returned attempt.
     pub strict_margin_used: f64,
     /// Re-solves with a larger margin that were needed (see
-    /// [`HinfOptions::refinements`]).
+    /// [`SynthesisSettings::refinements`]).
     pub refinements: u32,
-    /// Re-centrings that improved the point (see [`HinfOptions::recentrings`]); the
+    /// Re-centrings that improved the point (see [`SynthesisSettings::recentrings`]); the
     /// design's X and Y are in the plant's coordinates either way.
     pub recentrings: u32,
 }
@@ -428,12 +480,10 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
         // down (NN3 with OpenBLAS). The same LMI with X ⪯ 1e6 x_min I is compact, and its
         // solutions are solutions of the original, which re-centring then improves.
         Err(info)
-            if info.status == crate::SolveStatus::NumericalError && opts.x_max_eig.is_none() =>
+            if info.status == crate::SolveStatus::NumericalError && opts.constraints.x_max_eig.is_none() =>
         {
-            let compact = HinfOptions {
-                x_max_eig: Some(COMPACT_RESTART * opts.x_min_eig),
-                ..opts.clone()
-            };
+            let mut compact = opts.clone();
+            compact.constraints.x_max_eig = Some(COMPACT_RESTART * opts.constraints.x_min_eig);
             match attempt(&sp, &compact, None)? {
                 Ok(a) => a,
                 Err(_) => return Ok(Synthesis::NoDesign(info)),
@@ -443,7 +493,7 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
     };
     let mut rounds = 0;
     // The paper's Ψ without D11 fails the true-D11 check by formulation, not by stalling.
-    while opts.include_d11 && rounds < opts.recentrings && best.stalled() {
+    while opts.constraints.include_d11 && rounds < opts.settings.recentrings && best.stalled() {
         rounds += 1;
         let Some(frame) = Frame::at(best.design.x.as_ref()) else {
             break;
@@ -503,14 +553,14 @@ impl Attempt {
 }
 
 /// Solves the LMI in the coordinates `frame`, with the re-check, polish and margin
-/// re-solves of [`HinfOptions::refinements`]; the best point, or the solver's reason for
+/// re-solves of [`SynthesisSettings::refinements`]; the best point, or the solver's reason for
 /// none.
 fn attempt(
     sp: &Plant,
     opts: &HinfOptions,
     frame: Option<&Frame>,
 ) -> Result<std::result::Result<Attempt, SolveInfo>> {
-    let mut eps = opts.strict_margin;
+    let mut eps = opts.settings.strict_margin;
     let mut refinements = 0;
     let mut best: Option<Attempt> = None;
     let mut polish_gain: Option<Mat<f64>> = None;
@@ -523,10 +573,10 @@ fn attempt(
             polish_gain.as_ref().map(|k| k.as_ref()),
             frame,
         )?;
-        let sol = lmi.problem.solve(&opts.solver)?;
+        let sol = lmi.problem.solve(&opts.settings.solver)?;
         let polished = polish_gain.take();
         if !sol.info.status.has_solution() {
-            if polished.is_some() && refinements < opts.refinements {
+            if polished.is_some() && refinements < opts.settings.refinements {
                 // A failed polish is not a verdict on the synthesis problem: go on with
                 // a larger margin.
                 refinements += 1;
@@ -560,9 +610,9 @@ fn attempt(
             gamma_solver: sol.scalar(lmi.gamma)?,
             x: xm,
             y: ym,
-            decay_rate: opts.decay_rate,
-            gain_max: opts.gain_max,
-            include_d11: opts.include_d11,
+            decay_rate: opts.constraints.decay_rate,
+            gain_max: opts.constraints.gain_max,
+            include_d11: opts.constraints.include_d11,
             synthesis_plant: sp.clone(),
             discrete: None,
             solve: sol.info,
@@ -573,7 +623,7 @@ fn attempt(
         let cert = check_certificate(&design)?;
         let passes = cert.lmi_checks_passed;
         // The largest violation of the LMIs at the returned point, in units of ε.
-        let scale = match opts.margin_scaling {
+        let scale = match opts.settings.margin_scaling {
             MarginScaling::WithGamma => 1.0 + design.gamma.max(0.0),
             MarginScaling::Absolute => 1.0,
         };
@@ -599,7 +649,7 @@ fn attempt(
         // A passing point is final: it is reported at the level it proves (`finish`).
         // The paper-faithful Ψ (no D11) is re-checked with the true D11, so a failure
         // there is a property of the formulation, not of solver accuracy.
-        if passes || !opts.include_d11 || refinements >= opts.refinements {
+        if passes || !opts.constraints.include_d11 || refinements >= opts.settings.refinements {
             return Ok(Ok(best.expect("at least one attempt was recorded")));
         }
         refinements += 1;
@@ -639,7 +689,7 @@ impl BrlProblem {
         frame: Option<&Frame>,
     ) -> Result<Self> {
         let d = sp.dims();
-        let c = Coeffs::new(sp, opts.include_d11, frame);
+        let c = Coeffs::new(sp, opts.constraints.include_d11, frame);
         let mut prob = LmiProblem::new();
         let xv = prob.symmetric(d.nx);
         let x = xv.expr();
@@ -656,7 +706,7 @@ impl BrlProblem {
 
         let psi = psi_expr(&c, &x, &y, &gamma)?;
         let m = psi.shape().0;
-        let with_gamma = opts.margin_scaling == MarginScaling::WithGamma;
+        let with_gamma = opts.settings.margin_scaling == MarginScaling::WithGamma;
         // The plant-coordinate branch is the frame branch with R = I, written out so that
         // the single solve lowers exactly as before (term order moves clarabel's iterates).
         match frame {
@@ -667,11 +717,11 @@ impl BrlProblem {
                     lhs = lhs.sub(&gamma.times_identity(m).scale(eps))?;
                 }
                 prob.psd("bounded-real lemma", &lhs, 0.0)?;
-                prob.psd("X >= x_min I", &x, opts.x_min_eig)?;
-                if let Some(hi) = opts.x_max_eig {
+                prob.psd("X >= x_min I", &x, opts.constraints.x_min_eig)?;
+                if let Some(hi) = opts.constraints.x_max_eig {
                     prob.nsd("X <= x_max I", &x.add(&MatExpr::identity(d.nx, -hi))?, 0.0)?;
                 }
-                if let Some(alpha) = opts.decay_rate {
+                if let Some(alpha) = opts.constraints.decay_rate {
                     let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
                     let decay = he.add(&x.scale(2.0 * alpha))?;
                     prob.nsd("decay region", &decay, eps)?;
@@ -691,9 +741,9 @@ impl BrlProblem {
                     lhs = lhs.sub(&gamma.times(w.as_ref()).scale(eps))?;
                 }
                 prob.psd("bounded-real lemma", &lhs, 0.0)?;
-                let x_lo = MatExpr::constant((&f.metric * -opts.x_min_eig).as_ref());
+                let x_lo = MatExpr::constant((&f.metric * -opts.constraints.x_min_eig).as_ref());
                 prob.psd("X >= x_min I", &x.add(&x_lo)?, 0.0)?;
-                if let Some(hi) = opts.x_max_eig {
+                if let Some(hi) = opts.constraints.x_max_eig {
                     let x_hi = MatExpr::constant((&f.metric * -hi).as_ref());
                     prob.nsd("X <= x_max I", &x.add(&x_hi)?, 0.0)?;
                 }
@@ -704,7 +754,7 @@ impl BrlProblem {
                     &x.add(&MatExpr::identity(d.nx, -RECENTRE_STEP))?,
                     0.0,
                 )?;
-                if let Some(alpha) = opts.decay_rate {
+                if let Some(alpha) = opts.constraints.decay_rate {
                     let he = x
                         .left_mul(c.a.as_ref())?
                         .add(&y.left_mul(c.b.as_ref())?)?
@@ -715,16 +765,16 @@ impl BrlProblem {
                 }
             }
         }
-        if let Some(k) = opts.gain_max {
+        if let Some(k) = opts.constraints.gain_max {
             // [X Yᵀ; Y μ² I] ⪰ 0; its congruence by diag(R⁻ᵀ, I) is [X̂ Ŷᵀ; Ŷ μ² I].
-            let mu2 = MatExpr::identity(d.nu, k * k * opts.x_min_eig);
+            let mu2 = MatExpr::identity(d.nu, k * k * opts.constraints.x_min_eig);
             let block = MatExpr::sym_block(&[vec![Some(&x)], vec![Some(&y), Some(&mu2)]])?;
             prob.psd("gain bound", &block, 0.0)?;
         }
-        if let Some(g) = opts.gamma_min {
+        if let Some(g) = opts.constraints.gamma_min {
             prob.scalar_ge(&gamma.expr(), g)?;
         }
-        if let Some(g) = opts.gamma_max {
+        if let Some(g) = opts.constraints.gamma_max {
             prob.scalar_le(&gamma.expr(), g)?;
         }
         prob.minimize(&gamma.expr())?;
@@ -796,13 +846,13 @@ mod tests {
     #[test]
     fn a_frame_changes_coordinates_not_the_problem() {
         let plant = s2c_lti::compleib::plant("REA2").unwrap();
-        let opts = HinfOptions {
+        let opts = HinfOptions::from(HinfConstraints {
             decay_rate: Some(0.39),
-            ..HinfOptions::default()
-        };
+            ..HinfConstraints::default()
+        });
         let solve_eps = |eps: f64, fixed: Option<MatRef<'_, f64>>, frame: Option<&Frame>| {
             let lmi = BrlProblem::new(&plant, &opts, eps, fixed, frame).unwrap();
-            let sol = lmi.problem.solve(&opts.solver).unwrap();
+            let sol = lmi.problem.solve(&opts.settings.solver).unwrap();
             assert_eq!(sol.info.status, crate::SolveStatus::Optimal);
             let x = sol.symmetric(lmi.x).unwrap();
             let y = lmi
@@ -836,7 +886,7 @@ mod tests {
             gamma_solver: g_frame,
             x,
             y,
-            decay_rate: opts.decay_rate,
+            decay_rate: opts.constraints.decay_rate,
             gain_max: None,
             include_d11: true,
             synthesis_plant: plant.clone(),

@@ -42,9 +42,8 @@ fn nn1_sentence_gives_the_papers_specint_values() {
     assert_eq!(p, Priority::Medium);
 }
 
-/// The frozen table of experiment.md ("Requirements for each problem"), copied verbatim;
-/// `frozen_table_copy_matches_experiment_md` checks the copy against the document when
-/// the shared docs are present beside the repository.
+/// The frozen table of docs/experiment.md ("Requirements for each problem"), copied
+/// verbatim; `frozen_table_copy_matches_experiment_md` checks the copy against the document.
 const FROZEN: &str = "\
 | as-stated | NN2 | 1.531 | 1.218 | 2.2 | 2.6 | 0.325 | 1.5 |
 | as-stated | AC5 | 8.411e+04 | 0.8513 | 1.2e+05 | 3.7 | 0.4625 | 1.054 |
@@ -98,14 +97,9 @@ fn rows(table: &str) -> Vec<Row> {
 
 #[test]
 fn frozen_table_copy_matches_experiment_md() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/docs/experiment.md"
-    );
-    let Ok(doc) = std::fs::read_to_string(path) else {
-        eprintln!("{path} not found; the embedded copy is used as is");
-        return;
-    };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/experiment.md");
+    // The document is in the repository, so a missing file is a failure, not a skip.
+    let doc = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let a: Vec<String> = rows(&doc).iter().map(|r| r.cells.join("|")).collect();
     let b: Vec<String> = rows(FROZEN).iter().map(|r| r.cells.join("|")).collect();
     assert_eq!(a, b, "the frozen table in experiment.md changed");

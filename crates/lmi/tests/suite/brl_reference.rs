@@ -25,7 +25,7 @@ use s2c_lmi::{
 use serde_json::Value;
 
 fn reference_options(mut o: HinfOptions) -> HinfOptions {
-    o.margin_scaling = MarginScaling::Absolute;
+    o.settings.margin_scaling = MarginScaling::Absolute;
     o
 }
 
@@ -148,7 +148,7 @@ fn plain_brl_matches_reference_with_each_kkt_factorisation() {
     let mut failures = Vec::new();
     for kkt in [KktSolver::Qdldl, KktSolver::Faer] {
         let mut o = reference_options(HinfOptions::default());
-        o.solver.kkt_solver = kkt;
+        o.settings.solver.kkt_solver = kkt;
         failures.extend(plain_comparison(&o, &format!(" {kkt:?}")));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -165,7 +165,7 @@ fn brl_with_decay_rate_matches_reference() {
         for (ts, entry) in prob["brl_alpha"].as_object().unwrap() {
             let ts: f64 = ts.parse().unwrap();
             let opts = reference_options(HinfOptions::from_settling_time(ts).unwrap());
-            let alpha = opts.decay_rate.unwrap();
+            let alpha = opts.constraints.decay_rate.unwrap();
             assert!((alpha - entry["alpha"].as_f64().unwrap()).abs() < 1e-12);
             let out = hinf_state_feedback(&plant, &opts).unwrap();
             let status = entry["status"].as_str().unwrap();

@@ -2,15 +2,15 @@
 //! it holds at the returned point, it costs γ monotonically, it is refused when
 //! inconsistent, and it can make the LMI infeasible (a result, not an error).
 
-use s2c_lmi::{check_certificate, hinf_state_feedback, HinfOptions, LmiError, Synthesis};
+use s2c_lmi::{HinfConstraints, check_certificate, hinf_state_feedback, HinfOptions, LmiError, Synthesis};
 
 fn design(name: &str, kappa: Option<f64>) -> Synthesis {
     let plant = s2c_lti::compleib::plant(name).unwrap();
-    let o = HinfOptions {
+    let o = HinfOptions::from(HinfConstraints {
         decay_rate: Some(0.25),
         x_max_eig: kappa.map(|k| 0.1 * k),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     hinf_state_feedback(&plant, &o).unwrap()
 }
 
@@ -45,10 +45,10 @@ fn a_tight_bound_can_be_infeasible_and_a_bad_one_is_refused() {
     assert!(matches!(design("NN1", Some(3.0)), Synthesis::NoDesign(_)));
     let plant = s2c_lti::compleib::plant("NN1").unwrap();
     for bad in [0.05, 0.1, f64::NAN, f64::INFINITY] {
-        let o = HinfOptions {
+        let o = HinfOptions::from(HinfConstraints {
             x_max_eig: Some(bad),
-            ..HinfOptions::default()
-        };
+            ..HinfConstraints::default()
+        });
         let e = hinf_state_feedback(&plant, &o).unwrap_err();
         assert!(
             matches!(

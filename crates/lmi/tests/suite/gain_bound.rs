@@ -3,7 +3,7 @@
 //! monotonically, it makes an unstabilisable bound infeasible, and bad values are refused.
 
 use faer::mat;
-use s2c_lmi::{
+use s2c_lmi::{HinfConstraints, 
     check_certificate, hinf_state_feedback, HinfOptions, LmiError, SolveStatus, Synthesis,
 };
 use s2c_lti::{compleib, Plant, PlantMatrices, TimeDomain};
@@ -32,10 +32,10 @@ fn the_bound_holds_and_costs_gamma_monotonically() {
             "{name}: the bounds should bind ({free_norm})"
         );
         for k_max in bounds {
-            let opts = HinfOptions {
+            let opts = HinfOptions::from(HinfConstraints {
                 gain_max: Some(k_max),
-                ..HinfOptions::default()
-            };
+                ..HinfConstraints::default()
+            });
             let d = hinf_state_feedback(&plant, &opts)
                 .unwrap()
                 .into_design()
@@ -79,10 +79,10 @@ fn a_bound_below_the_stabilising_gain_is_infeasible() {
         TimeDomain::Continuous,
     )
     .unwrap();
-    let opts = HinfOptions {
+    let opts = HinfOptions::from(HinfConstraints {
         gain_max: Some(0.5),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     match hinf_state_feedback(&plant, &opts).unwrap() {
         Synthesis::NoDesign(info) => assert!(
             matches!(
@@ -94,10 +94,10 @@ fn a_bound_below_the_stabilising_gain_is_infeasible() {
         Synthesis::Design(d) => panic!("designed K = {:?} under ‖K‖ ≤ 0.5", d.k),
     }
     // A bound above the stabilising gains is feasible and holds.
-    let opts = HinfOptions {
+    let opts = HinfOptions::from(HinfConstraints {
         gain_max: Some(5.0),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     let d = hinf_state_feedback(&plant, &opts)
         .unwrap()
         .into_design()
@@ -113,10 +113,10 @@ fn a_bound_below_the_stabilising_gain_is_infeasible() {
 fn bad_bounds_are_refused_naming_the_option() {
     let plant = compleib::plant("NN4").unwrap();
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let opts = HinfOptions {
+        let opts = HinfOptions::from(HinfConstraints {
             gain_max: Some(bad),
-            ..HinfOptions::default()
-        };
+            ..HinfConstraints::default()
+        });
         let e = hinf_state_feedback(&plant, &opts).unwrap_err();
         assert!(
             matches!(

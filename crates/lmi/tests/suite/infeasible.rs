@@ -2,7 +2,7 @@
 //! without panics.
 
 use faer::{mat, Mat};
-use s2c_lmi::{hinf_state_feedback, HinfOptions, SolveStatus, Synthesis};
+use s2c_lmi::{HinfConstraints, SynthesisSettings, hinf_state_feedback, HinfOptions, SolveStatus, Synthesis};
 use s2c_lti::{Plant, PlantMatrices, TimeDomain};
 
 fn plant(a: Mat<f64>, b: Mat<f64>) -> Plant {
@@ -36,7 +36,7 @@ fn assert_infeasible(out: &Synthesis, opts: &HinfOptions) {
         ),
         "expected an infeasibility status, got {info:?}"
     );
-    assert!(info.iterations <= opts.solver.max_iter);
+    assert!(info.iterations <= opts.settings.solver.max_iter);
 }
 
 #[test]
@@ -51,16 +51,16 @@ fn zero_input_with_unstable_a_is_infeasible() {
 #[test]
 fn decay_rate_beyond_uncontrollable_mode_is_infeasible() {
     let p = plant(mat![[-0.5, 0.0], [0.0, 1.0]], mat![[0.0], [1.0]]);
-    let opts = HinfOptions {
+    let opts = HinfOptions::from(HinfConstraints {
         decay_rate: Some(1.0),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     assert_infeasible(&hinf_state_feedback(&p, &opts).unwrap(), &opts);
     // α = 0.4 is reachable.
-    let ok = HinfOptions {
+    let ok = HinfOptions::from(HinfConstraints {
         decay_rate: Some(0.4),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     assert!(hinf_state_feedback(&p, &ok).unwrap().design().is_some());
 }
 
@@ -69,20 +69,20 @@ fn gamma_max_below_optimum_is_infeasible() {
     let nn4 = s2c_lti::compleib::plant("NN4").unwrap();
     let free = hinf_state_feedback(&nn4, &HinfOptions::default()).unwrap();
     let gamma_star = free.design().unwrap().gamma;
-    let opts = HinfOptions {
+    let opts = HinfOptions::from(HinfConstraints {
         gamma_max: Some(0.5 * gamma_star),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     assert_infeasible(&hinf_state_feedback(&nn4, &opts).unwrap(), &opts);
 }
 
 #[test]
 fn gamma_min_floor_is_respected() {
     let nn4 = s2c_lti::compleib::plant("NN4").unwrap();
-    let opts = HinfOptions {
+    let opts = HinfOptions::from(HinfConstraints {
         gamma_min: Some(5.0),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     let d = hinf_state_feedback(&nn4, &opts)
         .unwrap()
         .into_design()
@@ -95,31 +95,34 @@ fn bad_options_are_errors_naming_the_option() {
     let nn1 = s2c_lti::compleib::plant("NN1").unwrap();
     for (opts, field) in [
         (
-            HinfOptions {
+            HinfOptions::from(HinfConstraints {
                 decay_rate: Some(f64::NAN),
-                ..Default::default()
-            },
+                ..HinfConstraints::default()
+            }),
             "decay_rate",
         ),
         (
-            HinfOptions {
+            HinfOptions::from(HinfConstraints {
                 gamma_min: Some(3.0),
                 gamma_max: Some(2.0),
-                ..Default::default()
-            },
+                ..HinfConstraints::default()
+            }),
             "gamma_min",
         ),
         (
-            HinfOptions {
+            HinfOptions::from(HinfConstraints {
                 x_min_eig: 0.0,
-                ..Default::default()
-            },
+                ..HinfConstraints::default()
+            }),
             "x_min_eig",
         ),
         (
             HinfOptions {
-                strict_margin: -1.0,
-                ..Default::default()
+                settings: SynthesisSettings {
+                    strict_margin: -1.0,
+                    ..SynthesisSettings::default()
+                },
+                ..HinfOptions::default()
             },
             "strict_margin",
         ),

@@ -7,7 +7,7 @@
 //! forced is in `brl_reference.rs`.
 
 use faer::Mat;
-use s2c_lmi::{check_certificate, hinf_state_feedback, HinfOptions, KktSolver, SolverSettings};
+use s2c_lmi::{SynthesisSettings, check_certificate, hinf_state_feedback, HinfOptions, KktSolver, SolverSettings};
 use s2c_lti::{Plant, PlantMatrices, TimeDomain};
 
 /// A deterministic pseudo-random plant (a linear congruential sequence, so the test needs
@@ -43,11 +43,14 @@ fn qdldl_and_faer_agree_on_a_random_plant() {
     let mut gammas = Vec::new();
     for kkt in [KktSolver::Qdldl, KktSolver::Faer, KktSolver::Auto] {
         let o = HinfOptions {
-            solver: SolverSettings {
+            settings: SynthesisSettings {
+                solver: SolverSettings {
                 kkt_solver: kkt,
                 ..SolverSettings::default()
             },
-            recentrings: 0,
+                recentrings: 0,
+                ..SynthesisSettings::default()
+            },
             ..HinfOptions::default()
         };
         let out = hinf_state_feedback(&p, &o).unwrap();

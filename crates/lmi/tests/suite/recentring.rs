@@ -7,7 +7,7 @@
 //! whose factorisation succeeds only by rounding.
 
 use faer::mat;
-use s2c_lmi::{
+use s2c_lmi::{HinfConstraints, SynthesisSettings, 
     check_certificate, hinf_state_feedback, HinfOptions, SolveInfo, SolveStatus,
     StateFeedbackDesign,
 };
@@ -30,12 +30,15 @@ fn recentring_never_raises_the_certified_level() {
     for name in compleib::names() {
         let plant = compleib::plant(name).unwrap();
         for alpha in [None, Some(0.39)] {
-            let on = HinfOptions {
+            let on = HinfOptions::from(HinfConstraints {
                 decay_rate: alpha,
-                ..HinfOptions::default()
-            };
+                ..HinfConstraints::default()
+            });
             let off = HinfOptions {
-                recentrings: 0,
+                settings: SynthesisSettings {
+                    recentrings: 0,
+                    ..on.settings.clone()
+                },
                 ..on.clone()
             };
             let d_on = hinf_state_feedback(&plant, &on)
