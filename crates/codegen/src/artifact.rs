@@ -7,6 +7,14 @@
 //! [`ControllerArtifact::validate`] refuse anything that cannot be emitted honestly: a
 //! malformed K, and a certificate that claims more than its own numbers show.
 //!
+//! An artifact is also a JSON file (serde): `{"schema_version": 1, "plant_name": ..,
+//! "k": [[..], ..], "time": .., "certificate": {..}, ..}`. Non-finite floats follow the
+//! `s2c_json` convention (an uncertified design's `gamma_certified` is `"inf"`), K is a
+//! nested row array of finite numbers (checked), and reading, by serde or by
+//! [`ControllerArtifact::from_json`], runs [`ControllerArtifact::validate`]: invalid JSON
+//! is an error, never an artifact. `schema_version` must be [`s2c_json::SCHEMA_VERSION`];
+//! a file without it (written before it existed) reads as version 1.
+//!
 //! # References
 //! - method.md (this project) §3 (discrete plants: the Tustin image is certified, the
 //!   discrete loop only verified) and §4 (certified level γ_c, recomputed ‖T_zw‖∞ ≤
@@ -33,6 +41,7 @@ pub enum SampleTime {
     /// `u[k] = K_d x[k]` with sample time `ts` seconds.
     Discrete {
         /// Sample time in seconds (finite, > 0).
+        #[serde(with = "s2c_json::float")]
         ts: f64,
     },
 }
@@ -44,8 +53,10 @@ pub enum SampleTime {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pole {
     /// Real part.
+    #[serde(with = "s2c_json::float")]
     pub re: f64,
     /// Imaginary part.
+    #[serde(with = "s2c_json::float")]
     pub im: f64,
 }
 
@@ -53,34 +64,49 @@ pub struct Pole {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CertificateSummary {
     /// γ returned by the LMI solver.
+    #[serde(with = "s2c_json::float")]
     pub gamma: f64,
     /// γ_c, the level proven by the Cholesky checks (the level a certificate claims).
+    #[serde(with = "s2c_json::float")]
     pub gamma_certified: f64,
     /// Independently recomputed ‖T_zw‖∞ (of the continuous Tustin image for a discrete plant).
+    #[serde(with = "s2c_json::float")]
     pub hinf_recomputed: f64,
     /// Decay rate α enforced in the LMI (0 if none).
+    #[serde(with = "s2c_json::float")]
     pub decay_rate: f64,
     /// max Re λ(A_cl) (of the continuous image for a discrete plant).
+    #[serde(with = "s2c_json::float")]
     pub max_re_eig: f64,
     /// λ_max(Ψ) at the returned point.
+    #[serde(with = "s2c_json::float")]
     pub psi_max_eig: f64,
     /// λ_min(X) at the returned point.
+    #[serde(with = "s2c_json::float")]
     pub x_min_eig: f64,
     /// Every check of method.md §4 passed on the loop that K closes.
     pub certified: bool,
     /// The checks passed on the continuous image (equal to `certified` for a continuous plant).
     pub certified_image: bool,
     /// ρ(A_d + B_d K_d) of the discrete loop (discrete plants only; verified, not certified).
+    #[serde(with = "s2c_json::float_opt")]
     pub discrete_spectral_radius: Option<f64>,
     /// Discrete-time ‖T_zw‖∞ of the discrete loop (discrete plants only; verified, not certified).
+    #[serde(with = "s2c_json::float_opt")]
     pub discrete_hinf: Option<f64>,
     /// Why the design is not certified, if it is not.
     pub reason: Option<String>,
 }
 
 /// A designed controller ready for code generation.
+///
+/// Serde reads it through [`ControllerArtifact::validate`] (see the module docs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawArtifact")]
 pub struct ControllerArtifact {
+    /// The JSON layout version, [`s2c_json::SCHEMA_VERSION`] (set by
+    /// [`ControllerArtifact::new`], checked by [`ControllerArtifact::validate`]).
+    pub schema_version: u32,
     /// Plant name (sanitised to printable ASCII by [`ControllerArtifact::new`]).
     pub plant_name: String,
     /// [`crate::plant_hash`] of the plant's JSON: 64 lowercase hex digits.
@@ -102,6 +128,49 @@ pub struct ControllerArtifact {
     /// Date of generation, given by the caller (no clock is read here, so output is
     /// reproducible).
     pub date: String,
+}
+
+/// The version of a file without `schema_version`: files written before the field existed.
+fn legacy_schema_version() -> u32 {
+    1
+}
+
+/// The serde shape of a [`ControllerArtifact`] before [`ControllerArtifact::validate`].
+#[derive(Deserialize)]
+struct RawArtifact {
+    #[serde(default = "legacy_schema_version")]
+    schema_version: u32,
+    plant_name: String,
+    plant_hash: String,
+    nx: usize,
+    nu: usize,
+    k: Vec<Vec<f64>>,
+    time: SampleTime,
+    certificate: CertificateSummary,
+    poles: Vec<Pole>,
+    generator_version: String,
+    date: String,
+}
+
+impl TryFrom<RawArtifact> for ControllerArtifact {
+    type Error = CodegenError;
+    fn try_from(r: RawArtifact) -> Result<Self, CodegenError> {
+        let a = ControllerArtifact {
+            schema_version: r.schema_version,
+            plant_name: r.plant_name,
+            plant_hash: r.plant_hash,
+            nx: r.nx,
+            nu: r.nu,
+            k: r.k,
+            time: r.time,
+            certificate: r.certificate,
+            poles: r.poles,
+            generator_version: r.generator_version,
+            date: r.date,
+        };
+        a.validate()?;
+        Ok(a)
+    }
 }
 
 /// The shape (nu, nx) of a gain, or why it is not a gain.
@@ -217,6 +286,7 @@ impl ControllerArtifact {
     ) -> Result<Self, CodegenError> {
         let (nu, nx) = gain_shape(&k)?;
         let a = Self {
+            schema_version: s2c_json::SCHEMA_VERSION,
             plant_name: clean_name(plant_name),
             plant_hash: plant_hash.trim().to_ascii_lowercase(),
             nx,
@@ -233,14 +303,24 @@ impl ControllerArtifact {
     }
 
     /// Parse an artifact from JSON and [`validate`](Self::validate) it.
+    ///
+    /// # Errors
+    /// [`CodegenError::Json`] for text that is not an artifact's JSON; otherwise the typed
+    /// error of [`ControllerArtifact::validate`] (serde's `Deserialize` gives the same
+    /// checks with the error as text).
     pub fn from_json(json: &str) -> Result<Self, CodegenError> {
-        let a: Self = serde_json::from_str(json)?;
-        a.validate()?;
-        Ok(a)
+        let raw: RawArtifact = serde_json::from_str(json)?;
+        Self::try_from(raw)
+    }
+
+    /// The artifact as pretty JSON (the layout of the module docs).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("an artifact always serialises")
     }
 
     /// Check everything emission relies on (also run by [`crate::emit()`], since the fields
     /// are public):
+    /// - `schema_version` is [`s2c_json::SCHEMA_VERSION`];
     /// - K is nonempty, rectangular and finite, and `nx`, `nu` match it;
     /// - the plant name, version and date are nonempty after sanitising; the hash is 64
     ///   hex digits; a discrete sample time is finite and positive; poles are finite;
@@ -250,6 +330,12 @@ impl ControllerArtifact {
     ///   (through Tustin only the image can be, method.md §3); a continuous one carries
     ///   neither and has `certified_image == certified`.
     pub fn validate(&self) -> Result<(), CodegenError> {
+        if self.schema_version != s2c_json::SCHEMA_VERSION {
+            return Err(CodegenError::UnsupportedSchemaVersion {
+                found: self.schema_version,
+                supported: s2c_json::SCHEMA_VERSION,
+            });
+        }
         let (nu, nx) = gain_shape(&self.k)?;
         if self.nx != nx {
             return Err(CodegenError::DimensionMismatch {

@@ -74,6 +74,14 @@ pub enum CodegenError {
         /// The name.
         name: String,
     },
+    /// An artifact's `schema_version` is not the one this version reads.
+    #[error("artifact schema_version {found} is not supported: this s2c-codegen reads schema_version {supported}")]
+    UnsupportedSchemaVersion {
+        /// The version in the artifact.
+        found: u32,
+        /// The version this crate reads and writes ([`s2c_json::SCHEMA_VERSION`]).
+        supported: u32,
+    },
     /// Reading or parsing JSON failed.
     #[error("artifact JSON: {0}")]
     Json(#[from] serde_json::Error),

@@ -25,6 +25,7 @@ use crate::text::{clean_name, float_literal, ident_stem};
 /// Target language of [`emit`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Language {
     /// A `no_std`-compatible Rust module with an in-file test.
     Rust,

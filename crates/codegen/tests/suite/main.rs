@@ -4,3 +4,4 @@
 mod artifact;
 mod common;
 mod compile;
+mod serde_roundtrip;
