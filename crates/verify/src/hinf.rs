@@ -136,15 +136,20 @@ pub enum HinfMethod {
 }
 
 /// Options of [`hinf_norm`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Serde: every field is optional in JSON and takes its default when missing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct HinfNormOptions {
     /// The algorithm (default [`HinfMethod::TwoStep`]).
     pub method: HinfMethod,
     /// Relative tolerance: the result satisfies `value ≤ ‖G‖∞ ≤ value·(1 + rel_tol)`.
     /// Default `1e-9`; must lie in `[1e-14, 0.1]`.
+    #[serde(with = "s2c_json::float")]
     pub rel_tol: f64,
     /// Imaginary-axis tolerance: λ counts as imaginary when
     /// `|Re λ| ≤ imag_tol · max(|λ|, ‖A‖_F)`. Default `1e-6`; must lie in `(0, 0.1]`.
+    #[serde(with = "s2c_json::float")]
     pub imag_tol: f64,
     /// Cap on the number of Hamiltonian eigenvalue problems. Default 200; must be ≥ 1.
     pub max_iterations: usize,
@@ -191,12 +196,18 @@ impl HinfNormOptions {
 }
 
 /// The result of [`hinf_norm`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+///
+/// In JSON, `value` = +∞ is `"inf"` and `peak_frequency` = +∞ or NaN is `"inf"` or
+/// `"nan"` (the `s2c_json` convention), so an unstable model's norm reads back.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct HinfNorm {
     /// ‖G‖∞: `+∞` for an unstable model, 0 without inputs or outputs.
+    #[serde(with = "s2c_json::float")]
     pub value: f64,
     /// A frequency ω̂ (rad/s) with σ_max(G(jω̂)) = `value` (discrete: G(e^{jω̂T}),
     /// ω̂ ∈ [0, π/T]). May be `+∞` in continuous time; `NaN` for an unstable model.
+    #[serde(with = "s2c_json::float")]
     pub peak_frequency: f64,
     /// Hamiltonian eigenvalue problems solved.
     pub iterations: usize,

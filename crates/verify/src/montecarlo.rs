@@ -31,8 +31,9 @@
 //! disturbance channels of a closed loop `w → z`), the step-response metrics of
 //! [`crate::sim`] on the same horizon, computed from the same matrix exponential.
 //!
-//! Serialised with serde, an infinite overshoot becomes `null` in JSON (serde_json has no
-//! infinity), as do the `None` fields.
+//! Serialised with serde, the types read back as they were: an infinite overshoot is
+//! `"inf"` in JSON (the `s2c_json` convention; serde_json alone would write `null` and
+//! fail to read it), and a `None` (not settled) is `null`.
 //!
 //! # References
 //! - method.md §4 of this project (protocol, definitions of settling and overshoot).
@@ -42,24 +43,30 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use s2c_lti::StateSpace;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, VerifyError};
 use crate::sim::{argmax, check_band, check_horizon, norm2, Discretised, StepMetrics};
 
 /// Settings of [`monte_carlo`] (method.md §4 defaults).
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Serde: every field is optional in JSON and takes its default when missing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct MonteCarloOptions {
     /// Number of initial conditions (default 50).
     pub trials: usize,
     /// Seed of `ChaCha8Rng::seed_from_u64` (default 42).
     pub seed: u64,
     /// Horizon in seconds (default 20); see [`MonteCarloOptions::extended_for_settling`].
+    #[serde(with = "s2c_json::float")]
     pub horizon: f64,
     /// Step in seconds for continuous loops (default 0.01); a discrete loop uses its
     /// sample time.
+    #[serde(with = "s2c_json::float")]
     pub dt: f64,
     /// Settling band as a fraction of each trial's peak (default 0.02).
+    #[serde(with = "s2c_json::float")]
     pub band: f64,
 }
 
@@ -106,48 +113,62 @@ impl MonteCarloOptions {
 }
 
 /// Metrics of one trial.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct TrialMetrics {
     /// `max_k ‖x[k]‖₂`.
+    #[serde(with = "s2c_json::float")]
     pub peak: f64,
     /// Settling time; `None` if not settled within the horizon.
+    #[serde(with = "s2c_json::float_opt")]
     pub settling_time: Option<f64>,
     /// `max(0, peak/‖x[0]‖ − 1)`.
+    #[serde(with = "s2c_json::float")]
     pub overshoot: f64,
 }
 
 /// Settling-time statistics over the trials.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct SettlingStats {
     /// Median, unsettled trials counted as +∞; `None` if the median is one of them.
+    #[serde(with = "s2c_json::float_opt")]
     pub median: Option<f64>,
     /// Worst trial; `None` if any trial is not settled.
+    #[serde(with = "s2c_json::float_opt")]
     pub max: Option<f64>,
     /// Number of trials not settled within the horizon.
     pub not_settled: usize,
 }
 
 /// Overshoot statistics over the trials (fractions, not percent).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct OvershootStats {
     /// Median.
+    #[serde(with = "s2c_json::float")]
     pub median: f64,
     /// Worst trial.
+    #[serde(with = "s2c_json::float")]
     pub max: f64,
 }
 
 /// The result of [`monte_carlo`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct MonteCarloReport {
     /// Number of trials.
     pub trials: usize,
     /// Seed used.
     pub seed: u64,
     /// Horizon in seconds.
+    #[serde(with = "s2c_json::float")]
     pub horizon: f64,
     /// Step used (the sample time for a discrete loop).
+    #[serde(with = "s2c_json::float")]
     pub dt: f64,
     /// Settling band (fraction of each trial's peak).
+    #[serde(with = "s2c_json::float")]
     pub band: f64,
     /// Settling time over the trials.
     pub settling_time: SettlingStats,

@@ -39,7 +39,7 @@
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
 use s2c_lti::{StateSpace, TimeDomain};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
@@ -49,12 +49,17 @@ use crate::hinf::eigenvalues;
 pub const MAX_STEPS: usize = 10_000_000;
 
 /// Horizon and step of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Serde: every field is optional in JSON and takes its default when missing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SimulationOptions {
     /// Simulated time in seconds (default 20).
+    #[serde(with = "s2c_json::float")]
     pub horizon: f64,
     /// Step in seconds for continuous models (default 0.01); a discrete model uses its
     /// sample time instead.
+    #[serde(with = "s2c_json::float")]
     pub dt: f64,
 }
 
@@ -357,31 +362,66 @@ impl Discretised {
 }
 
 /// A sampled response: `values[k]` is the vector at `time[k] = k·dt`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+///
+/// The values of an unstable model can overflow to ±∞ (or NaN); in JSON each entry
+/// follows the `s2c_json` convention, so they read back as they were.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Response {
     /// The step.
+    #[serde(with = "s2c_json::float")]
     pub dt: f64,
     /// Sample times.
+    #[serde(with = "s2c_json::float_vec")]
     pub time: Vec<f64>,
     /// The vector (state or output) at each sample time.
+    #[serde(with = "float_rows")]
     pub values: Vec<Vec<f64>>,
 }
 
 /// Step-response metrics of the output for one input channel (see the module docs).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct StepMetrics {
     /// The input channel (0-based).
     pub input: usize,
     /// `‖y_∞‖₂`, the norm of the steady-state output; `None` if the model is unstable.
+    #[serde(with = "s2c_json::float_opt")]
     pub final_value: Option<f64>,
     /// `max_k ‖y[k]‖₂`.
+    #[serde(with = "s2c_json::float")]
     pub peak: f64,
     /// First sample time at which the peak is reached.
+    #[serde(with = "s2c_json::float")]
     pub peak_time: f64,
     /// `max(0, peak/‖y_∞‖ − 1)`; `None` if unstable or `y_∞ = 0`.
+    #[serde(with = "s2c_json::float_opt")]
     pub overshoot: Option<f64>,
     /// The band settling time; `None` if not settled within the horizon or unstable.
+    #[serde(with = "s2c_json::float_opt")]
     pub settling_time: Option<f64>,
+}
+
+/// serde for rows of floats that may be non-finite: each row as `s2c_json::float_vec`.
+mod float_rows {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(transparent)]
+    struct Row(#[serde(with = "s2c_json::float_vec")] Vec<f64>);
+
+    #[derive(Serialize)]
+    #[serde(transparent)]
+    struct RowRef<'a>(#[serde(serialize_with = "s2c_json::float_vec::serialize")] &'a [f64]);
+
+    pub fn serialize<S: Serializer>(rows: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(rows.iter().map(|r| RowRef(r)))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+        let rows: Vec<Row> = Vec::deserialize(d)?;
+        Ok(rows.into_iter().map(|r| r.0).collect())
+    }
 }
 
 /// States of `sys` from `x0` over the horizon (see the module docs).

@@ -9,4 +9,5 @@ mod montecarlo;
 mod norms_analytic;
 mod norms_props;
 mod reference_ab13dd;
+mod serde_roundtrip;
 mod simulation;
