@@ -43,22 +43,34 @@ pub const GAIN_CHECK_TOL: f64 = 1e-6;
 pub const HINF_CHECK_TOL: f64 = 1e-8;
 
 /// The result of checking a design's certificate.
+///
+/// In JSON, non-finite values (a NaN eigenvalue when a decomposition failed, ...) follow
+/// the `s2c_json` convention (`"inf"`, `"-inf"`, `"nan"`), so a certificate reads back as
+/// it was written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Certificate {
     /// γ as the solver returned it.
+    #[serde(with = "s2c_json::float")]
     pub gamma: f64,
     /// The certified level γ_c ≥ γ, if the checks pass.
+    #[serde(with = "s2c_json::float_opt")]
     pub gamma_certified: Option<f64>,
     /// λ_max(Ψ) at the solver's γ (negative when the LMI holds there).
+    #[serde(with = "s2c_json::float")]
     pub psi_max_eig: f64,
     /// λ_min(X).
+    #[serde(with = "s2c_json::float")]
     pub x_min_eig: f64,
     /// λ_max(X). With λ_min(X) it bounds every trajectory of the certified loop:
     /// V = xᵀX⁻¹x never increases, so ‖x(t)‖ ≤ √(λ_max/λ_min) ‖x(0)‖.
+    #[serde(with = "s2c_json::float")]
     pub x_max_eig: f64,
     /// λ_max(He(A X + B Y) + 2 α X), when α is set.
+    #[serde(with = "s2c_json::float_opt")]
     pub decay_max_eig: Option<f64>,
     /// ‖K‖₂ (largest singular value), checked against the design's `gain_max` if set.
+    #[serde(with = "s2c_json::float")]
     pub gain_norm: f64,
     /// The rounding-error floor of the checks: each matrix must stay positive definite
     /// after this is subtracted from its diagonal, since a bare f64 Cholesky can succeed
@@ -66,10 +78,12 @@ pub struct Certificate {
     /// eigenvalue tested is tiny. It is `4 (m + 1) u` times the Frobenius size of the
     /// products that form the matrix: a heuristic of the size of the first-order error
     /// bounds, not a proof.
+    #[serde(with = "s2c_json::float")]
     pub rounding_floor: f64,
     /// The LMI checks (Cholesky) passed on the plant the LMI was solved on.
     pub lmi_checks_passed: bool,
     /// The recomputed ‖T_zw‖∞ of the synthesis plant's closed loop, once supplied.
+    #[serde(with = "s2c_json::float_opt")]
     pub hinf_recomputed: Option<f64>,
     /// The LMI and the recomputed norm certify the synthesis plant (for a discrete plant,
     /// its Tustin image).
@@ -363,5 +377,81 @@ impl Certificate {
             Some(reasons.join("; "))
         };
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A certificate whose LMI checks passed, before the H∞ cross-check.
+    fn lmi_passed() -> Certificate {
+        Certificate {
+            gamma: 1.5,
+            gamma_certified: Some(1.5015),
+            psi_max_eig: -2.5e-7,
+            x_min_eig: 0.1,
+            x_max_eig: 3.0,
+            decay_max_eig: Some(-1e-3),
+            gain_norm: 4.25,
+            rounding_floor: 1e-13,
+            lmi_checks_passed: true,
+            hinf_recomputed: None,
+            certified_image: false,
+            certified: false,
+            reason: Some("H∞ norm not recomputed".into()),
+        }
+    }
+
+    fn round_trip(c: &Certificate) -> (Certificate, String) {
+        let text = serde_json::to_string(c).unwrap();
+        let back: Certificate = serde_json::from_str(&text).unwrap();
+        assert_eq!(serde_json::to_string(&back).unwrap(), text);
+        (back, text)
+    }
+
+    #[test]
+    fn a_certified_and_an_uncertified_certificate_round_trip() {
+        let ok = lmi_passed().with_hinf_norm(1.49, false);
+        assert!(ok.certified);
+        assert_eq!(round_trip(&ok).0, ok);
+        // An unstable recomputed loop: ‖T_zw‖∞ = +∞, not certified.
+        let bad = lmi_passed().with_hinf_norm(f64::INFINITY, false);
+        assert!(!bad.certified);
+        let (back, text) = round_trip(&bad);
+        assert!(text.contains(r#""hinf_recomputed":"inf""#), "{text}");
+        assert_eq!(back, bad);
+    }
+
+    #[test]
+    fn nan_and_infinite_margins_read_back() {
+        let c = Certificate {
+            gamma: f64::INFINITY,
+            gamma_certified: None,
+            psi_max_eig: f64::NAN,
+            x_min_eig: f64::NAN,
+            x_max_eig: f64::NEG_INFINITY,
+            gain_norm: f64::NAN,
+            lmi_checks_passed: false,
+            ..lmi_passed()
+        };
+        let (back, text) = round_trip(&c);
+        for needle in [
+            r#""gamma":"inf""#,
+            r#""gamma_certified":null"#,
+            r#""psi_max_eig":"nan""#,
+            r#""x_max_eig":"-inf""#,
+        ] {
+            assert!(text.contains(needle), "{needle} in {text}");
+        }
+        assert!(back.psi_max_eig.is_nan() && back.x_min_eig.is_nan() && back.gain_norm.is_nan());
+        let finite = |c: &Certificate| Certificate {
+            psi_max_eig: 0.0,
+            x_min_eig: 0.0,
+            gain_norm: 0.0,
+            ..c.clone()
+        };
+        assert_eq!(finite(&back), finite(&c));
+        assert_eq!(back.overshoot_bound(), None);
     }
 }
