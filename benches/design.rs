@@ -3,10 +3,10 @@
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use s2c::experiment::{
+use s2c::Designer;
+use s2c_experiment::{
     experiment_plant, frozen_row, parsed_requirements, TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
 };
-use s2c::Designer;
 
 fn nn1(c: &mut Criterion) {
     let mut g = c.benchmark_group("design_loop");
@@ -29,7 +29,7 @@ fn nn1(c: &mut Criterion) {
         .map(|p| {
             let plant = experiment_plant(p, TimeReading::AsStated).unwrap();
             let row = frozen_row(p, TimeReading::AsStated).unwrap().unwrap();
-            let summary = s2c::designer::plant_summary(&plant).unwrap();
+            let summary = s2c::design::designer::plant_summary(&plant).unwrap();
             let req = parsed_requirements(&row, &summary).unwrap();
             (plant, req)
         })

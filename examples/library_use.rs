@@ -7,7 +7,7 @@
 //! A downstream `Cargo.toml` would list `s2c-lti` and `s2c-lmi`; here they are reached
 //! through the facade's re-exports `s2c::lti` and `s2c::lmi`, which are the same crates.
 
-use s2c::lmi::{check_certificate, hinf_state_feedback, HinfOptions, Synthesis};
+use s2c::lmi::{check_certificate, hinf_state_feedback, HinfConstraints, HinfOptions, Synthesis};
 use s2c::lti::compleib;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -20,10 +20,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         plant.spectral_abscissa()?
     );
     // Minimise γ with a decay region for a 2 s settling time (α = 3.9 / 2).
-    let options = HinfOptions {
+    let options = HinfOptions::from(HinfConstraints {
         decay_rate: Some(3.9 / 2.0),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     match hinf_state_feedback(&plant, &options)? {
         Synthesis::Design(d) => {
             let cert = check_certificate(&d)?;

@@ -2,19 +2,26 @@
 //!
 //! From plain-language requirements to certified H∞ state-feedback controllers.
 //!
-//! This root crate is the thin orchestration layer and facade of the workspace. It runs
-//! the S2C loop ([`Designer`]) over the member crates and re-exports them, so that a
-//! downstream project depends on one crate:
+//! This root crate is a facade: it re-exports the member crates so that a downstream
+//! project depends on one crate, and chooses the optional parts by feature.
 //!
-//! - [`lti`]: plants, discretisation, the COMPleib catalogue;
-//! - [`lmi`]: LMI modelling and certified H∞ state-feedback synthesis (Solv);
-//! - [`verify`]: norms, simulation and Monte Carlo metrics (Tester);
-//! - [`adapt`]: requirements, design targets and guardrails (Adapt, deterministic core);
-//! - [`agent`]: the SpecInt and Adapt roles behind traits, with optional LLM backends;
-//! - [`codegen`]: Rust, Python and C controllers carrying their certificate (CodeGen);
-//! - [`baselines`]: CARE, LQR–H2 and PID, the experiment's comparison methods.
+//! | re-export | crate | what |
+//! |---|---|---|
+//! | [`lti`] | `s2c-lti` | plants, discretisation, the COMPleib catalogue |
+//! | [`lmi`] | `s2c-lmi` | LMI modelling and certified H∞ state-feedback synthesis (Solv) |
+//! | [`verify`] | `s2c-verify` | norms, simulation and Monte Carlo metrics (Tester) |
+//! | [`adapt`] | `s2c-adapt` | requirements, design targets and guardrails (Adapt) |
+//! | [`agent`] | `s2c-agent` | the SpecInt and Adapt roles behind traits, LLM backends |
+//! | [`codegen`] | `s2c-codegen` | Rust, Python and C controllers with their certificate |
+//! | [`design`] | `s2c-design` | the design loop [`Designer`] and its [`DesignReport`] |
+//! | [`json`] | `s2c-json` | the JSON conventions (non-finite floats, schema version) |
+//! | `experiment` | `s2c-experiment` | the paper's experiment (feature `experiment`) |
+//! | [`faer`] | `faer` | the linear-algebra crate whose `Mat` the API uses |
 //!
-//! [`experiment`] reruns the paper's experiment (experiment.md) over six methods.
+//! | feature | default | what it adds |
+//! |---|---|---|
+//! | `llm` | on | the HTTP backends of `s2c-agent` (OpenAI-compatible, Anthropic, Ollama) and their TLS stack; without it the rule-based agents and the replay backend remain |
+//! | `experiment` | off | `s2c::experiment`, the paper's experiment and its baselines |
 //!
 //! ```
 //! let report = s2c::Designer::builder()
@@ -30,28 +37,23 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`): "From Natural Language to Certified H-infinity
 //!   Controllers: Integrating LLM Agents with LMI-Based Synthesis".
-//! - method.md of this project: the precise definitions and the paper's errata.
+//! - docs/method.md of this project: the precise definitions and the paper's errata.
 #![warn(missing_docs)]
 
-pub mod artifact;
-pub mod designer;
-pub mod error;
-pub mod experiment;
-pub mod report;
+pub use s2c_design::{
+    artifact_from_design, controller_artifact, verify_design, DesignError, DesignReport, Designer,
+    DesignerBuilder, DesignerOptions, IterationRecord, Observer, Outcome, Result,
+    VerificationReport, VerifyOptions, NN1_REQUIREMENTS,
+};
 
-pub use artifact::controller_artifact;
-pub use designer::{Designer, DesignerBuilder, DesignerOptions, Observer};
-pub use error::{DesignError, Result};
-pub use report::{DesignReport, IterationRecord, Outcome};
-
+pub use faer;
 pub use s2c_adapt as adapt;
 pub use s2c_agent as agent;
-pub use s2c_baselines as baselines;
 pub use s2c_codegen as codegen;
+pub use s2c_design as design;
+#[cfg(feature = "experiment")]
+pub use s2c_experiment as experiment;
+pub use s2c_json as json;
 pub use s2c_lmi as lmi;
 pub use s2c_lti as lti;
 pub use s2c_verify as verify;
-
-/// The paper's NN1 requirement sentence (appendix "NN1 Showcase", "Natural Language
-/// Requirements"), the reference input of the quick start.
-pub const NN1_REQUIREMENTS: &str = "Design a robust H-infinity controller for the NN1 system with the following requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time (target 16 seconds with 2s tolerance); Good disturbance rejection (H-infinity norm less than 20); Ensure adequate stability margins with decay rate α ≥ 0.25.";

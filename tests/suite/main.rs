@@ -1,9 +1,5 @@
-//! The crate's integration tests, one binary: each module was its own test target,
-//! and one link per crate keeps the build small (66 binaries filled CI's disk).
+//! The facade's integration tests, one binary: the repository's documentation stands on
+//! its own, and the facade re-exports what a user needs.
 
-mod broken_llm;
-mod codegen;
-mod designer;
 mod docs_refs;
-mod experiment;
-mod overshoot_bound;
+mod facade;

@@ -95,8 +95,8 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     }
     match report.outcome {
         Outcome::Met => Ok(()),
-        Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.clone())),
-        Outcome::Failed => Err(CliError::DesignFailed(report.outcome_reason.clone())),
+        Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.to_string())),
+        _ => Err(CliError::DesignFailed(report.outcome_reason.to_string())),
     }
 }
 

@@ -57,10 +57,13 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
-    /// An error of the design loop or of the experiment (bad requirements text, a plant
-    /// without a Tustin image, ...).
+    /// An error of the design loop (bad requirements text, a plant without a Tustin
+    /// image, ...).
     #[error("{0}")]
     Design(#[from] s2c::DesignError),
+    /// An error of the experiment (an unknown problem, method or reading, ...).
+    #[error("{0}")]
+    Experiment(#[from] s2c::experiment::ExperimentError),
     /// The requirements could not be read.
     #[error("{0}")]
     Agent(#[from] s2c::agent::AgentError),
@@ -85,6 +88,7 @@ impl CliError {
             | CliError::Gain { .. }
             | CliError::Usage(_)
             | CliError::Design(_)
+            | CliError::Experiment(_)
             | CliError::Agent(_)
             | CliError::WriteFile { .. } => 2,
             CliError::BestEffort(_) => 3,

@@ -29,17 +29,12 @@ pub fn file(path: &Path, text: &str) -> Result<(), CliError> {
     })
 }
 
-/// A float as JSON, which has no infinity: finite values are numbers, `+∞` is the string
-/// `"inf"`, `−∞` is `"-inf"` (as in shared/reference), and NaN ("not defined", such as the
-/// peak frequency of an unstable system) is `null`.
+/// A float as JSON in the convention of `s2c-json`: finite values are numbers, `+∞` is the
+/// string `"inf"`, `−∞` is `"-inf"` and NaN ("not defined", such as the peak frequency of
+/// an unstable system) is `"nan"`, as the library's reports write them.
 pub fn number(v: f64) -> serde_json::Value {
-    if v.is_finite() {
-        serde_json::Value::from(v)
-    } else if v.is_nan() {
-        serde_json::Value::Null
-    } else if v > 0.0 {
-        serde_json::Value::from("inf")
-    } else {
-        serde_json::Value::from("-inf")
+    match s2c_json::non_finite_str(v) {
+        None => serde_json::Value::from(v),
+        Some(t) => serde_json::Value::from(t),
     }
 }

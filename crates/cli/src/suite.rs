@@ -15,8 +15,8 @@ use std::sync::Mutex;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use s2c::experiment::{
-    jobs, machine_description, results_markdown, run_suite, Method, SuiteSpec, TimeReading,
-    HF2D_PROBLEMS, PAPER_PROBLEMS,
+    jobs, machine_description, results_markdown, run_suite, ExperimentMethod, SuiteSpec,
+    TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
 };
 
 use crate::error::CliError;
@@ -87,9 +87,9 @@ pub fn run(args: SuiteArgs) -> Result<(), CliError> {
     let methods = match &args.methods {
         Some(m) => list(m)
             .iter()
-            .map(|m| m.parse::<Method>())
+            .map(|m| m.parse::<ExperimentMethod>())
             .collect::<Result<Vec<_>, _>>()?,
-        None => Method::ALL.to_vec(),
+        None => ExperimentMethod::ALL.to_vec(),
     };
     if methods.is_empty() {
         return Err(CliError::Usage("--methods: the list is empty".into()));

@@ -35,14 +35,13 @@ use std::fmt::Write as _;
 
 use clap::{Args, ValueEnum};
 use faer::MatRef;
+use s2c::{verify_design, VerificationReport, VerifyOptions};
 use s2c_lmi::{
-    check_certificate, hinf_state_feedback, Certificate, HinfOptions, KktSolver, SolveInfo,
-    StateFeedbackDesign, Synthesis,
+    check_certificate, hinf_state_feedback, Certificate, HinfConstraints, HinfOptions, KktSolver,
+    SolveInfo, StateFeedbackDesign, Synthesis,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
-use s2c_verify::{
-    hinf_norm, verify_design, HinfNormOptions, MonteCarloReport, VerificationReport, VerifyOptions,
-};
+use s2c_verify::{hinf_norm, HinfNormOptions, MonteCarloReport};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -78,11 +77,11 @@ pub struct SynthArgs {
     /// X ⪰ E·I (default 0.1, as the paper).
     #[arg(long, value_name = "E", allow_negative_numbers = true)]
     x_min_eig: Option<f64>,
-    /// Bound on the gain, ‖K‖₂ ≤ G (actuator limits; `HinfOptions::gain_max`).
+    /// Bound on the gain, ‖K‖₂ ≤ G (actuator limits; `HinfConstraints::gain_max`).
     #[arg(long, value_name = "G", allow_negative_numbers = true)]
     gain_max: Option<f64>,
     /// Re-centrings allowed where the solver stalls (default 3; 0: a single solve, as a
-    /// plain CVXPY script would do). See `HinfOptions::recentrings`.
+    /// plain CVXPY script would do). See `SynthesisSettings::recentrings`.
     #[arg(long, value_name = "N")]
     recentrings: Option<u32>,
     /// The factorisation of clarabel's KKT systems (default auto: QDLDL for small LMIs,
@@ -108,29 +107,30 @@ impl SynthArgs {
     fn options(&self) -> Result<HinfOptions, CliError> {
         let mut o = match self.settling_time {
             Some(ts) => HinfOptions::from_settling_time(ts)?,
-            None => HinfOptions {
+            None => HinfOptions::from(HinfConstraints {
                 decay_rate: self.decay_rate,
-                ..HinfOptions::default()
-            },
+                ..HinfConstraints::default()
+            }),
         };
-        o.gamma_min = self.gamma_min;
-        o.gamma_max = self.gamma_max;
+        let c = &mut o.constraints;
+        c.gamma_min = self.gamma_min;
+        c.gamma_max = self.gamma_max;
         if let Some(e) = self.x_min_eig {
-            o.x_min_eig = e;
+            c.x_min_eig = e;
         }
-        o.gain_max = self.gain_max;
+        c.gain_max = self.gain_max;
         if let Some(n) = self.recentrings {
-            o.recentrings = n;
+            o.settings.recentrings = n;
         }
         if let Some(k) = self.kkt_solver {
-            o.solver.kkt_solver = match k {
+            o.settings.solver.kkt_solver = match k {
                 KktArg::Auto => KktSolver::Auto,
                 KktArg::Qdldl => KktSolver::Qdldl,
                 KktArg::Faer => KktSolver::Faer,
             };
         }
         if let Some(t) = self.threads {
-            o.solver.threads = t;
+            o.settings.solver.threads = t;
         }
         o.validate()?;
         Ok(o)
@@ -208,7 +208,7 @@ fn max_re(poles: &[Complex64]) -> f64 {
     poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The re-solves behind a design (`HinfOptions::refinements` and `recentrings`).
+/// The re-solves behind a design (`SynthesisSettings::refinements` and `recentrings`).
 #[derive(Serialize)]
 struct Resolves {
     /// Margin re-solves and polishes in the attempt that produced the point.
@@ -224,7 +224,9 @@ struct SynthJson {
     plant: String,
     status: s2c_lmi::SolveStatus,
     /// α imposed (from `--settling-time` or `--decay-rate`).
+    #[serde(with = "s2c_json::float_opt")]
     decay_rate: Option<f64>,
+    #[serde(with = "s2c_json::float_opt")]
     gamma: Option<f64>,
     #[serde(rename = "K")]
     k: Option<Vec<Vec<f64>>>,
@@ -233,6 +235,7 @@ struct SynthJson {
     k_discrete: Option<Option<Vec<Vec<f64>>>>,
     /// Of the synthesis plant's loop (for a discrete plant: its continuous image).
     closed_loop_eigenvalues: Option<Vec<[f64; 2]>>,
+    #[serde(with = "s2c_json::float_opt")]
     max_re_eig: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     discrete_spectral_radius: Option<Option<f64>>,
@@ -288,7 +291,7 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         output::json(&SynthJson {
             plant: plant.name().to_string(),
             status: info.status,
-            decay_rate: opts.decay_rate,
+            decay_rate: opts.constraints.decay_rate,
             gamma: design.as_ref().map(|(d, _)| d.gamma),
             k: design.as_ref().map(|(d, _)| rows(d.k.as_ref())),
             k_discrete: is_discrete.then(|| {
@@ -331,34 +334,10 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
     }
 }
 
-/// The report as JSON, with the values that may be infinite (H2 of a loop with D11 ≠ 0, a
-/// peak at ω = ∞, ...) as `"inf"` instead of serde_json's silent `null`.
+/// The report as JSON, in the float convention of `s2c-json` (∞ as `"inf"`), so that it
+/// reads back as a [`VerificationReport`].
 fn verification_json(r: &VerificationReport) -> Value {
-    let mut v = serde_json::to_value(r).unwrap_or(Value::Null);
-    let Value::Object(m) = &mut v else {
-        return v;
-    };
-    for (key, x) in [
-        ("max_re_eig", r.max_re_eig),
-        ("decay_rate", r.decay_rate),
-        ("hinf_tzw", r.hinf_tzw),
-        ("hinf_peak_frequency", r.hinf_peak_frequency),
-        ("hinf_disturbance", r.hinf_disturbance),
-        ("h2", r.h2),
-    ] {
-        m.insert(key.into(), output::number(x));
-    }
-    if let (Some(d), Some(Value::Object(dm))) = (&r.discrete, m.get_mut("discrete")) {
-        for (key, x) in [
-            ("spectral_radius", d.spectral_radius),
-            ("hinf_tzw", d.hinf_tzw),
-            ("hinf_disturbance", d.hinf_disturbance),
-            ("decay_rate", d.decay_rate),
-        ] {
-            dm.insert(key.into(), output::number(x));
-        }
-    }
-    v
+    serde_json::to_value(r).unwrap_or(Value::Null)
 }
 
 fn seconds(v: Option<f64>) -> String {
@@ -477,7 +456,7 @@ fn text(
         }
     };
     let _ = writeln!(s, "H∞ state feedback for {} ({time})", plant.name());
-    if let Some(alpha) = opts.decay_rate {
+    if let Some(alpha) = opts.constraints.decay_rate {
         let _ = writeln!(s, "  decay rate α = {alpha:.6} (Re λ ≤ −α)");
     }
     let _ = writeln!(

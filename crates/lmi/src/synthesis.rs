@@ -214,7 +214,10 @@ impl HinfOptions {
                 );
             }
         }
-        for (option, g) in [("gamma_min", self.constraints.gamma_min), ("gamma_max", self.constraints.gamma_max)] {
+        for (option, g) in [
+            ("gamma_min", self.constraints.gamma_min),
+            ("gamma_max", self.constraints.gamma_max),
+        ] {
             if let Some(g) = g {
                 if !(g.is_finite() && g > 0.0) {
                     return bad(option, format!("must be positive and finite, got {g}"));
@@ -229,7 +232,10 @@ impl HinfOptions {
         if !(self.constraints.x_min_eig.is_finite() && self.constraints.x_min_eig > 0.0) {
             return bad(
                 "x_min_eig",
-                format!("must be positive and finite, got {}", self.constraints.x_min_eig),
+                format!(
+                    "must be positive and finite, got {}",
+                    self.constraints.x_min_eig
+                ),
             );
         }
         if let Some(hi) = self.constraints.x_max_eig {
@@ -480,7 +486,8 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
         // down (NN3 with OpenBLAS). The same LMI with X ⪯ 1e6 x_min I is compact, and its
         // solutions are solutions of the original, which re-centring then improves.
         Err(info)
-            if info.status == crate::SolveStatus::NumericalError && opts.constraints.x_max_eig.is_none() =>
+            if info.status == crate::SolveStatus::NumericalError
+                && opts.constraints.x_max_eig.is_none() =>
         {
             let mut compact = opts.clone();
             compact.constraints.x_max_eig = Some(COMPACT_RESTART * opts.constraints.x_min_eig);

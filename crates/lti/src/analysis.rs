@@ -82,6 +82,27 @@ pub fn spectral_radius(a: MatRef<'_, f64>) -> Result<f64> {
     Ok(radius_of(&eigenvalues(a)?))
 }
 
+/// The decay rate of `x' = A x` or `x[k+1] = A x[k]` in its time domain: −max Re λ(A)
+/// (continuous) or −ln ρ(A) / T (discrete, sample time T), so that ‖x(t)‖ decays like
+/// e^(−rate·t) in both. Positive means stable; +∞ for an empty or (discrete) nilpotent A.
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::{decay_rate, TimeDomain};
+/// let a = mat![[-0.5, 1.0], [0.0, -2.0]];
+/// assert!((decay_rate(a.as_ref(), TimeDomain::Continuous).unwrap() - 0.5).abs() < 1e-12);
+/// let ad = mat![[0.5, 0.0], [0.0, 0.25]];
+/// let r = decay_rate(ad.as_ref(), TimeDomain::discrete(0.1).unwrap()).unwrap();
+/// assert!((r - 2.0_f64.ln() / 0.1).abs() < 1e-12);
+/// ```
+pub fn decay_rate(a: MatRef<'_, f64>, time: TimeDomain) -> Result<f64> {
+    let ev = eigenvalues(a)?;
+    Ok(match time {
+        TimeDomain::Continuous => -abscissa_of(&ev),
+        TimeDomain::Discrete { ts } => -radius_of(&ev).ln() / ts,
+    })
+}
+
 fn abscissa_of(ev: &[Complex64]) -> f64 {
     ev.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
@@ -110,6 +131,10 @@ impl StateSpace {
     /// `max |λ(A)|`.
     pub fn spectral_radius(&self) -> Result<f64> {
         spectral_radius(self.a())
+    }
+    /// The decay rate in the model's own time domain ([`decay_rate`]).
+    pub fn decay_rate(&self) -> Result<f64> {
+        decay_rate(self.a(), self.time())
     }
     /// Stability in the model's own time domain: `max Re λ < 0` (continuous) or
     /// `ρ(A) < 1` (discrete). Marginal cases (on the boundary) are unstable.
@@ -200,6 +225,11 @@ impl Plant {
     /// `max |λ(A)|`.
     pub fn spectral_radius(&self) -> Result<f64> {
         spectral_radius(self.a())
+    }
+    /// The open-loop decay rate in the plant's own time domain ([`decay_rate`]; negative
+    /// for an unstable plant).
+    pub fn decay_rate(&self) -> Result<f64> {
+        decay_rate(self.a(), self.time())
     }
     /// Open-loop stability in the plant's own time domain (see
     /// [`StateSpace::is_stable`]).

@@ -18,9 +18,6 @@ pub enum VerifyError {
     /// An error from `s2c-lti` (building a model, the matrix exponential, ...).
     #[error(transparent)]
     Lti(#[from] LtiError),
-    /// An error from `s2c-lmi` (the certificate re-check).
-    #[error(transparent)]
-    Lmi(#[from] s2c_lmi::LmiError),
     /// An option is out of its valid range.
     #[error("option `{option}` = {value} is invalid: it must be {expected}")]
     InvalidOption {

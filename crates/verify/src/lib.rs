@@ -20,7 +20,6 @@
 //! - method.md §3–§4 of this project.
 #![warn(missing_docs)]
 
-pub mod design;
 pub mod error;
 pub mod freq;
 pub mod h2;
@@ -30,7 +29,6 @@ pub mod montecarlo;
 mod schur;
 pub mod sim;
 
-pub use design::{verify_design, DiscreteLoopReport, VerificationReport, VerifyOptions};
 pub use error::{Result, VerifyError};
 pub use freq::{sigma_max_at, sigma_max_response};
 pub use h2::h2_norm;

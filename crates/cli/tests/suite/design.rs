@@ -51,6 +51,20 @@ fn design_nn1_reports_emits_code_and_exits_by_outcome() {
         "--json",
     ]);
     let j = json_object(&o);
+    // The JSON on stdout reads back through the library as the same report.
+    let text = String::from_utf8(o.stdout.clone()).unwrap();
+    let back: s2c::DesignReport =
+        serde_json::from_str(&text).expect("s2c design --json reads back");
+    assert_eq!(back.plant.name, "NN1");
+    assert_eq!(back.outcome.as_str(), j["outcome"].as_str().unwrap());
+    assert_eq!(
+        back.iterations.len(),
+        j["iterations"].as_array().unwrap().len()
+    );
+    assert_eq!(
+        serde_json::to_value(&back).unwrap(),
+        serde_json::Value::Object(j.clone())
+    );
     let outcome = j["outcome"].as_str().unwrap();
     // Exit code by outcome: 0 met, 3 best effort, 1 failed.
     let want = match outcome {

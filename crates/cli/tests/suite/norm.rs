@@ -240,7 +240,8 @@ fn unstable_open_loop_is_inf() {
     assert_eq!(m["stable"], false);
     assert_eq!(m["hinf"], "inf");
     assert_eq!(m["h2"], "inf");
-    assert!(m["peak_frequency"].is_null());
+    // NaN ("not defined") in the s2c-json convention.
+    assert_eq!(m["peak_frequency"], "nan");
     let text = stdout(&s2c(&["norm", "--compleib", "NN1"]));
     assert!(
         text.contains("stable: no") && text.contains("inf"),

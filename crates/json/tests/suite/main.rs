@@ -66,8 +66,8 @@ fn written_forms_are_the_documented_ones() {
 
 #[test]
 fn accepted_spellings_and_legacy_null() {
-    let r: Row = serde_json::from_str(r#"{"x":null,"y":"Infinity","v":["-INF", 2, "+inf"]}"#)
-        .unwrap();
+    let r: Row =
+        serde_json::from_str(r#"{"x":null,"y":"Infinity","v":["-INF", 2, "+inf"]}"#).unwrap();
     assert!(r.x.is_nan());
     assert_eq!(r.y.map(f64::is_infinite), Some(true));
     assert!(r.v[0].is_infinite() && r.v[0] < 0.0);

@@ -2,7 +2,9 @@
 //! it holds at the returned point, it costs γ monotonically, it is refused when
 //! inconsistent, and it can make the LMI infeasible (a result, not an error).
 
-use s2c_lmi::{HinfConstraints, check_certificate, hinf_state_feedback, HinfOptions, LmiError, Synthesis};
+use s2c_lmi::{
+    check_certificate, hinf_state_feedback, HinfConstraints, HinfOptions, LmiError, Synthesis,
+};
 
 fn design(name: &str, kappa: Option<f64>) -> Synthesis {
     let plant = s2c_lti::compleib::plant(name).unwrap();

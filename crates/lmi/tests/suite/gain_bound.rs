@@ -3,8 +3,9 @@
 //! monotonically, it makes an unstabilisable bound infeasible, and bad values are refused.
 
 use faer::mat;
-use s2c_lmi::{HinfConstraints, 
-    check_certificate, hinf_state_feedback, HinfOptions, LmiError, SolveStatus, Synthesis,
+use s2c_lmi::{
+    check_certificate, hinf_state_feedback, HinfConstraints, HinfOptions, LmiError, SolveStatus,
+    Synthesis,
 };
 use s2c_lti::{compleib, Plant, PlantMatrices, TimeDomain};
 

@@ -2,7 +2,9 @@
 //! without panics.
 
 use faer::{mat, Mat};
-use s2c_lmi::{HinfConstraints, SynthesisSettings, hinf_state_feedback, HinfOptions, SolveStatus, Synthesis};
+use s2c_lmi::{
+    hinf_state_feedback, HinfConstraints, HinfOptions, SolveStatus, Synthesis, SynthesisSettings,
+};
 use s2c_lti::{Plant, PlantMatrices, TimeDomain};
 
 fn plant(a: Mat<f64>, b: Mat<f64>) -> Plant {

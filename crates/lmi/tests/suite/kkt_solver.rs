@@ -7,7 +7,10 @@
 //! forced is in `brl_reference.rs`.
 
 use faer::Mat;
-use s2c_lmi::{SynthesisSettings, check_certificate, hinf_state_feedback, HinfOptions, KktSolver, SolverSettings};
+use s2c_lmi::{
+    check_certificate, hinf_state_feedback, HinfOptions, KktSolver, SolverSettings,
+    SynthesisSettings,
+};
 use s2c_lti::{Plant, PlantMatrices, TimeDomain};
 
 /// A deterministic pseudo-random plant (a linear congruential sequence, so the test needs
@@ -45,9 +48,9 @@ fn qdldl_and_faer_agree_on_a_random_plant() {
         let o = HinfOptions {
             settings: SynthesisSettings {
                 solver: SolverSettings {
-                kkt_solver: kkt,
-                ..SolverSettings::default()
-            },
+                    kkt_solver: kkt,
+                    ..SolverSettings::default()
+                },
                 recentrings: 0,
                 ..SynthesisSettings::default()
             },

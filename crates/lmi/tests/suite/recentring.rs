@@ -7,9 +7,9 @@
 //! whose factorisation succeeds only by rounding.
 
 use faer::mat;
-use s2c_lmi::{HinfConstraints, SynthesisSettings, 
-    check_certificate, hinf_state_feedback, HinfOptions, SolveInfo, SolveStatus,
-    StateFeedbackDesign,
+use s2c_lmi::{
+    check_certificate, hinf_state_feedback, HinfConstraints, HinfOptions, SolveInfo, SolveStatus,
+    StateFeedbackDesign, SynthesisSettings,
 };
 use s2c_lti::{compleib, Plant, PlantMatrices, TimeDomain};
 

@@ -1,7 +1,6 @@
 //! The crate's integration tests, one binary: each module was its own test target,
 //! and one link per crate keeps the build small (66 binaries filled CI's disk).
 
-mod certification;
 mod common;
 mod lyapunov;
 mod lyapunov_schur;

@@ -3,8 +3,9 @@
 //! designed on its Tustin image) must be certified on the image only. A design whose gain
 //! is corrupted after synthesis must be refused.
 
+use s2c_design::{verify_design, VerifyOptions};
 use s2c_lmi::{hinf_state_feedback, HinfOptions};
-use s2c_verify::{hinf_norm, verify_design, HinfNormOptions, VerifyOptions};
+use s2c_verify::{hinf_norm, HinfNormOptions};
 
 #[test]
 fn every_bundled_brl_design_is_certified() {

@@ -7,10 +7,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use s2c::codegen::{emit, write_files, Language};
-use s2c::{controller_artifact, Designer};
+use s2c_codegen::{emit, write_files, Language};
+use s2c_design::{controller_artifact, Designer};
 
-fn report(name: &str, text: &str) -> s2c::DesignReport {
+fn report(name: &str, text: &str) -> s2c_design::DesignReport {
     Designer::builder()
         .compleib(name)
         .requirements_text(text)
@@ -63,7 +63,7 @@ fn compare(name: &str, k: &[Vec<f64>], xs: &[Vec<f64>], out: &str) {
     }
 }
 
-fn check_c(tag: &str, r: &s2c::DesignReport) {
+fn check_c(tag: &str, r: &s2c_design::DesignReport) {
     let a = controller_artifact(r, "2026-12-14").unwrap();
     let dir = tempdir(tag);
     let files = emit(&a, Language::C).unwrap();
@@ -143,7 +143,7 @@ fn check_c(tag: &str, r: &s2c::DesignReport) {
 
 #[test]
 fn nn1_design_emitted_as_c_and_python_computes_the_librarys_u() {
-    let r = report("NN1", s2c::NN1_REQUIREMENTS);
+    let r = report("NN1", s2c_design::NN1_REQUIREMENTS);
     assert!(r.certified);
     check_c("nn1", &r);
 }

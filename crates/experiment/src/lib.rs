@@ -1,4 +1,4 @@
-//! The paper's experiment, rerun as `../shared/docs/experiment.md` fixes it: six methods
+//! The paper's experiment, rerun as docs/experiment.md fixes it: six methods
 //! on the COMPleib problems, five medians, under two readings of time.
 //!
 //! For each problem p with frozen requirements (γ_req, T_req, α_req) and each method m:
@@ -25,15 +25,17 @@ use std::time::Instant;
 use rayon::prelude::*;
 use s2c_adapt::{check, Measurements, RequirementKind, Requirements, SynthesisStatus};
 use s2c_agent::{PlantSummary, RuleBasedInterpreter, SpecInterpreter};
-use s2c_lmi::{hinf_state_feedback, HinfOptions, Synthesis};
+use s2c_lmi::{hinf_state_feedback, HinfConstraints, HinfOptions, Synthesis};
 use s2c_lti::{Plant, StateSpace, TimeDomain};
-use s2c_verify::{
-    hinf_norm, monte_carlo, verify_design, HinfNormOptions, MonteCarloOptions, VerifyOptions,
-};
+use s2c_verify::{hinf_norm, monte_carlo, HinfNormOptions, MonteCarloOptions};
 use serde::{Deserialize, Serialize};
 
-use crate::designer::{measurements, plant_summary, Designer};
-use crate::error::{DesignError, Result};
+use s2c_design::designer::{loop_measurements as loop_of, measurements, plant_summary};
+use s2c_design::{verify_design, Designer, VerifyOptions};
+
+pub use error::{ExperimentError, Result};
+
+mod error;
 
 /// The paper's 14 problems, in its order.
 pub const PAPER_PROBLEMS: [&str; 14] = [
@@ -68,12 +70,12 @@ impl TimeReading {
 }
 
 impl std::str::FromStr for TimeReading {
-    type Err = DesignError;
+    type Err = ExperimentError;
     fn from_str(s: &str) -> Result<Self> {
         match s {
             "as-stated" => Ok(TimeReading::AsStated),
             "paper" => Ok(TimeReading::Paper),
-            _ => Err(DesignError::InvalidOption {
+            _ => Err(ExperimentError::InvalidOption {
                 field: "time_reading",
                 value: s.to_string(),
                 reason: "expected as-stated or paper",
@@ -85,7 +87,7 @@ impl std::str::FromStr for TimeReading {
 /// The six methods of the experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Method {
+pub enum ExperimentMethod {
     /// Single-shot γ minimisation with γ ≤ γ_req.
     Brl,
     /// BRL plus the decay region α = α_req.
@@ -100,54 +102,54 @@ pub enum Method {
     Pid,
 }
 
-impl Method {
+impl ExperimentMethod {
     /// All methods, in the paper's table order.
-    pub const ALL: [Method; 6] = [
-        Method::Brl,
-        Method::BrlAlpha,
-        Method::S2cNoFloor,
-        Method::S2cFull,
-        Method::LqrH2,
-        Method::Pid,
+    pub const ALL: [ExperimentMethod; 6] = [
+        ExperimentMethod::Brl,
+        ExperimentMethod::BrlAlpha,
+        ExperimentMethod::S2cNoFloor,
+        ExperimentMethod::S2cFull,
+        ExperimentMethod::LqrH2,
+        ExperimentMethod::Pid,
     ];
 
     /// The name used on the command line and in tables.
     pub fn as_str(self) -> &'static str {
         match self {
-            Method::Brl => "brl",
-            Method::BrlAlpha => "brl-alpha",
-            Method::S2cNoFloor => "s2c-no-floor",
-            Method::S2cFull => "s2c-full",
-            Method::LqrH2 => "lqr-h2",
-            Method::Pid => "pid",
+            ExperimentMethod::Brl => "brl",
+            ExperimentMethod::BrlAlpha => "brl-alpha",
+            ExperimentMethod::S2cNoFloor => "s2c-no-floor",
+            ExperimentMethod::S2cFull => "s2c-full",
+            ExperimentMethod::LqrH2 => "lqr-h2",
+            ExperimentMethod::Pid => "pid",
         }
     }
 
     /// The name in the paper's table.
     pub fn paper_name(self) -> &'static str {
         match self {
-            Method::Brl => "BRL",
-            Method::BrlAlpha => "BRL+α",
-            Method::S2cNoFloor => "S2C (no floor)",
-            Method::S2cFull => "S2C (full)",
-            Method::LqrH2 => "LQR–H2",
-            Method::Pid => "PID",
+            ExperimentMethod::Brl => "BRL",
+            ExperimentMethod::BrlAlpha => "BRL+α",
+            ExperimentMethod::S2cNoFloor => "S2C (no floor)",
+            ExperimentMethod::S2cFull => "S2C (full)",
+            ExperimentMethod::LqrH2 => "LQR–H2",
+            ExperimentMethod::Pid => "PID",
         }
     }
 
     /// The LMI methods, whose γ is the certified level.
     pub fn is_lmi(self) -> bool {
-        !matches!(self, Method::LqrH2 | Method::Pid)
+        !matches!(self, ExperimentMethod::LqrH2 | ExperimentMethod::Pid)
     }
 }
 
-impl std::str::FromStr for Method {
-    type Err = DesignError;
+impl std::str::FromStr for ExperimentMethod {
+    type Err = ExperimentError;
     fn from_str(s: &str) -> Result<Self> {
-        Method::ALL
+        ExperimentMethod::ALL
             .into_iter()
             .find(|m| m.as_str() == s)
-            .ok_or(DesignError::InvalidOption {
+            .ok_or(ExperimentError::InvalidOption {
                 field: "method",
                 value: s.to_string(),
                 reason: "expected brl, brl-alpha, s2c-no-floor, s2c-full, lqr-h2 or pid",
@@ -229,7 +231,7 @@ pub const FROZEN_PAPER: [FrozenRow; 3] = [
 /// paper reading, where the table has no row (Tustin undefined).
 ///
 /// # Errors
-/// [`DesignError::InvalidOption`] for a problem outside the table.
+/// [`ExperimentError::InvalidOption`] for a problem outside the table.
 pub fn frozen_row(problem: &str, reading: TimeReading) -> Result<Option<FrozenRow>> {
     if reading == TimeReading::Paper {
         if problem == "NN8" {
@@ -244,7 +246,7 @@ pub fn frozen_row(problem: &str, reading: TimeReading) -> Result<Option<FrozenRo
         .find(|r| r.problem == problem)
         .copied()
         .map(Some)
-        .ok_or(DesignError::InvalidOption {
+        .ok_or(ExperimentError::InvalidOption {
             field: "problem",
             value: problem.to_string(),
             reason: "not in experiment.md's frozen table",
@@ -266,7 +268,7 @@ pub fn four_digits(x: f64) -> String {
 /// template with the frozen numbers.
 pub fn requirement_sentence(r: &FrozenRow) -> String {
     if r.problem == "NN1" {
-        return crate::NN1_REQUIREMENTS.to_string();
+        return s2c_design::NN1_REQUIREMENTS.to_string();
     }
     format!(
         "Design a robust H-infinity controller for the {} system with the following requirements: Minimize overshoot (target less than 10%, high priority); Fast settling time (target {} seconds with {}s tolerance); Good disturbance rejection (H-infinity norm less than {}); Ensure adequate stability margins with decay rate α ≥ {}.",
@@ -286,7 +288,7 @@ fn close(a: f64, b: f64) -> bool {
 /// frozen row (experiment.md: the run stops with an error if they differ).
 ///
 /// # Errors
-/// [`DesignError::Agent`] if the sentence cannot be read; [`DesignError::InvalidOption`]
+/// [`ExperimentError::Agent`] if the sentence cannot be read; [`ExperimentError::InvalidOption`]
 /// naming the field when a parsed value differs from the table.
 pub fn parsed_requirements(r: &FrozenRow, plant: &PlantSummary) -> Result<Requirements> {
     let text = requirement_sentence(r);
@@ -303,13 +305,13 @@ pub fn parsed_requirements(r: &FrozenRow, plant: &PlantSummary) -> Result<Requir
     ];
     for (kind, target, slack) in want {
         // NN1 keeps the paper's own slack of 2 on γ < 20, which is also 10 %.
-        let got = parsed.get(kind).ok_or(DesignError::InvalidOption {
+        let got = parsed.get(kind).ok_or(ExperimentError::InvalidOption {
             field: "requirement",
             value: format!("{} missing", kind.name()),
             reason: "the sentence did not produce every frozen requirement",
         })?;
         if !close(got.target(), four(target)) || !close(got.slack(), four(slack)) {
-            return Err(DesignError::InvalidOption {
+            return Err(ExperimentError::InvalidOption {
                 field: "requirement",
                 value: format!(
                     "{} {}: parsed target {} slack {}, frozen {} slack {}",
@@ -334,7 +336,7 @@ fn four(x: f64) -> f64 {
 /// The plant of a problem under a reading (*paper*: NN2, AC5, NN8 discrete, T = 1 s).
 ///
 /// # Errors
-/// [`DesignError::Lti`] for an unknown name.
+/// [`ExperimentError::Lti`] for an unknown name.
 pub fn experiment_plant(problem: &str, reading: TimeReading) -> Result<Plant> {
     let p = s2c_lti::compleib::plant(problem)?;
     if reading == TimeReading::Paper
@@ -377,8 +379,8 @@ pub struct MethodResult {
     pub problem: String,
     /// Time reading.
     pub reading: TimeReading,
-    /// Method.
-    pub method: Method,
+    /// ExperimentMethod.
+    pub method: ExperimentMethod,
     /// A stabilising controller was found.
     pub success: bool,
     /// Every original requirement met within the convergence budget.
@@ -446,7 +448,12 @@ pub struct PidExtras {
     pub phase_margin_deg: f64,
 }
 
-fn failed(problem: &str, reading: TimeReading, method: Method, note: String) -> MethodResult {
+fn failed(
+    problem: &str,
+    reading: TimeReading,
+    method: ExperimentMethod,
+    note: String,
+) -> MethodResult {
     MethodResult {
         problem: problem.to_string(),
         reading,
@@ -525,12 +532,12 @@ fn fill(
 /// Runs one method on one problem (experiment.md "Methods").
 ///
 /// # Errors
-/// Only for a sentence that SpecInt reads differently from the frozen table. Method
+/// Only for a sentence that SpecInt reads differently from the frozen table. ExperimentMethod
 /// failures (infeasible LMI, singular Tustin map, failed CARE) are results, not errors.
 pub fn run_one(
     problem: &str,
     reading: TimeReading,
-    method: Method,
+    method: ExperimentMethod,
     opts: &ExperimentOptions,
 ) -> Result<MethodResult> {
     let t = Instant::now();
@@ -542,7 +549,7 @@ pub fn run_one(
 fn run_inner(
     problem: &str,
     reading: TimeReading,
-    method: Method,
+    method: ExperimentMethod,
     opts: &ExperimentOptions,
 ) -> Result<MethodResult> {
     let plant = experiment_plant(problem, reading)?;
@@ -566,12 +573,12 @@ fn run_inner(
     // not a reason to stop the suite.
     let run = |res: &mut MethodResult| -> Result<()> {
         match method {
-            Method::Brl | Method::BrlAlpha => {
-                let o = HinfOptions {
+            ExperimentMethod::Brl | ExperimentMethod::BrlAlpha => {
+                let o = HinfOptions::from(HinfConstraints {
                     gamma_max: Some(row.gamma_req),
-                    decay_rate: (method == Method::BrlAlpha).then_some(row.alpha_req),
-                    ..HinfOptions::default()
-                };
+                    decay_rate: (method == ExperimentMethod::BrlAlpha).then_some(row.alpha_req),
+                    ..HinfConstraints::default()
+                });
                 match hinf_state_feedback(&plant, &o) {
                     Err(e) => res.note = Some(format!("synthesis error: {e}")),
                     Ok(Synthesis::NoDesign(info)) => {
@@ -587,20 +594,14 @@ fn run_inner(
                     }
                 }
             }
-            Method::S2cNoFloor | Method::S2cFull => {
+            ExperimentMethod::S2cNoFloor | ExperimentMethod::S2cFull => {
                 let report = Designer::builder()
                     .plant(plant.clone())
                     .requirements(requirements.clone())
-                    .gamma_floor(method == Method::S2cFull)
+                    .gamma_floor(method == ExperimentMethod::S2cFull)
                     .max_iterations(opts.max_iterations)
-                    .options(crate::DesignerOptions {
-                        max_iterations: opts.max_iterations,
-                        gamma_floor: method == Method::S2cFull,
-                        resolve_without_gamma_bound: true,
-                        monte_carlo: opts.monte_carlo,
-                        hinf: opts.hinf,
-                        synthesis: HinfOptions::default(),
-                    })
+                    .monte_carlo(opts.monte_carlo)
+                    .hinf_norm(opts.hinf)
                     .build()?
                     .run()?;
                 res.iterations = report.iterations.len() as u32;
@@ -613,7 +614,7 @@ fn run_inner(
                     res.certified = report.certified;
                     res.certified_image = report.certified_image;
                 } else {
-                    res.note = Some(report.outcome_reason.clone());
+                    res.note = Some(report.outcome_reason.to_string());
                 }
                 let first = |skip_os: bool| {
                     report
@@ -636,7 +637,7 @@ fn run_inner(
                     .iterations_to_converge_without_overshoot
                     .is_some_and(|n| n <= opts.convergence_iterations);
             }
-            Method::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
+            ExperimentMethod::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
                 Err(e) => res.note = Some(format!("LQR–H2 failed: {e}")),
                 Ok(d) => {
                     let synth = s2c_lmi::synthesis::synthesis_plant(&plant)?;
@@ -651,7 +652,7 @@ fn run_inner(
                     fill(res, &row, &m, gamma, &requirements);
                 }
             },
-            Method::Pid => {
+            ExperimentMethod::Pid => {
                 match s2c_baselines::tune_pid(&plant, &s2c_baselines::PidOptions::default()) {
                     Err(e) => res.note = Some(format!("PID failed: {e}")),
                     Ok(d) => {
@@ -702,20 +703,17 @@ fn state_feedback_measurements(
     k_d: Option<faer::MatRef<'_, f64>>,
     v: &VerifyOptions,
 ) -> Result<Measurements> {
-    let (p, k, ts) = match (plant.time().sample_time(), k_d) {
-        (Some(ts), Some(kd)) => (plant, kd, Some(ts)),
-        _ => (synthesis_plant, k, None),
+    let (p, k) = match (plant.time().sample_time(), k_d) {
+        (Some(_), Some(kd)) => (plant, kd),
+        _ => (synthesis_plant, k),
     };
-    let cl = p.closed_loop(k).map_err(DesignError::Lti)?;
-    let dist = p.disturbance_channel(k).map_err(DesignError::Lti)?;
-    let max_re = match ts {
-        Some(ts) => cl.spectral_radius()?.ln() / ts,
-        None => cl.spectral_abscissa()?,
-    };
+    let cl = p.closed_loop(k).map_err(ExperimentError::Lti)?;
+    let dist = p.disturbance_channel(k).map_err(ExperimentError::Lti)?;
+    let max_re = -cl.decay_rate()?;
     let stable = max_re < 0.0;
     let norm = |s: &StateSpace| -> Result<f64> {
         Ok(hinf_norm(s, &v.hinf)
-            .map_err(|e| DesignError::InvalidOption {
+            .map_err(|e| ExperimentError::InvalidOption {
                 field: "hinf",
                 value: e.to_string(),
                 reason: "H∞ norm failed",
@@ -728,9 +726,7 @@ fn state_feedback_measurements(
         (f64::INFINITY, f64::INFINITY)
     };
     let mc = monte_carlo(&cl, &mc_options(v)?).map_err(verify_err)?;
-    Ok(crate::designer::loop_measurements(
-        stable, max_re, tzw, hd, &mc,
-    ))
+    Ok(loop_of(stable, max_re, tzw, hd, &mc))
 }
 
 /// Measurements of a closed loop with controller states (PID).
@@ -739,10 +735,7 @@ fn loop_measurements(
     hinf_disturbance: f64,
     v: &VerifyOptions,
 ) -> Result<Measurements> {
-    let max_re = match cl.time().sample_time() {
-        Some(ts) => cl.spectral_radius()?.ln() / ts,
-        None => cl.spectral_abscissa()?,
-    };
+    let max_re = -cl.decay_rate()?;
     let stable = max_re < 0.0;
     let tzw = if stable {
         hinf_norm(cl, &v.hinf).map_err(verify_err)?.value
@@ -750,17 +743,11 @@ fn loop_measurements(
         f64::INFINITY
     };
     let mc = monte_carlo(cl, &mc_options(v)?).map_err(verify_err)?;
-    Ok(crate::designer::loop_measurements(
-        stable,
-        max_re,
-        tzw,
-        hinf_disturbance,
-        &mc,
-    ))
+    Ok(loop_of(stable, max_re, tzw, hinf_disturbance, &mc))
 }
 
-fn verify_err(e: s2c_verify::VerifyError) -> DesignError {
-    DesignError::Verify(e)
+fn verify_err(e: s2c_verify::VerifyError) -> ExperimentError {
+    ExperimentError::Verify(e)
 }
 
 /// What to run.
@@ -771,7 +758,7 @@ pub struct SuiteSpec {
     /// Readings (the HF2D problems are run under *as-stated* only, where the two agree).
     pub readings: Vec<TimeReading>,
     /// Methods.
-    pub methods: Vec<Method>,
+    pub methods: Vec<ExperimentMethod>,
     /// Shared settings.
     pub options: ExperimentOptions,
 }
@@ -796,8 +783,8 @@ pub struct SuiteResults {
 pub struct MethodSummary {
     /// Reading.
     pub reading: TimeReading,
-    /// Method.
-    pub method: Method,
+    /// ExperimentMethod.
+    pub method: ExperimentMethod,
     /// Problems counted.
     pub problems: usize,
     /// Fraction with a stabilising controller.
@@ -817,7 +804,7 @@ pub struct MethodSummary {
 }
 
 /// The jobs of a spec, in output order.
-pub fn jobs(spec: &SuiteSpec) -> Vec<(TimeReading, String, Method)> {
+pub fn jobs(spec: &SuiteSpec) -> Vec<(TimeReading, String, ExperimentMethod)> {
     let mut out = Vec::new();
     for &reading in &spec.readings {
         for p in &spec.problems {
@@ -868,7 +855,7 @@ pub fn run_suite(
 fn normalise_to_brl(results: &mut [MethodResult]) {
     let brl: Vec<(TimeReading, String, f64)> = results
         .iter()
-        .filter(|r| r.method == Method::Brl && r.success)
+        .filter(|r| r.method == ExperimentMethod::Brl && r.success)
         .map(|r| (r.reading, r.problem.clone(), r.hinf_cl))
         .collect();
     for r in results.iter_mut() {
@@ -901,7 +888,7 @@ pub fn median(xs: &mut [f64]) -> f64 {
 fn summarise(results: &[MethodResult], set: &[&str]) -> Vec<MethodSummary> {
     let mut out = Vec::new();
     for reading in [TimeReading::AsStated, TimeReading::Paper] {
-        for method in Method::ALL {
+        for method in ExperimentMethod::ALL {
             let rs: Vec<&MethodResult> = results
                 .iter()
                 .filter(|r| {
@@ -949,13 +936,13 @@ fn summarise(results: &[MethodResult], set: &[&str]) -> Vec<MethodSummary> {
 
 /// The paper's table of medians (experiment.md "The paper's numbers"): success,
 /// conv ≤ 6, ‖H_cl‖ vs BRL, γ/γ_target, DecaySat, as fractions.
-pub const PAPER_TABLE: [(Method, f64, f64, f64, f64, f64); 6] = [
-    (Method::Brl, 0.57, 0.50, 1.00, 0.96, 0.70),
-    (Method::BrlAlpha, 0.71, 0.71, 0.968, 0.93, 1.05),
-    (Method::S2cNoFloor, 0.86, 0.929, 0.897, 0.88, 1.10),
-    (Method::S2cFull, 1.00, 1.00, 0.925, 0.90, 1.20),
-    (Method::LqrH2, 0.64, 0.571, 1.352, 1.30, 0.80),
-    (Method::Pid, 0.50, 0.357, 1.624, 1.60, 0.60),
+pub const PAPER_TABLE: [(ExperimentMethod, f64, f64, f64, f64, f64); 6] = [
+    (ExperimentMethod::Brl, 0.57, 0.50, 1.00, 0.96, 0.70),
+    (ExperimentMethod::BrlAlpha, 0.71, 0.71, 0.968, 0.93, 1.05),
+    (ExperimentMethod::S2cNoFloor, 0.86, 0.929, 0.897, 0.88, 1.10),
+    (ExperimentMethod::S2cFull, 1.00, 1.00, 0.925, 0.90, 1.20),
+    (ExperimentMethod::LqrH2, 0.64, 0.571, 1.352, 1.30, 0.80),
+    (ExperimentMethod::Pid, 0.50, 0.357, 1.624, 1.60, 0.60),
 ];
 
 fn pct(x: f64) -> String {
@@ -1085,7 +1072,7 @@ fn pid_table(s: &mut String, results: &[MethodResult], reading: TimeReading) {
     use std::fmt::Write as _;
     let rows: Vec<_> = results
         .iter()
-        .filter(|r| r.reading == reading && r.method == Method::Pid)
+        .filter(|r| r.reading == reading && r.method == ExperimentMethod::Pid)
         .filter_map(|r| r.pid.map(|p| (r, p)))
         .collect();
     if rows.is_empty() {
@@ -1126,7 +1113,7 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
     let _ = writeln!(
         s,
         "Generated by `cargo run --release -p s2c-cli -- bench-suite --all-bundled --markdown docs/results.md` \
-         (or `cargo run --release --example paper_table`); protocol: `experiment.md` (frozen requirements, \
+         (or `cargo run --release -p s2c-experiment --example paper_table`); protocol: `docs/experiment.md` (frozen requirements, \
          Monte Carlo horizon max(20 s, 2.5 T_req), deterministic agents). Do not edit by hand.\n"
     );
     let _ = writeln!(
@@ -1190,25 +1177,27 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
         .iter()
         .filter(|r| r.reading == reading && PAPER_PROBLEMS.contains(&r.problem.as_str()))
         .collect();
-    let of = |m: Method| rs.iter().filter(move |r| r.method == m);
+    let of = |m: ExperimentMethod| rs.iter().filter(move |r| r.method == m);
     let names = |v: Vec<&&MethodResult>| {
         v.iter()
             .map(|r| r.problem.as_str())
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let full_unstable: Vec<_> = of(Method::S2cFull).filter(|r| !r.success).collect();
-    let full_not_conv: Vec<_> = of(Method::S2cFull)
+    let full_unstable: Vec<_> = of(ExperimentMethod::S2cFull)
+        .filter(|r| !r.success)
+        .collect();
+    let full_not_conv: Vec<_> = of(ExperimentMethod::S2cFull)
         .filter(|r| r.success && !r.converged)
         .collect();
-    let full_not_conv_os: Vec<_> = of(Method::S2cFull)
+    let full_not_conv_os: Vec<_> = of(ExperimentMethod::S2cFull)
         .filter(|r| r.success && !r.converged_without_overshoot)
         .collect();
     let _ = writeln!(
         s,
         "- **S2C (full) stabilises {} of {} problems.**{}",
-        of(Method::S2cFull).filter(|r| r.success).count(),
-        of(Method::S2cFull).count(),
+        of(ExperimentMethod::S2cFull).filter(|r| r.success).count(),
+        of(ExperimentMethod::S2cFull).count(),
         if full_unstable.is_empty() {
             String::new()
         } else {
@@ -1229,13 +1218,13 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
          iterations on {} of {} problems; not on {}. With overshoot not counted, it misses {}. \
          The paper counts convergence against the specification its AdaptAgent relaxed; s2c never relaxes a \
          requirement silently (relaxations reported per run: {} in total).",
-        of(Method::S2cFull).filter(|r| r.converged).count(),
-        of(Method::S2cFull).count(),
+        of(ExperimentMethod::S2cFull).filter(|r| r.converged).count(),
+        of(ExperimentMethod::S2cFull).count(),
         if full_not_conv.is_empty() { "none".into() } else { names(full_not_conv) },
         if full_not_conv_os.is_empty() { "none".into() } else { names(full_not_conv_os) },
-        of(Method::S2cFull).map(|r| r.relaxations).sum::<usize>()
+        of(ExperimentMethod::S2cFull).map(|r| r.relaxations).sum::<usize>()
     );
-    let os_over: Vec<_> = of(Method::S2cFull)
+    let os_over: Vec<_> = of(ExperimentMethod::S2cFull)
         .filter(|r| r.success && r.overshoot_worst > 0.15)
         .collect();
     let _ = writeln!(
@@ -1245,12 +1234,15 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
          The bounded-real lemma with a decay region constrains the spectrum, not the transient peak of a non-normal loop.",
         if os_over.is_empty() { "no problem".into() } else { names(os_over) }
     );
-    let ratio = |m: Method| {
+    let ratio = |m: ExperimentMethod| {
         res.summaries
             .iter()
             .find(|x| x.reading == reading && x.method == m)
     };
-    if let (Some(b), Some(f)) = (ratio(Method::Brl), ratio(Method::S2cFull)) {
+    if let (Some(b), Some(f)) = (
+        ratio(ExperimentMethod::Brl),
+        ratio(ExperimentMethod::S2cFull),
+    ) {
         let _ = writeln!(
             s,
             "- **Success of the single-shot BRL.** BRL stabilises {} of the problems here (the paper: 57 %). \
@@ -1264,13 +1256,13 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
         );
     }
     if let (Some(nf), Some(f), Some(b)) = (
-        ratio(Method::S2cNoFloor),
-        ratio(Method::S2cFull),
-        ratio(Method::BrlAlpha),
+        ratio(ExperimentMethod::S2cNoFloor),
+        ratio(ExperimentMethod::S2cFull),
+        ratio(ExperimentMethod::BrlAlpha),
     ) {
-        let differ: Vec<_> = of(Method::S2cFull)
+        let differ: Vec<_> = of(ExperimentMethod::S2cFull)
             .filter(|r| {
-                of(Method::S2cNoFloor)
+                of(ExperimentMethod::S2cNoFloor)
                     .find(|n| n.problem == r.problem)
                     .is_some_and(|n| (n.hinf_cl - r.hinf_cl).abs() > 1e-9 * r.hinf_cl.abs())
             })
@@ -1290,7 +1282,7 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
             pct(f.hinf_cl_vs_brl),
             pct(f.decay_sat),
             pct(1.0 - b.success),
-            match of(Method::S2cFull).map(|r| r.relaxations).sum::<usize>() {
+            match of(ExperimentMethod::S2cFull).map(|r| r.relaxations).sum::<usize>() {
                 0 => "No requirement was relaxed.".to_string(),
                 n => format!(
                     "It also relaxed requirements {n} time(s) in total (iterations 8+, within each priority's allowance); every relaxation is in the run's report, and convergence above is still counted against the original values."
@@ -1298,8 +1290,8 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
             }
         );
     }
-    let lqr_bad: Vec<_> = of(Method::LqrH2).filter(|r| !r.success).collect();
-    let pid_bad: Vec<_> = of(Method::Pid).filter(|r| !r.success).collect();
+    let lqr_bad: Vec<_> = of(ExperimentMethod::LqrH2).filter(|r| !r.success).collect();
+    let pid_bad: Vec<_> = of(ExperimentMethod::Pid).filter(|r| !r.success).collect();
     let _ = writeln!(
         s,
         "- **Baselines.** LQR–H2 fails to stabilise {}; PID (y₁ → u₁ only) fails on {}. PID is an output-feedback \

@@ -1,10 +1,11 @@
 //! The S2C loop end to end (issue 7 "Must show"): NN1 with the paper's sentence, every
 //! bundled problem with experiment.md's frozen requirements, and refusals of bad input.
 
-use s2c::adapt::RequirementKind;
-use s2c::experiment::{experiment_plant, frozen_row, parsed_requirements, TimeReading};
-use s2c::verify::{hinf_norm, HinfMethod, HinfNormOptions};
-use s2c::{DesignError, DesignReport, Designer, Outcome};
+use s2c_adapt::RequirementKind;
+use s2c_design::report::SynthesisNote;
+use s2c_design::{DesignError, DesignReport, Designer, Outcome};
+use s2c_experiment::{experiment_plant, frozen_row, parsed_requirements, TimeReading};
+use s2c_verify::{hinf_norm, HinfMethod, HinfNormOptions};
 
 /// An independent check of a report that claims a certificate: the closed loop rebuilt
 /// from the reported K, its ‖T_zw‖∞ recomputed by *bisection* (the designer's verifier
@@ -20,8 +21,8 @@ fn assert_certificate_holds(report: &DesignReport) {
         report.plant.name
     );
     let gamma_c = v.gamma_certified.expect("certified ⇒ γ_c");
-    let plant = s2c::lti::compleib::plant(&report.plant.name).unwrap();
-    let synth = s2c::lmi::synthesis::synthesis_plant(&plant).unwrap();
+    let plant = s2c_lti::compleib::plant(&report.plant.name).unwrap();
+    let synth = s2c_lmi::synthesis::synthesis_plant(&plant).unwrap();
     let k = &report.controller.as_ref().unwrap().k;
     let k = faer::Mat::from_fn(k.len(), k[0].len(), |i, j| k[i][j]);
     let cl = synth.closed_loop(k.as_ref()).unwrap();
@@ -42,14 +43,17 @@ fn assert_certificate_holds(report: &DesignReport) {
 fn nn1_paper_sentence_end_to_end() {
     let report = Designer::builder()
         .compleib("NN1")
-        .requirements_text(s2c::NN1_REQUIREMENTS)
+        .requirements_text(s2c_design::NN1_REQUIREMENTS)
         .build()
         .unwrap()
         .run()
         .unwrap();
     // The paper's SpecInt values (appendix "SpecIntAgent Output").
     let r = &report.requirements.requirements;
-    assert_eq!(report.requirements.provenance, "rule-based");
+    assert_eq!(
+        report.requirements.provenance,
+        s2c_agent::Provenance::RuleBased
+    );
     assert!((r.settling_time().unwrap().target() - 16.0).abs() < 1e-12);
     assert!((r.h_infinity_norm().unwrap().target() - 20.0).abs() < 1e-12);
     assert!(report.certified, "{}", report.outcome_reason);
@@ -99,10 +103,10 @@ fn nn1_paper_sentence_end_to_end() {
 
 #[test]
 fn every_bundled_problem_runs_and_never_overclaims() {
-    for name in s2c::lti::compleib::names() {
+    for name in s2c_lti::compleib::names() {
         let plant = experiment_plant(name, TimeReading::AsStated).unwrap();
         let row = frozen_row(name, TimeReading::AsStated).unwrap().unwrap();
-        let summary = s2c::designer::plant_summary(&plant).unwrap();
+        let summary = s2c_design::designer::plant_summary(&plant).unwrap();
         let req = parsed_requirements(&row, &summary).unwrap();
         let report = Designer::builder()
             .plant(plant)
@@ -189,9 +193,9 @@ fn bad_input_is_a_typed_error() {
     assert!(matches!(e, DesignError::Agent(_)), "{e}");
     assert!(e.to_string().contains("purple"), "{e}");
     // NN8 read as discrete (T = 1 s) has an eigenvalue at z = −1: no Tustin image.
-    let nn8 = s2c::lti::compleib::plant("NN8")
+    let nn8 = s2c_lti::compleib::plant("NN8")
         .unwrap()
-        .with_time(s2c::lti::TimeDomain::discrete(1.0).unwrap())
+        .with_time(s2c_lti::TimeDomain::discrete(1.0).unwrap())
         .unwrap();
     let e = Designer::builder()
         .plant(nn8)
@@ -211,10 +215,7 @@ fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
     let paper = Designer::builder()
         .compleib("NN4")
         .requirements_text(text)
-        .options(s2c::DesignerOptions {
-            resolve_without_gamma_bound: false,
-            ..Default::default()
-        })
+        .resolve_without_gamma_bound(false)
         .build()
         .unwrap()
         .run()
@@ -234,10 +235,15 @@ fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
         .run()
         .unwrap();
     let first = &ours.iterations[0];
+    assert!(matches!(
+        first.note,
+        Some(SynthesisNote::ResolvedWithoutGammaBound { .. })
+    ));
     assert!(first
         .note
-        .as_deref()
+        .as_ref()
         .unwrap()
+        .to_string()
         .contains("re-solved without the bound"));
     let g = first.gamma_certified.unwrap();
     assert!((g / 1.307 - 1.0).abs() < 1e-3, "γ_c = {g}");
@@ -248,4 +254,41 @@ fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
         .unwrap();
     assert!(!h.met && h.measured > 0.55);
     assert_eq!(ours.outcome, Outcome::BestEffort);
+}
+
+#[test]
+fn builder_setters_are_independent() {
+    // Each setter changes its own section only: a later one never resets an earlier one
+    // (the old `.options(DesignerOptions::default())` reset max_iterations to 10).
+    let settings = s2c_lmi::SynthesisSettings {
+        recentrings: 0,
+        ..Default::default()
+    };
+    let mc = s2c_verify::MonteCarloOptions {
+        trials: 7,
+        ..Default::default()
+    };
+    let d = Designer::builder()
+        .compleib("NN4")
+        .requirements_text("H-infinity norm below 2.5")
+        .max_iterations(2)
+        .synthesis(settings.clone())
+        .monte_carlo(mc)
+        .gamma_floor(false)
+        .build()
+        .unwrap();
+    let o = d.options();
+    assert_eq!(o.max_iterations, 2);
+    assert_eq!(o.synthesis, settings);
+    assert_eq!(o.monte_carlo.trials, 7);
+    assert!(!o.gamma_floor);
+    assert_eq!(o.hinf, HinfNormOptions::default());
+    // The options read back from JSON as they were.
+    let text = serde_json::to_string(o).unwrap();
+    let back: s2c_design::DesignerOptions = serde_json::from_str(&text).unwrap();
+    assert_eq!(&back, o);
+    // A run honours them: at most two iterations, seven Monte Carlo trials.
+    let r = d.run().unwrap();
+    assert!(r.iterations.len() <= 2);
+    assert_eq!(r.verification.unwrap().monte_carlo.trials, 7);
 }

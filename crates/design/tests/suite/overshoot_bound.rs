@@ -3,11 +3,11 @@
 //! ‖x(t)‖ ≤ √cond(X) ‖x(0)‖. The Monte Carlo overshoot (an independent computation: exact
 //! discretisation by expm, 50 seeded initial states) must never exceed √cond(X) − 1.
 
-use s2c::lmi::{check_certificate, hinf_state_feedback, HinfOptions};
-use s2c::verify::{monte_carlo, MonteCarloOptions};
+use s2c_lmi::{check_certificate, hinf_state_feedback, HinfConstraints, HinfOptions};
+use s2c_verify::{monte_carlo, MonteCarloOptions};
 
 fn check(name: &str, o: &HinfOptions) -> (f64, f64) {
-    let plant = s2c::lti::compleib::plant(name).unwrap();
+    let plant = s2c_lti::compleib::plant(name).unwrap();
     let d = hinf_state_feedback(&plant, o)
         .unwrap()
         .into_design()
@@ -29,17 +29,17 @@ fn check(name: &str, o: &HinfOptions) -> (f64, f64) {
 
 #[test]
 fn simulated_overshoot_never_exceeds_the_certified_bound() {
-    for name in s2c::lti::compleib::names() {
+    for name in s2c_lti::compleib::names() {
         if *name == "DIS5" {
             continue; // discrete: the bound is for its continuous image, checked below
         }
         check(name, &HinfOptions::default());
     }
-    let o = HinfOptions {
+    let o = HinfOptions::from(HinfConstraints {
         decay_rate: Some(0.25),
         x_max_eig: Some(1.0),
-        ..HinfOptions::default()
-    };
+        ..HinfConstraints::default()
+    });
     // κ = 10: the bound is √10 − 1 ≈ 2.16 and binds on these plants' default designs
     // (overshoots of 86 %–166 % without it, this project's scan).
     for name in ["NN4", "AC15", "REA2"] {

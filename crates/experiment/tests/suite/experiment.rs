@@ -3,9 +3,9 @@
 //! CVXPY + Clarabel reference, and S2C (full) on the 14 problems against the original
 //! requirements with every certificate re-checked.
 
-use s2c::experiment::{
-    frozen_row, parsed_requirements, run_one, run_suite, ExperimentOptions, Method, SuiteSpec,
-    TimeReading, FROZEN_AS_STATED, FROZEN_PAPER, PAPER_PROBLEMS,
+use s2c_experiment::{
+    frozen_row, parsed_requirements, run_one, run_suite, ExperimentMethod, ExperimentOptions,
+    SuiteSpec, TimeReading, FROZEN_AS_STATED, FROZEN_PAPER, PAPER_PROBLEMS,
 };
 use serde_json::Value;
 
@@ -13,7 +13,7 @@ fn brl_reference() -> Value {
     // Copied from shared/reference/brl.json (CVXPY + Clarabel, ε = 1e-7, X ⪰ 0.1 I).
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/crates/lmi/tests/data/brl.json"
+        "/../lmi/tests/data/brl.json"
     ))
     .unwrap();
     serde_json::from_str(&text).unwrap()
@@ -40,7 +40,7 @@ fn a_three_problem_suite_is_identical_across_runs_and_thread_counts() {
     let spec = SuiteSpec {
         problems: vec!["NN4".into(), "DIS5".into(), "NN2".into()],
         readings: vec![TimeReading::AsStated, TimeReading::Paper],
-        methods: Method::ALL.to_vec(),
+        methods: ExperimentMethod::ALL.to_vec(),
         options: ExperimentOptions::default(),
     };
     let run = |threads: usize| {
@@ -62,8 +62,8 @@ fn a_three_problem_suite_is_identical_across_runs_and_thread_counts() {
 #[test]
 fn every_frozen_sentence_reads_back_as_its_row() {
     for row in FROZEN_AS_STATED.iter().chain(FROZEN_PAPER.iter()) {
-        let plant = s2c::lti::compleib::plant(row.problem).unwrap();
-        let summary = s2c::designer::plant_summary(&plant).unwrap();
+        let plant = s2c_lti::compleib::plant(row.problem).unwrap();
+        let summary = s2c_design::designer::plant_summary(&plant).unwrap();
         parsed_requirements(row, &summary).unwrap_or_else(|e| panic!("{}: {e}", row.problem));
     }
     // NN8 under the paper reading has no row, and the runner says why.
@@ -71,7 +71,7 @@ fn every_frozen_sentence_reads_back_as_its_row() {
     let r = run_one(
         "NN8",
         TimeReading::Paper,
-        Method::S2cFull,
+        ExperimentMethod::S2cFull,
         &Default::default(),
     )
     .unwrap();
@@ -87,7 +87,7 @@ fn brl_gamma_agrees_with_the_reference_solver() {
         let r = run_one(
             name,
             TimeReading::AsStated,
-            Method::Brl,
+            ExperimentMethod::Brl,
             &Default::default(),
         )
         .unwrap();
@@ -122,7 +122,7 @@ fn s2c_full_stabilises_all_fourteen_and_its_certificates_hold() {
     let spec = SuiteSpec {
         problems: PAPER_PROBLEMS.iter().map(|s| s.to_string()).collect(),
         readings: vec![TimeReading::AsStated],
-        methods: vec![Method::S2cFull],
+        methods: vec![ExperimentMethod::S2cFull],
         options: ExperimentOptions::default(),
     };
     let res = run_suite(&spec, &|_| {}).unwrap();
@@ -154,6 +154,6 @@ fn s2c_full_stabilises_all_fourteen_and_its_certificates_hold() {
         }
     }
     let s = &res.summaries[0];
-    assert_eq!(s.method, Method::S2cFull);
+    assert_eq!(s.method, ExperimentMethod::S2cFull);
     assert!((s.success - 1.0).abs() < 1e-15);
 }

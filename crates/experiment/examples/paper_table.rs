@@ -2,13 +2,14 @@
 //! (experiment.md), both time readings, plus the HF2D table.
 //!
 //! ```text
-//! cargo run --release --example paper_table            # writes docs/results.md
-//! cargo run --release --example paper_table -- OUT.md  # elsewhere
+//! cargo run --release -p s2c-experiment --example paper_table            # writes docs/results.md
+//! cargo run --release -p s2c-experiment --example paper_table -- OUT.md  # elsewhere
 //! ```
 //! The same as `s2c bench-suite --all-bundled --markdown docs/results.md`.
 
-use s2c::experiment::{
-    results_markdown, run_suite, Method, SuiteSpec, TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
+use s2c_experiment::{
+    results_markdown, run_suite, ExperimentMethod, SuiteSpec, TimeReading, HF2D_PROBLEMS,
+    PAPER_PROBLEMS,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -22,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|s| s.to_string())
             .collect(),
         readings: vec![TimeReading::AsStated, TimeReading::Paper],
-        methods: Method::ALL.to_vec(),
+        methods: ExperimentMethod::ALL.to_vec(),
         options: Default::default(),
     };
     let results = run_suite(&spec, &|r| {
@@ -36,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     })?;
     std::fs::write(
         &out,
-        results_markdown(&results, &s2c::experiment::machine_description()),
+        results_markdown(&results, &s2c_experiment::machine_description()),
     )?;
     eprintln!("wrote {out} ({:.1} s)", results.wall_seconds);
     Ok(())

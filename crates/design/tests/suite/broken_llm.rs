@@ -2,11 +2,11 @@
 //! answers are nonsense gives the same design as the deterministic agents, bit for bit,
 //! and every fallback is recorded with its reason.
 
-use s2c::agent::{
+use s2c_agent::{
     advisor_from_spec, interpreter_from_spec, AgentError, ChatBackend, ChatRequest, Completion,
     LlmAdvisor, LlmInterpreter, Recorder, ReplayLog, Usage,
 };
-use s2c::Designer;
+use s2c_design::Designer;
 
 /// A "model" that answers every request with prose and broken JSON.
 struct Nonsense;
@@ -33,7 +33,7 @@ impl ChatBackend for Nonsense {
 fn nonsense_replay_gives_the_deterministic_design() {
     let deterministic = Designer::builder()
         .compleib("NN1")
-        .requirements_text(s2c::NN1_REQUIREMENTS)
+        .requirements_text(s2c_design::NN1_REQUIREMENTS)
         .build()
         .unwrap()
         .run()
@@ -45,7 +45,7 @@ fn nonsense_replay_gives_the_deterministic_design() {
     let ra: &'static Recorder<Nonsense> = Box::leak(Box::new(Recorder::new(Nonsense)));
     let recorded = Designer::builder()
         .compleib("NN1")
-        .requirements_text(s2c::NN1_REQUIREMENTS)
+        .requirements_text(s2c_design::NN1_REQUIREMENTS)
         .interpreter(LlmInterpreter::new(ri))
         .advisor(LlmAdvisor::new(ra))
         .build()
@@ -67,7 +67,7 @@ fn nonsense_replay_gives_the_deterministic_design() {
     let spec = format!("replay:{}", path.display());
     let replayed = Designer::builder()
         .compleib("NN1")
-        .requirements_text(s2c::NN1_REQUIREMENTS)
+        .requirements_text(s2c_design::NN1_REQUIREMENTS)
         .interpreter(interpreter_from_spec(&spec).unwrap())
         .advisor(advisor_from_spec(&spec).unwrap())
         .build()

@@ -1,0 +1,8 @@
+//! The crate's integration tests, one binary (one link per crate keeps the build small).
+
+mod broken_llm;
+mod certification;
+mod codegen;
+mod designer;
+mod overshoot_bound;
+mod serde_roundtrip;
