@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the whole S2C loop (issue 7): NN1 with the paper's sentence,
-//! and all 18 bundled problems in sequence with experiment.md's frozen requirements.
+//! and all 18 bundled problems in sequence with docs/experiment.md's frozen requirements.
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

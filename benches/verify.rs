@@ -8,7 +8,7 @@
 //!   Tustin image, as shared/reference/hinf.json; `DIS5-discrete`: the discrete loop of
 //!   K_d, discrete-time norm);
 //! - `h2_random/n`: ‖G‖₂ of the same random systems, and of one with n = 256;
-//! - `monte_carlo/NN4`: the Monte Carlo protocol of method.md §4 (default options: 50
+//! - `monte_carlo/NN4`: the Monte Carlo protocol of docs/method.md §4 (default options: 50
 //!   trials, 20 s, dt 0.01 s) on NN4's 4-state BRL loop.
 
 // criterion_group! generates undocumented functions.

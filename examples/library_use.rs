@@ -11,7 +11,7 @@ use s2c::lmi::{check_certificate, hinf_state_feedback, HinfConstraints, HinfOpti
 use s2c::lti::compleib;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    // AC4 has D11 ≠ 0: the LMI must include it (method.md §2).
+    // AC4 has D11 ≠ 0: the LMI must include it (docs/method.md §2).
     let plant = compleib::plant("AC4")?;
     println!(
         "{}: {} states, open-loop spectral abscissa {:.4}",

@@ -91,19 +91,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("Certified: {}", report.certified);
 
-    // Why the numbers differ (method.md §4 and §6).
+    // Why the numbers differ (docs/method.md §4 and §6).
     let plant = compleib::plant("NN1")?;
     let k_paper = faer::mat![[-3.612, -25.184, -4.597]];
     let poles = plant.closed_loop(k_paper.as_ref())?.poles()?;
     println!("\nWhere and why the numbers differ:");
     println!(
-        "- The paper's printed gain K = [−3.612, −25.184, −4.597] gives the poles {:?} on the real NN1,\n  not the printed {{−0.310 ± 0.594j, −0.310}} (method.md §6), so its table cannot be reproduced exactly.",
+        "- The paper's printed gain K = [−3.612, −25.184, −4.597] gives the poles {:?} on the real NN1,\n  not the printed {{−0.310 ± 0.594j, −0.310}} (docs/method.md §6), so its table cannot be reproduced exactly.",
         poles
             .iter()
             .map(|z| format!("{:.3}{:+.3}j", z.re, z.im))
             .collect::<Vec<_>>()
     );
-    println!("- The paper does not define its overshoot; ours is the transient peak max‖x(t)‖/‖x0‖ − 1 over 50 seeded\n  initial conditions (method.md §4), and numpy's random stream cannot be reproduced.");
+    println!("- The paper does not define its overshoot; ours is the transient peak max‖x(t)‖/‖x0‖ − 1 over 50 seeded\n  initial conditions (docs/method.md §4), and numpy's random stream cannot be reproduced.");
     println!("- The paper's 'converged' counts its own relaxed spec; ours are always against the original numbers, and\n  every relaxation is listed in the report.");
     println!("- Our γ column is the Cholesky-certified level γ_c, not the solver's value.");
     Ok(())

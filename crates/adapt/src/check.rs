@@ -1,7 +1,7 @@
 //! Measurements of one design and the violations they show against the requirements.
 //!
 //! For each requirement with target `t`, slack `s` and measured value `m`, the relative
-//! excess is (method.md §4)
+//! excess is (docs/method.md §4)
 //!
 //! ```text
 //!   upper bound (H∞, settling time, overshoot):  r = (m − (t + s)) / t
@@ -15,20 +15,20 @@
 //! Which measured value each requirement is checked against:
 //! - `h_infinity_norm` ↔ [`Measurements::hinf_disturbance`], the paper's
 //!   disturbance-rejection metric ‖H_cl‖∞ with H_cl(s) = C1 (sI − A_cl)⁻¹ B1 (paper eq. 3,
-//!   method.md §1). It is *not* the certified level γ, nor ‖T_zw‖∞, which include the
+//!   docs/method.md §1). It is *not* the certified level γ, nor ‖T_zw‖∞, which include the
 //!   control effort D12 K; those are reported and used by the gamma floor but not checked.
-//! - `settling_time` ↔ [`Measurements::settling_time_worst`] (worst trial, method.md §4
+//! - `settling_time` ↔ [`Measurements::settling_time_worst`] (worst trial, docs/method.md §4
 //!   "Aggregation"), or ∞ when any trial did not settle.
 //! - `overshoot` ↔ [`Measurements::overshoot_worst`].
 //! - `decay_rate` ↔ `−`[`Measurements::max_re_eig`]. For a discrete loop the
 //!   orchestrator stores `ln ρ / T` in `max_re_eig`, so the decay rate is `−ln ρ / T`
-//!   (method.md §3).
+//!   (docs/method.md §3).
 //!
-//! The check is always made against the user's **original** requirements (method.md §5);
+//! The check is always made against the user's **original** requirements (docs/method.md §5);
 //! relaxations are reported, not checked ([`crate::Requirements::relaxed`]).
 //!
 //! # References
-//! - method.md §4 (verification, severity) and §5 (two layers).
+//! - docs/method.md §4 (verification, severity) and §5 (two layers).
 //! - S2C paper (`s2c-paper.tex`), §"TesterAgent" and Algorithm "S2C Iterative Design
 //!   Pipeline" (violations computed from Monte Carlo and frequency data).
 
@@ -71,13 +71,13 @@ pub struct Measurements {
     pub synthesis: SynthesisStatus,
     /// Closed-loop stability as the verifier decided it.
     pub stable: bool,
-    /// max Re λ(A_cl); for a discrete loop `ln ρ(A_cl) / T` (method.md §3).
+    /// max Re λ(A_cl); for a discrete loop `ln ρ(A_cl) / T` (docs/method.md §3).
     #[serde(with = "s2c_json::float")]
     pub max_re_eig: f64,
     /// γ returned by synthesis (the certified level when the certificate check passed).
     #[serde(with = "s2c_json::float")]
     pub gamma: f64,
-    /// ‖T_zw‖∞ of the closed loop, recomputed (method.md §4).
+    /// ‖T_zw‖∞ of the closed loop, recomputed (docs/method.md §4).
     #[serde(with = "s2c_json::float")]
     pub hinf_tzw: f64,
     /// The paper's disturbance-rejection metric ‖H_cl‖∞, H_cl = C1 (sI − A_cl)⁻¹ B1.
@@ -144,7 +144,7 @@ impl Measurements {
     }
 }
 
-/// How bad a violation is (method.md §4). Ordered `Low < Medium < High < Critical`.
+/// How bad a violation is (docs/method.md §4). Ordered `Low < Medium < High < Critical`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Severity {
@@ -278,7 +278,7 @@ pub struct Violation {
     pub priority: Option<Priority>,
 }
 
-/// Checks one design against the user's original requirements (method.md §4).
+/// Checks one design against the user's original requirements (docs/method.md §4).
 ///
 /// A synthesis without a design gives a single critical [`Metric::Synthesis`] violation.
 /// Otherwise an unstable loop adds a critical [`Metric::Stability`] violation, and each
@@ -316,7 +316,7 @@ pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
         let measured = m.value_of(kind);
         let r = req.excess(measured);
         // A never-settled trial gives measured = ∞, hence r = ∞ and a critical violation
-        // whatever the target (method.md §4).
+        // whatever the target (docs/method.md §4).
         let Some(severity) = Severity::from_excess(r) else {
             continue;
         };

@@ -7,7 +7,7 @@
 //!
 //! # References
 //! - The project guide (one `#[non_exhaustive]` error enum per crate, naming the field).
-//! - method.md §5 ("a synthesis failure goes to adaptation, not to an error").
+//! - docs/method.md §5 ("a synthesis failure goes to adaptation, not to an error").
 
 /// Everything that can go wrong in `s2c-adapt`.
 #[derive(Debug, thiserror::Error)]

@@ -1,7 +1,7 @@
 //! The gamma floor: a severity- and iteration-aware lower bound γ_min on γ.
 //!
 //! Minimising γ alone can give fast, badly damped loops. When a **transient** violation
-//! (settling time or overshoot) is present, the floor is raised (method.md §5, paper
+//! (settling time or overshoot) is present, the floor is raised (docs/method.md §5, paper
 //! Algorithm "Gamma-Floor Guardrail Update"). With `sev` the largest severity among the
 //! transient violations, γ_last the γ of the last *feasible* design and `i ≥ 1` the
 //! adaptation iteration:
@@ -30,7 +30,7 @@
 //! ```
 //!
 //! # References
-//! - method.md §5 (gamma floor, cap follows γ_target).
+//! - docs/method.md §5 (gamma floor, cap follows γ_target).
 //! - S2C paper (`s2c-paper.tex`), §"Gamma-Floor Guardrails" and Appendix "Gamma-Floor
 //!   Guardrail Formulation" (equations for γ_base, γ_hist, m and the update rule).
 

@@ -18,7 +18,7 @@
 //!   clamped   to 0.9 γ_target           (Rule::GammaCap)
 //! ```
 //!
-//! and after a γ_target change, γ_min ← min(γ_min, 0.9 γ_target) (method.md §5).
+//! and after a γ_target change, γ_min ← min(γ_min, 0.9 γ_target) (docs/method.md §5).
 //! Knobs are processed in the order γ_target, γ_min, α, x_min_eig; a second update of the
 //! same knob in one proposal is rejected (Rule::Duplicate).
 //!
@@ -40,7 +40,7 @@
 //! over-allowance relaxation.
 //!
 //! # References
-//! - method.md §5 (guardrails, gamma floor, relaxation only where the priority allows).
+//! - docs/method.md §5 (guardrails, gamma floor, relaxation only where the priority allows).
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (step sizes by band) and
 //!   §"Gamma-Floor Guardrails".
 

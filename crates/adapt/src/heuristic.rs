@@ -10,7 +10,7 @@
 //!   w = 0, 1/3, 2/3, 1 for low, medium, high, critical.
 //! ```
 //!
-//! Rules (method.md §5, paper Appendix "AdaptAgent"):
+//! Rules (docs/method.md §5, paper Appendix "AdaptAgent"):
 //! - **overshoot** → trade speed for damping: α ← max(α (1 − s), decay bound), where the
 //!   decay bound is the decay-rate requirement's `target − slack` (0 without one). The
 //!   paper also "increases γ slightly"; here the gamma floor does that.
@@ -53,7 +53,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (strategy and bands) and Appendix
 //!   "NN1 Showcase" (iteration history, "accept current design").
-//! - method.md §5.
+//! - docs/method.md §5.
 
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@
 //! this crate decides what is applied, so a weak or broken model cannot push the loop
 //! outside safe bounds.
 //!
-//! One adaptation step of the loop (method.md §5, paper Algorithm "S2C Iterative Design
+//! One adaptation step of the loop (docs/method.md §5, paper Algorithm "S2C Iterative Design
 //! Pipeline"), for iteration `i ≥ 1`:
 //!
 //! ```text
@@ -20,8 +20,8 @@
 //!
 //! - [`requirements`]: what the user asked for (paper SpecInt JSON), fixed.
 //! - [`targets`]: the knobs γ_target, γ_min, α, x_min_eig, with change history.
-//! - [`mod@check`]: measurements and violations with the severity of method.md §4.
-//! - [`floor`]: the gamma floor of method.md §5.
+//! - [`mod@check`]: measurements and violations with the severity of docs/method.md §4.
+//! - [`floor`]: the gamma floor of docs/method.md §5.
 //! - [`proposal`] and [`heuristic`]: proposals and the deterministic adapter.
 //! - [`guard`]: the guardrails every proposal goes through.
 //! - [`memory`]: the last 20 designs and the best one.
@@ -52,7 +52,7 @@
 //!   LLM Agents with LMI-Based Synthesis" (`s2c-paper.tex`): §"AdaptAgent",
 //!   §"Gamma-Floor Guardrails", Appendices "Agent Prompts", "NN1 Showcase" and
 //!   "Extended Algorithms".
-//! - method.md (this project): §4 (verification, severity), §5 (adaptation, gamma
+//! - docs/method.md (this project): §4 (verification, severity), §5 (adaptation, gamma
 //!   floor), §7 (SpecInt defaults).
 #![warn(missing_docs)]
 

@@ -1,7 +1,7 @@
 //! Design memory: the last 20 designs and the choice of the best one.
 //!
 //! If no design meets the requirements, the loop returns the best design (paper Algorithm
-//! "S2C Iterative Design Pipeline", `SelectBestDesign`; method.md §5). Among the stored
+//! "S2C Iterative Design Pipeline", `SelectBestDesign`; docs/method.md §5). Among the stored
 //! records whose synthesis produced a gain, [`DesignMemory::best`] minimises
 //!
 //! ```text
@@ -15,7 +15,7 @@
 //! `f64::total_cmp`, so the order is total even for odd values.
 //!
 //! # References
-//! - method.md §5 (memory of 20, best design).
+//! - docs/method.md §5 (memory of 20, best design).
 //! - S2C paper (`s2c-paper.tex`), §"Iterative Loop" and Algorithm "S2C Iterative Design
 //!   Pipeline".
 
@@ -28,7 +28,7 @@ use crate::error::{AdaptError, Result};
 use crate::requirements::Requirements;
 use crate::targets::DesignTargets;
 
-/// How many designs the memory keeps (paper, method.md §5).
+/// How many designs the memory keeps (paper, docs/method.md §5).
 pub const MEMORY_CAPACITY: usize = 20;
 
 /// One design as the loop saw it.

@@ -22,7 +22,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (prompt) and Appendix "NN1
 //!   Showcase" (the model's `updates` and `final_decision` objects).
-//! - method.md §5.
+//! - docs/method.md §5.
 
 use serde::{Deserialize, Serialize};
 

@@ -26,7 +26,7 @@
 //!
 //! Every requirement is optional, but at least one must be present. Inside one, only
 //! `target` is required; a missing (or `null`) `priority` or `slack` takes the defaults of
-//! method.md §7:
+//! docs/method.md §7:
 //!
 //! | requirement       | unit               | default priority | default slack      |
 //! |-------------------|--------------------|------------------|--------------------|
@@ -47,7 +47,7 @@
 //! use s2c_adapt::{Priority, RequirementKind, Requirements};
 //! let r = Requirements::from_json(r#"{"settling_time": {"target": 16.0, "slack": 2.0}}"#)?;
 //! let ts = r.get(RequirementKind::SettlingTime).unwrap();
-//! assert_eq!(ts.priority(), Priority::Medium); // method.md §7 default
+//! assert_eq!(ts.priority(), Priority::Medium); // docs/method.md §7 default
 //! assert!(Requirements::from_json(r#"{"overshoot": {"target": 10}}"#).is_err());
 //! # Ok::<(), s2c_adapt::AdaptError>(())
 //! ```
@@ -55,7 +55,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "Agent Prompts" (SpecIntAgent output format)
 //!   and Appendix "NN1 Showcase" (SpecIntAgent output).
-//! - method.md §4 (severity, slack as tolerance), §5 (two layers: requirements are
+//! - docs/method.md §4 (severity, slack as tolerance), §5 (two layers: requirements are
 //!   fixed) and §7 (SpecInt defaults).
 
 use serde::ser::SerializeMap;
@@ -85,7 +85,7 @@ impl Priority {
     /// The largest total relaxation of a requirement of this priority, relative to the
     /// user's original target: low 50 %, medium 25 %, high 10 %, critical 0 (never).
     ///
-    /// This is s2c's policy for "relax only where its priority allows it" (method.md §5);
+    /// This is s2c's policy for "relax only where its priority allows it" (docs/method.md §5);
     /// the paper sets no limit.
     pub fn max_relaxation(self) -> f64 {
         match self {
@@ -159,7 +159,7 @@ impl RequirementKind {
     }
 
     /// True for the transient metrics (settling time, overshoot), the ones that raise the
-    /// gamma floor (method.md §5).
+    /// gamma floor (docs/method.md §5).
     pub fn is_transient(self) -> bool {
         matches!(
             self,
@@ -167,7 +167,7 @@ impl RequirementKind {
         )
     }
 
-    /// Default priority where the text gives none (method.md §7).
+    /// Default priority where the text gives none (docs/method.md §7).
     pub fn default_priority(self) -> Priority {
         match self {
             RequirementKind::HInfinityNorm | RequirementKind::Overshoot => Priority::High,
@@ -175,7 +175,7 @@ impl RequirementKind {
         }
     }
 
-    /// Default slack where the text gives none (method.md §7): H∞ 10 % of the target,
+    /// Default slack where the text gives none (docs/method.md §7): H∞ 10 % of the target,
     /// settling time 0, overshoot 0.05, decay rate 0.
     pub fn default_slack(self, target: f64) -> f64 {
         match self {
@@ -243,7 +243,7 @@ struct Spec {
 }
 
 impl Requirement {
-    /// Builds a requirement; `None` priority or slack take the method.md §7 defaults.
+    /// Builds a requirement; `None` priority or slack take the docs/method.md §7 defaults.
     ///
     /// # Errors
     /// [`AdaptError::InvalidValue`] naming `<kind>.target` or `<kind>.slack` when the
@@ -342,7 +342,7 @@ impl Requirement {
         }
     }
 
-    /// The relative excess `r` of method.md §4; `r ≤ 0` means met:
+    /// The relative excess `r` of docs/method.md §4; `r ≤ 0` means met:
     ///
     /// ```text
     ///   upper bound:  r = (measured − (target + slack)) / target
@@ -581,7 +581,7 @@ impl Requirements {
 
     /// The requirements with relaxations applied (for each kind the last relaxation in
     /// the slice wins). Use it to *report* whether a design meets the relaxed
-    /// requirements; convergence is always judged against `self` (method.md §5).
+    /// requirements; convergence is always judged against `self` (docs/method.md §5).
     ///
     /// # Errors
     /// [`AdaptError::InvalidValue`] when a relaxation's new target is invalid for its

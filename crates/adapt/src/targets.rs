@@ -1,6 +1,6 @@
 //! Design targets: the knobs the adaptation loop may move.
 //!
-//! The synthesis LMI of method.md §2 is solved with
+//! The synthesis LMI of docs/method.md §2 is solved with
 //!
 //! ```text
 //!   minimise γ  s.t.  Ψ(X, Y, γ) ≺ 0,  X ⪰ x_min_eig I,
@@ -39,7 +39,7 @@
 //! callers.
 //!
 //! # References
-//! - method.md §2 (synthesis LMI, α = 3.9/T_s), §5 (two layers, gamma floor).
+//! - docs/method.md §2 (synthesis LMI, α = 3.9/T_s), §5 (two layers, gamma floor).
 //! - S2C paper (`s2c-paper.tex`), §"SolvAgent" and Appendix "Decay-Rate Constraint".
 
 use serde::{Deserialize, Serialize};
@@ -49,9 +49,9 @@ use crate::requirements::{Priority, RequirementKind, Requirements};
 
 /// Default lower bound on the eigenvalues of X (the paper's p_min).
 pub const X_MIN_EIG_DEFAULT: f64 = 0.1;
-/// α = SETTLING_ALPHA_FACTOR / T_s for a settling-time target T_s (paper, method.md §2).
+/// α = SETTLING_ALPHA_FACTOR / T_s for a settling-time target T_s (paper, docs/method.md §2).
 pub const SETTLING_ALPHA_FACTOR: f64 = 3.9;
-/// The gamma floor never exceeds this fraction of γ_target (method.md §5).
+/// The gamma floor never exceeds this fraction of γ_target (docs/method.md §5).
 pub const GAMMA_CAP_FRACTION: f64 = 0.9;
 
 /// A knob of [`DesignTargets`].
@@ -139,7 +139,7 @@ pub struct Relaxation {
     pub iteration: u32,
 }
 
-/// Iteration band of the AdaptAgent strategy (paper, Appendix "AdaptAgent"; method.md §5).
+/// Iteration band of the AdaptAgent strategy (paper, Appendix "AdaptAgent"; docs/method.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Band {
@@ -280,7 +280,7 @@ fn check_values(
             return Err(invalid(
                 "gamma_min",
                 gamma_min,
-                "must not exceed 0.9 gamma_target (method.md §5)",
+                "must not exceed 0.9 gamma_target (docs/method.md §5)",
             ))
         }
         None if gamma_min > 0.0 => {
@@ -520,7 +520,7 @@ impl DesignTargets {
     }
 
     /// Lowers γ_min to the cap 0.9 γ_target when γ_target has dropped below γ_min / 0.9
-    /// (method.md §5), recording the change.
+    /// (docs/method.md §5), recording the change.
     pub(crate) fn enforce_gamma_cap(&mut self, iteration: u32) {
         match self.gamma_cap() {
             Some(cap) if self.gamma_min > cap => {

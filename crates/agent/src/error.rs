@@ -10,7 +10,7 @@
 //! # References
 //! - The project guide (one `#[non_exhaustive]` error enum per crate, lower errors wrapped
 //!   with `#[from]`).
-//! - method.md §7 ("text with no readable requirement is an error that quotes it").
+//! - docs/method.md §7 ("text with no readable requirement is an error that quotes it").
 
 /// Everything that can go wrong in `s2c-agent`.
 #[derive(Debug, thiserror::Error)]

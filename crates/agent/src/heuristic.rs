@@ -8,7 +8,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (the strategy the heuristic
 //!   encodes).
-//! - method.md §5.
+//! - docs/method.md §5.
 
 use s2c_adapt::HeuristicAdapter;
 

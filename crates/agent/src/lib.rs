@@ -54,7 +54,7 @@
 //! - S2C paper: "From Natural Language to Certified H-infinity Controllers: Integrating
 //!   LLM Agents with LMI-Based Synthesis" (`s2c-paper.tex`), §"SpecIntAgent",
 //!   §"AdaptAgent", Appendices "Agent Prompts" and "NN1 Showcase".
-//! - method.md (this project) §5 (adaptation) and §7 (SpecInt defaults).
+//! - docs/method.md (this project) §5 (adaptation) and §7 (SpecInt defaults).
 // Without `http`, the links above to its items point to the feature table.
 #![cfg_attr(
     not(feature = "http"),

@@ -17,12 +17,12 @@
 //!
 //! The prompts restate, in our words, the content of the paper's SpecIntAgent and
 //! AdaptAgent prompts (output JSON shape, interpretation rules, adaptation strategy,
-//! iteration bands), with s2c's own defaults (method.md §7) and guardrails (method.md §5),
+//! iteration bands), with s2c's own defaults (docs/method.md §7) and guardrails (docs/method.md §5),
 //! and each states the JSON schema it expects.
 //!
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "Agent Prompts" (SpecIntAgent, AdaptAgent).
-//! - method.md §5 (guardrails, two layers) and §7 (defaults).
+//! - docs/method.md §5 (guardrails, two layers) and §7 (defaults).
 
 use std::sync::Mutex;
 

@@ -37,7 +37,7 @@
 //!   requirement has no number: "fast"/"quick" → settling time 2–3 s (target 2, slack 1);
 //!   "smooth" → overshoot 5–10 % (target 0.05, slack 0.05); "strongly reject
 //!   (disturbances)" → H∞ 1.5–2.0 (target 1.5, slack 0.5). Explicit numbers always win.
-//! - **Defaults** (method.md §7) for a missing priority or slack come from
+//! - **Defaults** (docs/method.md §7) for a missing priority or slack come from
 //!   [`Requirement::new`]: H∞ high / 10 % of the target, settling time medium / 0,
 //!   overshoot high / 0.05, decay rate medium / 0.
 //!
@@ -66,7 +66,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), Appendix "Agent Prompts" (SpecIntAgent interpretation
 //!   rules) and Appendix "NN1 Showcase" (the NN1 sentence and the SpecInt output).
-//! - method.md §7 (defaults, units, refusals); experiment.md (the template sentence).
+//! - docs/method.md §7 (defaults, units, refusals); docs/experiment.md (the template sentence).
 
 use s2c_adapt::{Priority, Requirement, RequirementKind, Requirements};
 
@@ -129,7 +129,7 @@ pub fn format_significant(x: f64, digits: usize) -> String {
     }
 }
 
-/// The requirement sentence of experiment.md for one problem:
+/// The requirement sentence of docs/experiment.md for one problem:
 ///
 /// > Design a robust H-infinity controller for the {name} system with the following
 /// > requirements: Minimize overshoot (target less than 10%, high priority); Fast settling

@@ -12,7 +12,7 @@
 //! # References
 //! - S2C paper (`s2c-paper.tex`), §"SpecIntAgent", §"AdaptAgent" and Algorithm "S2C
 //!   Iterative Design Pipeline" (`SpecInt.parse_requirements`, `AdaptAgent.refine_specs`).
-//! - method.md §5 and §7.
+//! - docs/method.md §5 and §7.
 
 use s2c_adapt::{DesignMemory, DesignTargets, Requirements, Violation};
 
@@ -40,7 +40,7 @@ pub trait SpecInterpreter: Send + Sync {
     }
 }
 
-/// The inputs of one adaptation step (method.md §5).
+/// The inputs of one adaptation step (docs/method.md §5).
 #[derive(Debug, Clone, Copy)]
 pub struct AdviceRequest<'a> {
     /// The user's original requirements.

@@ -1,6 +1,6 @@
 //! # s2c-baselines
 //!
-//! The two non-LMI baselines of the experiment (experiment.md, "Methods"):
+//! The two non-LMI baselines of the experiment (docs/experiment.md, "Methods"):
 //!
 //! - [`mod@care`]: the stabilising solution of the continuous algebraic Riccati equation
 //!   `AᵀX + XA − (XB + S)R⁻¹(BᵀX + Sᵀ) + Q = 0` by the matrix sign function of the
@@ -13,7 +13,7 @@
 //!   and the loop margins M_s, M_t, gain and phase margin ([`mod@margins`]).
 //!
 //! # References
-//! - experiment.md and method.md of this project.
+//! - docs/experiment.md and docs/method.md of this project.
 //! - See each module's references.
 #![warn(missing_docs)]
 // `!(x < y)` is used on purpose: it is true for NaN, so a NaN never passes a check.

@@ -1,4 +1,4 @@
-//! The LQR–H2 baseline of the experiment (experiment.md, "Methods").
+//! The LQR–H2 baseline of the experiment (docs/experiment.md, "Methods").
 //!
 //! For a plant `dx/dt = A x + B1 w + B u, z = C1 x + D11 w + D12 u`, the state feedback
 //! `u = K x` with
@@ -7,12 +7,12 @@
 //! AᵀX + XA − X B Bᵀ X + C1ᵀC1 = 0,    K = −BᵀX        (Q = C1ᵀC1, R = I, no cross term),
 //! ```
 //!
-//! solved by [`crate::care()`]. The weights are exactly experiment.md's: `D12` does not enter
+//! solved by [`crate::care()`]. The weights are exactly docs/experiment.md's: `D12` does not enter
 //! (no `S = C1ᵀD12`, no `R = D12ᵀD12`); the reference gains in `brl.json` were computed
 //! that way, and the tests match them to 1e-6 relative.
 //!
 //! **Discrete plants** are designed, as the LMI methods are, on the continuous Tustin
-//! image of method.md §3 (`Plant::d2c(Method::TUSTIN)`, its own `C1` in Q); the gain is
+//! image of docs/method.md §3 (`Plant::d2c(Method::TUSTIN)`, its own `C1` in Q); the gain is
 //! carried back to the discrete plant as `K_d` by [`s2c_lti::discrete_gain`], so that
 //! `A_d + B_d K_d` is the Tustin image of `A_c + B_c K_c`. A plant whose Tustin image does
 //! not exist (an eigenvalue at −1, NN8 read as discrete) is an error, never a fallback.
@@ -26,7 +26,7 @@
 //! # References
 //! - B. D. O. Anderson, J. B. Moore, *Optimal Control: Linear Quadratic Methods*,
 //!   Prentice Hall, 1990, ch. 2–3.
-//! - experiment.md ("Methods") and method.md §3 of this project.
+//! - docs/experiment.md ("Methods") and docs/method.md §3 of this project.
 
 use faer::Mat;
 use s2c_lti::{Method, Plant};
@@ -43,7 +43,7 @@ pub struct LqrDesign {
     pub k: Mat<f64>,
     /// The Riccati solution behind it.
     pub care: CareSolution,
-    /// For a discrete plant, the discrete gain `K_d` (method.md §3); `None` otherwise.
+    /// For a discrete plant, the discrete gain `K_d` (docs/method.md §3); `None` otherwise.
     pub discrete_k: Option<Mat<f64>>,
     /// For a discrete plant, the spectral radius `ρ(A_d + B_d K_d)` of the discrete loop.
     pub discrete_spectral_radius: Option<f64>,

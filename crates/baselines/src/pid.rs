@@ -56,7 +56,7 @@
 //! # Discrete plants
 //!
 //! As for the LMI methods, the design runs on the continuous Tustin image of the plant
-//! (method.md §3). The controller actually applied to the discrete plant is the Tustin
+//! (docs/method.md §3). The controller actually applied to the discrete plant is the Tustin
 //! discretisation `C_d(z) = C((2/T)(z − 1)/(z + 1))`; the discrete loop is then exactly
 //! the Tustin image of the continuous one, reported as `discrete_closed_loop`, and ITAE is
 //! computed on it, at its own samples `kT`. Stability and H∞ norms are preserved by the
@@ -73,7 +73,7 @@
 //!   derivative), §7 (ITAE-type criteria).
 //! - D. Graham, R. C. Lathrop, "The synthesis of optimum transient response: criteria and
 //!   standard forms", *AIEE Trans.* 72(5), 1953 (ITAE).
-//! - experiment.md ("Methods", PID) and method.md §3 of this project.
+//! - docs/experiment.md ("Methods", PID) and docs/method.md §3 of this project.
 
 use faer::Mat;
 use s2c_lti::{Method, Plant, StateSpace, TimeDomain};

@@ -1,4 +1,4 @@
-//! `s2c design`: the whole S2C loop from a requirement sentence (method.md §5).
+//! `s2c design`: the whole S2C loop from a requirement sentence (docs/method.md §5).
 //!
 //! ```text
 //! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
@@ -34,7 +34,7 @@ pub struct DesignArgs {
     /// N_max, the number of syntheses at most.
     #[arg(long = "max-iter", value_name = "N", default_value_t = 10)]
     max_iter: u32,
-    /// Disable the gamma floor (method.md §5).
+    /// Disable the gamma floor (docs/method.md §5).
     #[arg(long)]
     no_floor: bool,
     /// Emit the controller in this language (needs --out).

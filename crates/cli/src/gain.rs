@@ -4,10 +4,10 @@
 //! numbers (`K ∈ ℝ^{nu×nx}` for the plant it is applied to). The object printed by
 //! `s2c synth --json` is accepted as it is: its `"K"` is the gain of the synthesis plant.
 //! For a discrete plant that object also has `"K_discrete"`, the gain of the discrete
-//! loop (method.md §3), and that field is used instead. Other fields are ignored.
+//! loop (docs/method.md §3), and that field is used instead. Other fields are ignored.
 //!
 //! # References
-//! - method.md §1 (the closed loop `(A + BK, B1, C1 + D12 K, D11)`) and §3 (K_d) of this
+//! - docs/method.md §1 (the closed loop `(A + BK, B1, C1 + D12 K, D11)`) and §3 (K_d) of this
 //!   project.
 
 use std::path::Path;

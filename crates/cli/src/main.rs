@@ -23,7 +23,7 @@
 //! exit codes (`error`) and output helpers (`output`).
 //!
 //! # References
-//! - method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
+//! - docs/method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
 mod design;
 mod error;
@@ -60,7 +60,7 @@ enum Command {
     Spec(spec::SpecArgs),
     /// The whole S2C loop: requirements text in, certified controller (and code) out.
     Design(design::DesignArgs),
-    /// Rerun the paper's experiment (experiment.md) on the bundled problems.
+    /// Rerun the paper's experiment (docs/experiment.md) on the bundled problems.
     BenchSuite(suite::SuiteArgs),
 }
 

@@ -15,7 +15,7 @@
 //! H2 = ∞.
 //!
 //! # References
-//! - method.md §1 (the closed loop) and §4 (norm conventions) of this project.
+//! - docs/method.md §1 (the closed loop) and §4 (norm conventions) of this project.
 //! - S. Boyd, V. Balakrishnan, *Systems & Control Letters* 15, 1990; N. A. Bruinsma,
 //!   M. Steinbuch, *Systems & Control Letters* 14, 1990 (the two-step method).
 //! - S. Boyd, V. Balakrishnan, P. Kabamba, *Math. Control Signals Systems* 2, 1989

@@ -1,4 +1,4 @@
-//! `s2c bench-suite`: the paper's experiment (experiment.md) on the bundled problems.
+//! `s2c bench-suite`: the paper's experiment (docs/experiment.md) on the bundled problems.
 //!
 //! ```text
 //! s2c bench-suite [--problems LIST | --all-bundled] [--time-reading as-stated|paper]

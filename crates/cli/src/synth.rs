@@ -1,4 +1,4 @@
-//! `s2c synth`: certified H∞ state-feedback synthesis (method.md §2–§4).
+//! `s2c synth`: certified H∞ state-feedback synthesis (docs/method.md §2–§4).
 //!
 //! Minimise γ subject to the bounded-real-lemma LMI `Ψ(X, Y, γ) ⪯ −ε(1 + γ) I`,
 //! `X ⪰ x_min I`, optionally `He(A X + B Y) + 2 α X ⪯ −ε I` and `γ_min ≤ γ ≤ γ_max`, and
@@ -21,13 +21,13 @@
 //!
 //! A discrete plant is synthesised on its exact Tustin image; the report then also gives
 //! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
-//! (verified, not LMI-certified), and `certified` stays false (method.md §3).
+//! (verified, not LMI-certified), and `certified` stays false (docs/method.md §3).
 //!
 //! Exit code 0 with a design, 1 when the solver returns none (the report is printed
 //! first), 2 on bad input.
 //!
 //! # References
-//! - method.md §2 (the LMI), §3 (discrete plants through Tustin) and §4 (certificate and
+//! - docs/method.md §2 (the LMI), §3 (discrete plants through Tustin) and §4 (certificate and
 //!   verification) of this project.
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
 
@@ -239,7 +239,7 @@ struct SynthJson {
     max_re_eig: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     discrete_spectral_radius: Option<Option<f64>>,
-    /// ‖T_zw‖∞ of the discrete loop: verified, not LMI-certified (method.md §3).
+    /// ‖T_zw‖∞ of the discrete loop: verified, not LMI-certified (docs/method.md §3).
     #[serde(skip_serializing_if = "Option::is_none")]
     discrete_hinf_norm: Option<Option<f64>>,
     certificate: Option<Certificate>,

@@ -1,8 +1,8 @@
 //! The input of code generation: a gain, how it was certified, and where it came from.
 //!
 //! A [`ControllerArtifact`] holds the static state feedback u = K x (K ∈ R^{nu×nx}; for
-//! a discrete plant designed through Tustin, K = K_d of method.md §3) with the
-//! [`CertificateSummary`] of method.md §4 and the provenance (plant name and SHA-256,
+//! a discrete plant designed through Tustin, K = K_d of docs/method.md §3) with the
+//! [`CertificateSummary`] of docs/method.md §4 and the provenance (plant name and SHA-256,
 //! generator version, date). [`ControllerArtifact::new`] and
 //! [`ControllerArtifact::validate`] refuse anything that cannot be emitted honestly: a
 //! malformed K, and a certificate that claims more than its own numbers show.
@@ -16,7 +16,7 @@
 //! a file without it (written before it existed) reads as version 1.
 //!
 //! # References
-//! - method.md (this project) §3 (discrete plants: the Tustin image is certified, the
+//! - docs/method.md (this project) §3 (discrete plants: the Tustin image is certified, the
 //!   discrete loop only verified) and §4 (certified level γ_c, recomputed ‖T_zw‖∞ ≤
 //!   γ_c (1 + 1e-8); the decay check max Re λ ≤ −α (1 − 1e-6) is a requirement check,
 //!   reported in the text rather than enforced here).
@@ -26,9 +26,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::CodegenError;
 use crate::text::clean_name;
 
-/// Relative slack of the certificate check ‖T_zw‖∞ ≤ γ_c (1 + 1e-8) (method.md §4).
+/// Relative slack of the certificate check ‖T_zw‖∞ ≤ γ_c (1 + 1e-8) (docs/method.md §4).
 pub const HINF_SLACK: f64 = 1e-8;
-/// Relative slack of the decay check max Re λ ≤ −α (1 − 1e-6) (method.md §4), reported
+/// Relative slack of the decay check max Re λ ≤ −α (1 − 1e-6) (docs/method.md §4), reported
 /// in the certificate text.
 pub const DECAY_SLACK: f64 = 1e-6;
 
@@ -60,7 +60,7 @@ pub struct Pole {
     pub im: f64,
 }
 
-/// What the synthesis proved and what the checks measured (method.md §3 and §4).
+/// What the synthesis proved and what the checks measured (docs/method.md §3 and §4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CertificateSummary {
     /// γ returned by the LMI solver.
@@ -84,7 +84,7 @@ pub struct CertificateSummary {
     /// λ_min(X) at the returned point.
     #[serde(with = "s2c_json::float")]
     pub x_min_eig: f64,
-    /// Every check of method.md §4 passed on the loop that K closes.
+    /// Every check of docs/method.md §4 passed on the loop that K closes.
     pub certified: bool,
     /// The checks passed on the continuous image (equal to `certified` for a continuous plant).
     pub certified_image: bool,
@@ -217,7 +217,7 @@ fn inconsistent(reason: impl Into<String>) -> CodegenError {
     }
 }
 
-/// The checks a claimed certificate must pass on its own numbers (method.md §4).
+/// The checks a claimed certificate must pass on its own numbers (docs/method.md §4).
 /// Comparisons are written so that a NaN fails them.
 fn check_claim(c: &CertificateSummary, what: &str) -> Result<(), CodegenError> {
     if !(c.gamma_certified.is_finite() && c.gamma_certified > 0.0) {
@@ -327,7 +327,7 @@ impl ControllerArtifact {
     /// - a claimed certificate passes its own checks (γ_c finite, ‖T_zw‖∞ ≤ γ_c (1 + 1e-8),
     ///   max Re λ < 0, λ_min(X) > 0);
     /// - a discrete design carries ρ and the discrete H∞ norm, and is not `certified`
-    ///   (through Tustin only the image can be, method.md §3); a continuous one carries
+    ///   (through Tustin only the image can be, docs/method.md §3); a continuous one carries
     ///   neither and has `certified_image == certified`.
     pub fn validate(&self) -> Result<(), CodegenError> {
         if self.schema_version != s2c_json::SCHEMA_VERSION {
@@ -434,7 +434,7 @@ impl ControllerArtifact {
                 }
                 if c.certified {
                     return Err(inconsistent(
-                        "a discrete-time design through the Tustin image cannot be certified: only the image is (method.md section 3)",
+                        "a discrete-time design through the Tustin image cannot be certified: only the image is (docs/method.md section 3)",
                     ));
                 }
                 if c.certified_image {

@@ -2,13 +2,13 @@
 //!
 //! The text states the control law u = K x (K = K_d for a discrete plant), the plant's
 //! name and SHA-256 hash, the generator version and date, and the certificate of
-//! method.md §4: γ, γ_c, the recomputed ‖T_zw‖∞ ≤ γ_c (1 + 1e-8) and whether that makes
+//! docs/method.md §4: γ, γ_c, the recomputed ‖T_zw‖∞ ≤ γ_c (1 + 1e-8) and whether that makes
 //! the design certified, the decay rate α and the closed-loop poles. For a discrete plant
-//! it states what method.md §3 allows: the Tustin image is LMI-certified, while the
+//! it states what docs/method.md §3 allows: the Tustin image is LMI-certified, while the
 //! discrete loop's ρ and H∞ norm are verified, not certified.
 //!
 //! # References
-//! - method.md (this project) §3 ("What certified means for a discrete plant designed
+//! - docs/method.md (this project) §3 ("What certified means for a discrete plant designed
 //!   through Tustin") and §4 (certificate check).
 
 use crate::artifact::{ControllerArtifact, SampleTime, DECAY_SLACK, HINF_SLACK};
@@ -17,7 +17,7 @@ use crate::text::{clean_name, comment_text, doc_number, wrap};
 /// Width of wrapped paragraphs.
 const WIDTH: usize = 88;
 
-/// The exact statement method.md §3 requires for a discrete design whose image is certified.
+/// The exact statement docs/method.md §3 requires for a discrete design whose image is certified.
 pub const DISCRETE_STATEMENT: &str = "The Tustin image is LMI-certified, while the discrete loop's spectral radius and H-infinity norm are verified, not certified.";
 
 /// The statement for a discrete design whose image failed its certificate check.
@@ -114,7 +114,7 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
         Some(ts) => para(
             &mut l,
             &format!(
-                "Discrete time: K is the discrete gain K_d (method.md section 3). Apply u[k] = K_d x[k] once every sample time Ts = {} s.",
+                "Discrete time: K is the discrete gain K_d (docs/method.md section 3). Apply u[k] = K_d x[k] once every sample time Ts = {} s.",
                 doc_number(ts)
             ),
         ),
@@ -136,7 +136,7 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
         ""
     };
     l.push(format!(
-        "Certificate{image} (bounded-real LMI, method.md section 4):"
+        "Certificate{image} (bounded-real LMI, docs/method.md section 4):"
     ));
     let status = match (discrete, c.certified, c.certified_image) {
         (None, true, _) => format!(
@@ -202,7 +202,7 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
 
     if let Some(ts) = discrete {
         l.push(String::new());
-        l.push("Discrete loop (method.md section 3):".to_string());
+        l.push("Discrete loop (docs/method.md section 3):".to_string());
         if c.certified_image {
             l.push(DISCRETE_STATEMENT.to_string());
         } else {
@@ -227,7 +227,7 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
         }
         para(
             &mut l,
-            "The continuous gamma is not a bound on the discrete loop's H-infinity norm (method.md section 3).",
+            "The continuous gamma is not a bound on the discrete loop's H-infinity norm (docs/method.md section 3).",
         );
     }
 

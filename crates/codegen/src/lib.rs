@@ -13,7 +13,7 @@
 //! convention, the plant's name and SHA-256 hash, the generator version and date, γ,
 //! γ_c, the recomputed ‖T_zw‖∞ and whether the design is certified, the decay rate and
 //! the closed-loop poles. For a discrete plant designed through its Tustin image the text
-//! says exactly what method.md §3 allows: the image is LMI-certified, while the discrete
+//! says exactly what docs/method.md §3 allows: the image is LMI-certified, while the discrete
 //! loop's spectral radius and H∞ norm are verified, not certified.
 //!
 //! The crate depends on nothing numeric; the caller converts its design report into a
@@ -40,7 +40,7 @@
 //!
 //! # References
 //! - S2C paper (`s2c-paper.tex`), §"CodeGen" and Algorithm 1 (`CodeGen.generate(K, P, python)`).
-//! - method.md (this project) §3 (discrete plants: what is certified and what only
+//! - docs/method.md (this project) §3 (discrete plants: what is certified and what only
 //!   verified) and §4 (the certificate check).
 //! - Issue 7 of this project, "Build" item 3.
 #![warn(missing_docs)]

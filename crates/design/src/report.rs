@@ -1,12 +1,12 @@
 //! The design report: what the loop was asked, what it did at each iteration, and what
-//! it delivers (method.md §4–§5; the paper's NN1 iteration table).
+//! it delivers (docs/method.md §4–§5; the paper's NN1 iteration table).
 //!
 //! A report is plain data (serde) and renders to Markdown with
 //! [`DesignReport::to_markdown`]. Its numbers come from the verification crate, never
 //! from the solver alone: `certified` is the verdict of the independent re-check.
 //!
 //! # References
-//! - method.md §3 (what a discrete design certifies), §4 (verification), §5 (the loop).
+//! - docs/method.md §3 (what a discrete design certifies), §4 (verification), §5 (the loop).
 //! - S2C paper (`s2c-paper.tex`), Appendix "NN1 Showcase", table of iterations.
 
 use s2c_adapt::{Clamped, Metric, Rejected};

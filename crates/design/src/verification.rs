@@ -16,10 +16,10 @@
 //! `K_d` closes, `x[k+1] = (A_d + B_d K_d) x[k]`: its spectral radius ρ, its discrete H∞
 //! norm ("verified, not LMI-certified"), its Monte Carlo metrics and its decay rate
 //! −ln ρ / T. There `certified` is always false and `certified_image` carries the
-//! continuous certificate (method.md §3).
+//! continuous certificate (docs/method.md §3).
 //!
 //! # References
-//! - method.md §3–§4 of this project.
+//! - docs/method.md §3–§4 of this project.
 
 use s2c_lmi::{check_certificate, Certificate, StateFeedbackDesign};
 use s2c_lti::{Plant, TimeDomain};
@@ -162,7 +162,7 @@ pub fn verify_design(
                     &opts.hinf,
                 )?
                 .value,
-                decay_rate: -rho.ln() / ts,
+                decay_rate: dcl.decay_rate()?,
                 monte_carlo: monte_carlo(&dcl, &mc_opts)?,
             })
         }

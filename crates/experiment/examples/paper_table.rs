@@ -1,5 +1,5 @@
 //! Regenerates `docs/results.md`: the paper's experiment on the bundled COMPleib data
-//! (experiment.md), both time readings, plus the HF2D table.
+//! (docs/experiment.md), both time readings, plus the HF2D table.
 //!
 //! ```text
 //! cargo run --release -p s2c-experiment --example paper_table            # writes docs/results.md

@@ -17,7 +17,7 @@
 //! depend on the number of threads.
 //!
 //! # References
-//! - `experiment.md` and method.md §3–§6 of this project.
+//! - `docs/experiment.md` and docs/method.md §3–§6 of this project.
 //! - S2C paper (`s2c-paper.tex`), §"Experiments" (Table of medians over 14 problems).
 
 use std::time::Instant;
@@ -157,7 +157,7 @@ impl std::str::FromStr for ExperimentMethod {
     }
 }
 
-/// One row of experiment.md's frozen requirement table.
+/// One row of docs/experiment.md's frozen requirement table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FrozenRow {
     /// Problem name.
@@ -196,7 +196,7 @@ const fn row(
     }
 }
 
-/// The frozen table of experiment.md, *as-stated* reading (copied as printed there; it
+/// The frozen table of docs/experiment.md, *as-stated* reading (copied as printed there; it
 /// was computed once with CVXPY + Clarabel and must not be recomputed).
 pub const FROZEN_AS_STATED: [FrozenRow; 18] = [
     row("NN2", 1.531, 1.218, 2.2, 2.6, 0.325, 1.5),
@@ -249,11 +249,11 @@ pub fn frozen_row(problem: &str, reading: TimeReading) -> Result<Option<FrozenRo
         .ok_or(ExperimentError::InvalidOption {
             field: "problem",
             value: problem.to_string(),
-            reason: "not in experiment.md's frozen table",
+            reason: "not in docs/experiment.md's frozen table",
         })
 }
 
-/// `x` with up to 4 significant digits, as experiment.md prints numbers in sentences.
+/// `x` with up to 4 significant digits, as docs/experiment.md prints numbers in sentences.
 pub fn four_digits(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
@@ -264,7 +264,7 @@ pub fn four_digits(x: f64) -> String {
     format!("{r}")
 }
 
-/// The requirement sentence of a problem: the paper's own for NN1, else experiment.md's
+/// The requirement sentence of a problem: the paper's own for NN1, else docs/experiment.md's
 /// template with the frozen numbers.
 pub fn requirement_sentence(r: &FrozenRow) -> String {
     if r.problem == "NN1" {
@@ -285,7 +285,7 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 /// Parses the problem's sentence with the rule-based SpecInt and checks it against the
-/// frozen row (experiment.md: the run stops with an error if they differ).
+/// frozen row (docs/experiment.md: the run stops with an error if they differ).
 ///
 /// # Errors
 /// [`ExperimentError::Agent`] if the sentence cannot be read; [`ExperimentError::InvalidOption`]
@@ -322,7 +322,7 @@ pub fn parsed_requirements(r: &FrozenRow, plant: &PlantSummary) -> Result<Requir
                     target,
                     slack
                 ),
-                reason: "SpecInt's reading differs from experiment.md's frozen table",
+                reason: "SpecInt's reading differs from docs/experiment.md's frozen table",
             });
         }
     }
@@ -529,7 +529,7 @@ fn fill(
     res.converged_without_overshoot = met_no_os;
 }
 
-/// Runs one method on one problem (experiment.md "Methods").
+/// Runs one method on one problem (docs/experiment.md "Methods").
 ///
 /// # Errors
 /// Only for a sentence that SpecInt reads differently from the frozen table. ExperimentMethod
@@ -778,7 +778,7 @@ pub struct SuiteResults {
     pub threads: usize,
 }
 
-/// The five medians of one method (experiment.md "Metrics").
+/// The five medians of one method (docs/experiment.md "Metrics").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MethodSummary {
     /// Reading.
@@ -934,7 +934,7 @@ fn summarise(results: &[MethodResult], set: &[&str]) -> Vec<MethodSummary> {
     out
 }
 
-/// The paper's table of medians (experiment.md "The paper's numbers"): success,
+/// The paper's table of medians (docs/experiment.md "The paper's numbers"): success,
 /// conv ≤ 6, ‖H_cl‖ vs BRL, γ/γ_target, DecaySat, as fractions.
 pub const PAPER_TABLE: [(ExperimentMethod, f64, f64, f64, f64, f64); 6] = [
     (ExperimentMethod::Brl, 0.57, 0.50, 1.00, 0.96, 0.70),
@@ -1130,7 +1130,7 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
          normalised per problem to BRL; γ = the certified level γ_c for LMI methods and the recomputed \
          ‖T_zw‖∞ for LQR–H2 and PID; DecaySat = achieved decay rate / α_req. A method without a stabilising \
          controller counts with ‖H_cl‖ = γ = ∞ and DecaySat = 0. Overshoot is the state-norm peak of \
-         method.md §4; settling is the 2 % state-norm settling time. Discrete plants are measured on the \
+         docs/method.md §4; settling is the 2 % state-norm settling time. Discrete plants are measured on the \
          discrete loop (K_d), and their certificate covers the Tustin image only (\"image\").\n"
     );
     for reading in [TimeReading::AsStated, TimeReading::Paper] {
@@ -1230,7 +1230,7 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
     let _ = writeln!(
         s,
         "- **Overshoot is the requirement state feedback does not reach.** With our overshoot (peak of ‖x(t)‖/‖x0‖ − 1 \
-         over 50 unit initial states, method.md §4; the paper does not define its own), S2C (full) exceeds 10 % + 5 points on {}. \
+         over 50 unit initial states, docs/method.md §4; the paper does not define its own), S2C (full) exceeds 10 % + 5 points on {}. \
          The bounded-real lemma with a decay region constrains the spectrum, not the transient peak of a non-normal loop.",
         if os_over.is_empty() { "no problem".into() } else { names(os_over) }
     );
@@ -1302,10 +1302,10 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
     );
     let _ = writeln!(
         s,
-        "- **The data differ from the paper's table** (method.md §6): REA2, HE1, DIS2, DIS5 and AC4 are open-loop \
+        "- **The data differ from the paper's table** (docs/method.md §6): REA2, HE1, DIS2, DIS5 and AC4 are open-loop \
          unstable although the paper calls them stable; only NN1 matches the paper's dimensions; AC4 has D11 ≠ 0, \
          which the paper's Ψ omits (its γ = 0.467 would not bound the true ‖T_zw‖∞ = 0.6965); the paper's Tustin \
-         formula halves the strictly proper part (we use the exact map of method.md §3)."
+         formula halves the strictly proper part (we use the exact map of docs/method.md §3)."
     );
     if reading == TimeReading::Paper {
         let nn8: Vec<_> = rs.iter().filter(|r| r.problem == "NN8").collect();

@@ -1,4 +1,4 @@
-//! Independent check of a synthesis certificate (method.md §4).
+//! Independent check of a synthesis certificate (docs/method.md §4).
 //!
 //! At the returned `(X, Y)` and in plain f64, independent of the solver and of the LMI
 //! modelling layer:
@@ -22,10 +22,10 @@
 //! The verification crate calls it with its Hamiltonian norm.
 //!
 //! A design made on the Tustin image of a discrete plant certifies the image only
-//! (method.md §3): `certified_image` may be true, `certified` stays false.
+//! (docs/method.md §3): `certified_image` may be true, `certified` stays false.
 //!
 //! # References
-//! - method.md §3–§4 of this project.
+//! - docs/method.md §3–§4 of this project.
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
 
 use faer::{Mat, MatRef, Side};
@@ -158,7 +158,7 @@ fn check_point(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Result<()> 
     Ok(())
 }
 
-/// `Ψ(X, Y, γ)` of method.md §2 as a dense matrix, for the plant's A, B1, B, C1, D11 and
+/// `Ψ(X, Y, γ)` of docs/method.md §2 as a dense matrix, for the plant's A, B1, B, C1, D11 and
 /// D12 (the true D11, always). Errors: X or Y of the wrong shape or not finite.
 pub fn psi_matrix(
     p: &Plant,
@@ -341,7 +341,7 @@ impl Certificate {
     /// synthesis plant's closed loop `(A + BK, B1, C1 + D12 K, D11)`.
     ///
     /// `discrete_plant` says the design was made on a Tustin image; then at most
-    /// `certified_image` becomes true (method.md §3).
+    /// `certified_image` becomes true (docs/method.md §3).
     pub fn with_hinf_norm(mut self, hinf: f64, discrete_plant: bool) -> Self {
         self.hinf_recomputed = Some(hinf);
         let mut reasons = Vec::new();

@@ -6,7 +6,7 @@
 //! - [`expr`]: decision variables and affine matrix expressions;
 //! - [`problem`]: LMI problems, their lowering to clarabel's PSD-triangle cones, and
 //!   the typed solve status;
-//! - [`synthesis`]: the bounded-real-lemma synthesis of method.md §2;
+//! - [`synthesis`]: the bounded-real-lemma synthesis of docs/method.md §2;
 //! - [`certificate`]: the independent re-check of a returned design.
 //!
 //! # BLAS/LAPACK
@@ -24,7 +24,7 @@
 //!
 //! # References
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994.
-//! - method.md §2 of this project (the synthesis LMI).
+//! - docs/method.md §2 of this project (the synthesis LMI).
 #![warn(missing_docs)]
 
 #[cfg(all(feature = "pure-rust-lapack", feature = "system-openblas"))]

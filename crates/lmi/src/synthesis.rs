@@ -1,4 +1,4 @@
-//! H∞ state-feedback synthesis by the bounded-real lemma (the Solv role, method.md §2).
+//! H∞ state-feedback synthesis by the bounded-real lemma (the Solv role, docs/method.md §2).
 //!
 //! With `X = Xᵀ`, `Y` and γ as variables, minimise γ subject to
 //!
@@ -16,7 +16,7 @@
 //! ≤ −α, and `‖T_zw‖∞ < γ` for `T_zw = (A + BK, B1, C1 + D12 K, D11)`. The margin on Ψ
 //! grows with γ because an absolute ε fails at large γ (HF2D12 has γ ≈ 1e6).
 //!
-//! A discrete plant is synthesised on its exact Tustin image (method.md §3); the design
+//! A discrete plant is synthesised on its exact Tustin image (docs/method.md §3); the design
 //! then also carries the discrete gain `K_d = ½ (I − ½ K B_d)⁻¹ K (I + A_d)`, which places
 //! the discrete poles at the Tustin images of the continuous ones. Its γ bounds the image
 //! only, which [`crate::certificate`] reports.
@@ -39,7 +39,7 @@
 //!   Int. J. Robust Nonlinear Control 4(4), 1994.
 //! - S. Boyd et al., *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994,
 //!   §7.5 (state-feedback bounded-real lemma) and §5.1 (decay rate).
-//! - method.md §2–§3 of this project.
+//! - docs/method.md §2–§3 of this project.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
@@ -271,7 +271,7 @@ impl HinfOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MarginScaling {
-    /// `Ψ ⪯ −ε (1 + γ) I` (method.md §2, the default): the margin grows with γ, so it
+    /// `Ψ ⪯ −ε (1 + γ) I` (docs/method.md §2, the default): the margin grows with γ, so it
     /// stays meaningful at γ ≈ 1e6 (HF2D12).
     WithGamma,
     /// `Ψ ⪯ −ε I`, a fixed margin (what CVXPY users usually write, and what the bundled
@@ -361,7 +361,7 @@ impl Synthesis {
 }
 
 /// The continuous plant on which a plant is synthesised: itself, or the exact Tustin
-/// image of a discrete plant (method.md §3).
+/// image of a discrete plant (docs/method.md §3).
 pub fn synthesis_plant(plant: &Plant) -> Result<Plant> {
     match plant.time() {
         TimeDomain::Continuous => Ok(plant.clone()),
@@ -444,7 +444,7 @@ impl Frame {
     }
 }
 
-/// `Ψ` of method.md §2 as an affine expression in (X, Y, γ); `d11` may be zero for the
+/// `Ψ` of docs/method.md §2 as an affine expression in (X, Y, γ); `d11` may be zero for the
 /// paper's variant.
 fn psi_expr(c: &Coeffs, x: &MatExpr, y: &MatExpr, gamma: &crate::Scalar) -> Result<MatExpr> {
     let (nw, nz) = (c.b1.ncols(), c.c1.nrows());

@@ -2,7 +2,7 @@
 //!
 //! **Tustin** maps `s = (2/τ)(z − 1)/(z + 1)`, with `τ = T`, or with prewarping at `ω`
 //! (rad/s) `τ = 2 tan(ωT/2)/ω`, so that the two responses agree exactly at `s = jω`.
-//! d2c is exactly method.md §3: with `M = (I + A_d)⁻¹`,
+//! d2c is exactly docs/method.md §3: with `M = (I + A_d)⁻¹`,
 //!
 //! ```text
 //! A_c = (2/τ)(A_d − I) M,   B_c = (2/τ) M B_d,   C_c = 2 C_d M,   D_c = D_d − C_d M B_d,
@@ -33,13 +33,13 @@
 //! with the principal real logarithm of [`crate::logm()`]. It exists only when `A_d` has no
 //! eigenvalue on the closed negative real axis ([`LtiError::NoRealLogarithm`]) and
 //! recovers a continuous `A` only when every eigenvalue satisfies `|Im λ| T < π`
-//! (method.md §8).
+//! (docs/method.md §8).
 //!
 //! **Plants** convert all channels together: the input matrix `[B1 B]`, the output matrix
 //! `[C1; C]` and `[[D11, D12], [D21, D22]]` go through the map as one system and are split
 //! again.
 //!
-//! **Discrete gain** (method.md §3): a gain `K_c` designed on the Tustin image carries to
+//! **Discrete gain** (docs/method.md §3): a gain `K_c` designed on the Tustin image carries to
 //! the discrete plant as `K_d = ½ (I − ½ K_c B_d)⁻¹ K_c (I + A_d)`, which makes
 //! `A_d + B_d K_d` the Tustin image of `A_c + B_c K_c` for the split above
 //! (`B_c = (2/τ) M B_d`); `τ` cancels, so prewarping does not change it.
@@ -59,7 +59,7 @@
 //! ```
 //!
 //! # References
-//! - method.md §3 (Tustin d2c and the discrete gain) and §8 (ZOH round trip) of this
+//! - docs/method.md §3 (Tustin d2c and the discrete gain) and §8 (ZOH round trip) of this
 //!   project.
 //! - SciPy, `scipy.signal.cont2discrete` (methods `bilinear`/`gbt` and `zoh`).
 //! - G. F. Franklin, J. D. Powell and M. Workman, *Digital Control of Dynamic Systems*,
@@ -346,7 +346,7 @@ impl Plant {
     }
 }
 
-/// The discrete static gain of method.md §3,
+/// The discrete static gain of docs/method.md §3,
 /// `K_d = ½ (I − ½ K_c B_d)⁻¹ K_c (I + A_d)`.
 ///
 /// `k_c` (`nu × nx`) is a gain designed on the Tustin image made by [`d2c`] (or

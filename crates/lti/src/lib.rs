@@ -4,19 +4,19 @@
 //! the COMPleib schema ([`json`]), the bundled COMPleib catalogue ([`compleib`]),
 //! eigenvalues, stability and `G(s) = C (sI − A)⁻¹ B + D` ([`analysis`]), the matrix
 //! exponential ([`mod@expm`]) and logarithm ([`mod@logm`]), and discretisation by Tustin
-//! and zero-order hold in both directions, with the discrete gain of method.md §3
+//! and zero-order hold in both directions, with the discrete gain of docs/method.md §3
 //! ([`discretize`]). Every failure is an [`LtiError`] naming the matrix or field at fault.
 //!
 //! ```
 //! use s2c_lti::{compleib, Method};
 //! let dis5 = compleib::plant("DIS5").unwrap();          // discrete, T = 1 s
-//! let image = dis5.d2c(Method::TUSTIN).unwrap();         // method.md §3
+//! let image = dis5.d2c(Method::TUSTIN).unwrap();         // docs/method.md §3
 //! let back = image.c2d(Method::TUSTIN, 1.0).unwrap();
 //! assert!((back.a()[(0, 0)] - dis5.a()[(0, 0)]).abs() < 1e-12);
 //! ```
 //!
 //! # References
-//! - method.md §1 (plant), §3 (Tustin map, discrete gain), §8 (ZOH round trip) of this
+//! - docs/method.md §1 (plant), §3 (Tustin map, discrete gain), §8 (ZOH round trip) of this
 //!   project.
 //! - F. Leibfritz, *COMPleib*, Universität Trier, 2004.
 //! - N. J. Higham, "The scaling and squaring method for the matrix exponential revisited",

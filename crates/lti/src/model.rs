@@ -7,7 +7,7 @@
 //! discrete:    x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k]   (sample time T)
 //! ```
 //!
-//! and a [`Plant`] is the generalised plant of COMPleib (method.md §1):
+//! and a [`Plant`] is the generalised plant of COMPleib (docs/method.md §1):
 //!
 //! ```text
 //! dx/dt = A x + B1 w + B u
@@ -290,7 +290,7 @@ pub struct PlantMatrices {
     pub d22: Mat<f64>,
 }
 
-/// A generalised plant (method.md §1), in COMPleib's names.
+/// A generalised plant (docs/method.md §1), in COMPleib's names.
 ///
 /// ```
 /// let nn1 = s2c_lti::compleib::plant("NN1").unwrap();
@@ -465,7 +465,7 @@ impl Plant {
         }
     }
 
-    /// The state-feedback closed loop `u = K x` from w to z (method.md §1):
+    /// The state-feedback closed loop `u = K x` from w to z (docs/method.md §1):
     /// `(A + B K, B1, C1 + D12 K, D11)`.
     ///
     /// ```
@@ -495,7 +495,7 @@ impl Plant {
 
     /// The paper's disturbance-rejection channel of the closed loop,
     /// `H_cl = (A + B K, B1, C1, 0)`; it leaves out the `D12 K` part of z, as the paper's
-    /// equation (3) does (method.md §1).
+    /// equation (3) does (docs/method.md §1).
     pub fn disturbance_channel(&self, k: MatRef<'_, f64>) -> Result<StateSpace> {
         let d = self.dims();
         check_shape("K", k, d.nu, d.nx)?;

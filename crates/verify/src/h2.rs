@@ -6,14 +6,14 @@
 //! ```
 //!
 //! P is the controllability Gramian, computed by [`crate::lyapunov_continuous`] /
-//! [`crate::lyapunov_discrete`]. Conventions (method.md §4): an unstable realisation gives
+//! [`crate::lyapunov_discrete`]. Conventions (docs/method.md §4): an unstable realisation gives
 //! +∞; in continuous time a nonzero D gives +∞ (G(jω) → D ≠ 0 is not square integrable);
 //! a model without inputs or outputs gives 0. The trace is clamped at 0 against rounding.
 //!
 //! # References
 //! - K. Zhou, J. C. Doyle, K. Glover, *Robust and Optimal Control*, Prentice Hall 1996,
 //!   §4.4 (H2 norm by Gramians).
-//! - method.md §4 of this project.
+//! - docs/method.md §4 of this project.
 
 use faer::Mat;
 use s2c_lti::{StateSpace, TimeDomain};

@@ -76,7 +76,7 @@
 //! unit circle onto the imaginary axis and the open unit disc onto the open left half
 //! plane, so it preserves the H∞ norm exactly. With `M = (I + A)⁻¹` (invertible because
 //! ρ(A) < 1) the continuous image is `A_c = (A − I)M`, `B_c = √2 M B`, `C_c = √2 C M`,
-//! `D_c = D − C M B` (method.md §3 with T = 2), and `G_c(jν) = G(e^{jθ})` for
+//! `D_c = D − C M B` (docs/method.md §3 with T = 2), and `G_c(jν) = G(e^{jθ})` for
 //! `ν = tan(θ/2)`. The Hamiltonian test runs on the image; every σ_max is evaluated on the
 //! original G at `z = e^{jθ}`, and θ = π (ν = ∞) and θ = 0 are candidates. The returned
 //! peak frequency is `θ/T` in rad/s, in `[0, π/T]`.
@@ -109,7 +109,7 @@
 //!   G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4–§7.5.
 //! - ControlSystems.jl, `hinfnorm` (two-step level-set implementation, read for
 //!   comparison).
-//! - method.md §3 (bilinear map) and §4 (verification) of this project.
+//! - docs/method.md §3 (bilinear map) and §4 (verification) of this project.
 
 use std::f64::consts::{PI, SQRT_2};
 

@@ -1,6 +1,6 @@
 //! # s2c-verify
 //!
-//! The Tester of method.md §4: independent checks of a designed closed loop.
+//! The Tester of docs/method.md §4: independent checks of a designed closed loop.
 //!
 //! - [`hinf_norm`]: the H∞ norm ‖G‖∞ = sup_ω σ_max(G(jω)) (or G(e^{jωT})), by Hamiltonian
 //!   bisection or the two-step level-set method, with the peak frequency;
@@ -9,7 +9,7 @@
 //! - [`sigma_max_response`]: σ_max(G) on a frequency grid;
 //! - [`Discretised`], [`initial_response`], [`step_response`], [`step_metrics`]:
 //!   simulation with the exact (matrix-exponential) discretisation;
-//! - [`monte_carlo`]: the Monte Carlo transient protocol of method.md §4.
+//! - [`monte_carlo`]: the Monte Carlo transient protocol of docs/method.md §4.
 //!
 //! # References
 //! - S. Boyd, V. Balakrishnan, P. Kabamba, *Math. Control Signals Systems* 2, 1989.
@@ -17,7 +17,7 @@
 //! - N. A. Bruinsma, M. Steinbuch, *Systems & Control Letters* 14, 1990.
 //! - R. H. Bartels, G. W. Stewart, *Communications of the ACM* 15(9), 1972.
 //! - ControlSystems.jl, `hinfnorm`.
-//! - method.md §3–§4 of this project.
+//! - docs/method.md §3–§4 of this project.
 #![warn(missing_docs)]
 
 pub mod error;

@@ -1,4 +1,4 @@
-//! Monte Carlo transient metrics of a closed loop, exactly as method.md §4.
+//! Monte Carlo transient metrics of a closed loop, exactly as docs/method.md §4.
 //!
 //! For `trials` initial conditions `x0 = g/‖g‖₂`, `g ~ N(0, I)`, the free response
 //! `x[k+1] = Φ x[k]` (Φ = e^{A dt} from one matrix exponential, or A for a discrete loop
@@ -15,7 +15,7 @@
 //! **not settled**: it is counted in `not_settled` and never reported as the horizon. A
 //! trial whose state overflows is not settled and has overshoot +∞.
 //!
-//! **Aggregation.** Specs are checked against the worst trial (method.md §4), so
+//! **Aggregation.** Specs are checked against the worst trial (docs/method.md §4), so
 //! `settling_time.max` is `None` as soon as one trial is not settled; `settling_time.median`
 //! treats unsettled trials as +∞ and is `None` when the median falls on one. For an even
 //! number of trials the median is the mean of the two middle values.
@@ -24,7 +24,7 @@
 //! (seed)` (default seed 42) and each entry is one `rand_distr::StandardNormal` f64 sample
 //! (rand 0.8 / rand_distr 0.4), drawn trial by trial and, within a trial, state by state
 //! (`x0[0]` first). A draw with `‖g‖ = 0` (probability zero) would be drawn again. numpy's
-//! stream cannot be reproduced, so the generator is ours and documented (method.md §4);
+//! stream cannot be reproduced, so the generator is ours and documented (docs/method.md §4);
 //! [`initial_conditions`] returns the same vectors.
 //!
 //! **Step responses.** The report also carries, for every input channel of the model (the
@@ -36,7 +36,7 @@
 //! fail to read it), and a `None` (not settled) is `null`.
 //!
 //! # References
-//! - method.md §4 of this project (protocol, definitions of settling and overshoot).
+//! - docs/method.md §4 of this project (protocol, definitions of settling and overshoot).
 //! - The S2C paper's Monte Carlo protocol (50 trials, 20 s, dt = 0.01 s).
 
 use rand::{Rng, SeedableRng};
@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, VerifyError};
 use crate::sim::{argmax, check_band, check_horizon, norm2, Discretised, StepMetrics};
 
-/// Settings of [`monte_carlo`] (method.md §4 defaults).
+/// Settings of [`monte_carlo`] (docs/method.md §4 defaults).
 ///
 /// Serde: every field is optional in JSON and takes its default when missing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -84,7 +84,7 @@ impl Default for MonteCarloOptions {
 
 impl MonteCarloOptions {
     /// The same options with the horizon extended to `max(horizon, 2.5·t_req)`, so that a
-    /// settling requirement `t_req` (seconds) can be checked (method.md §4).
+    /// settling requirement `t_req` (seconds) can be checked (docs/method.md §4).
     pub fn extended_for_settling(mut self, t_req: f64) -> Result<Self> {
         if !(t_req.is_finite() && t_req > 0.0) {
             return Err(VerifyError::InvalidOption {
@@ -259,7 +259,7 @@ fn trials_on(disc: &Discretised, opts: &MonteCarloOptions) -> Result<Vec<TrialMe
         .collect())
 }
 
-/// Runs the Monte Carlo protocol of method.md §4 on `sys` (a closed loop; only A enters
+/// Runs the Monte Carlo protocol of docs/method.md §4 on `sys` (a closed loop; only A enters
 /// the free responses, B, C, D the step responses).
 ///
 /// ```

@@ -34,7 +34,7 @@
 //! # References
 //! - C. Van Loan, "Computing integrals involving the matrix exponential", *IEEE Trans.
 //!   Automatic Control* 23(3), 1978 (the augmented exponential).
-//! - method.md §4 of this project.
+//! - docs/method.md §4 of this project.
 
 use faer::{Mat, MatRef};
 use num_complex::Complex64;

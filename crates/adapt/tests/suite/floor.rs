@@ -1,4 +1,4 @@
-//! The gamma floor of method.md §5: hand-computed cases and properties over random
+//! The gamma floor of docs/method.md §5: hand-computed cases and properties over random
 //! sequences.
 
 use crate::common::*;

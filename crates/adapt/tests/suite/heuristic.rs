@@ -213,7 +213,7 @@ fn poor_disturbance_rejection_tightens_gamma() {
 
 #[test]
 fn infeasible_at_the_decay_bound_moves_the_design_alpha_below_it_but_not_the_requirement() {
-    // AC5 (experiment.md): the decay region at α_req = 1.054 has no solution. With α
+    // AC5 (docs/experiment.md): the decay region at α_req = 1.054 has no solution. With α
     // at the decay-rate bound, the second failure in a row lowers the *design* α below
     // it; the requirement keeps its value and stays checked.
     let req = Requirements::from_json(

@@ -10,7 +10,7 @@ fn err(json: &str) -> AdaptError {
 #[test]
 fn nn1_specint_json_deserialises_to_expected_requirements() {
     // Expected values read off the paper's Appendix "NN1 Showcase"; the decay-rate slack
-    // is absent there and takes the method.md §7 default 0.
+    // is absent there and takes the docs/method.md §7 default 0.
     let expected = Requirements::new([
         Requirement::new(
             RequirementKind::SettlingTime,

@@ -1,4 +1,4 @@
-//! The severity rule of method.md §4 at its boundaries, slack handling, and the special
+//! The severity rule of docs/method.md §4 at its boundaries, slack handling, and the special
 //! critical cases.
 //!
 //! Boundary inputs are chosen so that r is computed exactly in binary floating point:
@@ -231,7 +231,7 @@ fn nn1_iteration_0_of_the_paper() {
     //   decay     (0.25 − 0.21)/0.25 = 0.16 → medium
     //   H∞        6.57 ≤ 22 → met.
     // The paper counts 2 violations; it did not check the decay rate as a requirement
-    // (its table shows α = 3.9/16 = 0.244), s2c does (method.md §4).
+    // (its table shows α = 3.9/16 = 0.244), s2c does (docs/method.md §4).
     let m = Measurements {
         max_re_eig: -0.21,
         gamma: 14.64,

@@ -110,7 +110,7 @@ fn nn1_reply_of_the_paper_gives_the_paper_values() {
         out.requirements,
         Requirements::from_json(NN1_PAPER_REPLY).unwrap()
     );
-    // The paper's LLM answer and the rule-based reading agree on NN1 (method.md §7).
+    // The paper's LLM answer and the rule-based reading agree on NN1 (docs/method.md §7).
     assert_eq!(out.requirements, rule_based(NN1));
     assert_eq!(out.provenance.to_string(), "llm:gpt-5");
 }

@@ -22,7 +22,7 @@ fn get(r: &Requirements, k: RequirementKind) -> (f64, f64, Priority) {
 fn nn1_sentence_gives_the_papers_specint_values() {
     let got = parse(NN1).unwrap();
     let want = Requirements::from_json(NN1_PAPER_REPLY).unwrap();
-    // Exact: the defaults of method.md §7 are chosen to reproduce the paper's JSON.
+    // Exact: the defaults of docs/method.md §7 are chosen to reproduce the paper's JSON.
     assert_eq!(got, want);
     let (t, s, p) = get(&got, RequirementKind::SettlingTime);
     assert_relative_eq!(t, 16.0);
@@ -102,10 +102,10 @@ fn frozen_table_copy_matches_experiment_md() {
     let doc = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let a: Vec<String> = rows(&doc).iter().map(|r| r.cells.join("|")).collect();
     let b: Vec<String> = rows(FROZEN).iter().map(|r| r.cells.join("|")).collect();
-    assert_eq!(a, b, "the frozen table in experiment.md changed");
+    assert_eq!(a, b, "the frozen table in docs/experiment.md changed");
 }
 
-/// Each row's template sentence (experiment.md, numbers printed with up to 4 significant
+/// Each row's template sentence (docs/experiment.md, numbers printed with up to 4 significant
 /// digits) must give the row's numbers: γ_req (high, slack 10 %), T_req with slack tol
 /// (medium), overshoot 0.10 (high, slack 0.05), α_req (medium, slack 0). Tolerance: the
 /// table prints at most 4 significant digits, so the parsed values must equal the printed
@@ -154,7 +154,7 @@ fn experiment_template_sentences_give_the_frozen_table() {
 
 #[test]
 fn template_numbers_keep_four_significant_digits() {
-    // experiment.md: "every number is printed with up to 4 significant digits".
+    // docs/experiment.md: "every number is printed with up to 4 significant digits".
     let s = experiment_sentence("AC5", 3.7, 0.4625, 1.2e5, 3.9 / 3.7);
     assert!(
         s.contains("target 3.7 seconds with 0.4625s tolerance"),
@@ -165,7 +165,7 @@ fn template_numbers_keep_four_significant_digits() {
 }
 
 /// Phrasing variants: (text, kind, target, slack, priority). Expected values follow the
-/// module's documented rules (units to seconds/fractions, method.md §7 defaults).
+/// module's documented rules (units to seconds/fractions, docs/method.md §7 defaults).
 #[test]
 fn phrasing_variants() {
     use Priority::*;

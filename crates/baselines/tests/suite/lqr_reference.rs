@@ -76,7 +76,7 @@ fn lqr_gains_match_brl_json() {
 
 #[test]
 fn dis5_discrete_gain_places_the_tustin_image_of_the_loop() {
-    // method.md §3: A_d + B_d K_d is the Tustin image of A_c + B_c K_c, so its eigenvalues
+    // docs/method.md §3: A_d + B_d K_d is the Tustin image of A_c + B_c K_c, so its eigenvalues
     // are μ = (1 + λ/2)/(1 − λ/2) for the continuous eigenvalues λ (T = 1 s).
     let plant = s2c_lti::compleib::plant("DIS5").unwrap();
     let d = lqr_h2(&plant).unwrap();

@@ -1,7 +1,7 @@
 //! Integration tests of `s2c synth` (std::process::Command on the built binary).
 //!
 //! Numbers are checked against the CVXPY + Clarabel 0.11.1 reference of
-//! shared/reference/brl.json, against analytic facts (the Tustin pole map of method.md §3)
+//! shared/reference/brl.json, against analytic facts (the Tustin pole map of docs/method.md §3)
 //! and against a second algorithm (H∞ norm by Hamiltonian bisection instead of the
 //! two-step method the CLI uses), never against this binary's own earlier output.
 
@@ -24,7 +24,7 @@ fn nn4_matches_the_reference_and_is_certified() {
     assert_status_has_design(&m);
     let gamma = f(&m["gamma"]);
     // brl.json, NN4 (compare: "tight"): CVXPY + Clarabel γ = 1.3069347462905756 with a fixed
-    // margin Ψ ⪯ −1e-7 I. The CLI uses the default γ-scaled margin ε(1 + γ) of method.md §2,
+    // margin Ψ ⪯ −1e-7 I. The CLI uses the default γ-scaled margin ε(1 + γ) of docs/method.md §2,
     // which raises γ slightly (library value 1.3069349861, 1.8e-7 relative above). We
     // compare against the independent reference, at the 1e-5 relative the reference README
     // asks on tight problems (margin and solver tolerances are both well inside it).
@@ -39,7 +39,7 @@ fn nn4_matches_the_reference_and_is_certified() {
     assert_eq!(cert["lmi_checks_passed"], true);
     assert!(cert["reason"].is_null(), "{cert}");
     let gc = f(&cert["gamma_certified"]);
-    // method.md §4: γ_c ≥ γ, and within γ·(1 + 1e-6) on returned designs (issue 3).
+    // docs/method.md §4: γ_c ≥ γ, and within γ·(1 + 1e-6) on returned designs (issue 3).
     assert!(gc >= gamma && gc <= gamma * (1.0 + 1e-6), "γ_c = {gc}");
     assert!(f(&cert["psi_max_eig"]) < 0.0);
     assert!(f(&cert["x_min_eig"]) >= 0.1 * (1.0 - 1e-6));
@@ -137,7 +137,7 @@ fn dis5_is_certified_on_its_tustin_image_only() {
     let rho_cli = f(&m["discrete_spectral_radius"]);
     assert!(rho_cli < 1.0);
     assert!((rho - rho_cli).abs() < 1e-12, "{rho} vs {rho_cli}");
-    // method.md §3: K_d puts the discrete poles at the Tustin images z = (1 + sT/2)/(1 − sT/2)
+    // docs/method.md §3: K_d puts the discrete poles at the Tustin images z = (1 + sT/2)/(1 − sT/2)
     // of the continuous image's poles (T = 1), so ρ = max |z| over the reported poles.
     // 1e-9: the reported poles are printed to full precision, the map is well conditioned.
     let z_max = m["closed_loop_eigenvalues"]
@@ -365,7 +365,7 @@ fn text_summary_and_verify_flag() {
         ((f(&v["h2"]) - 2.738_322_330_145_037_2) / 2.7383).abs() < 1e-5,
         "{v}"
     );
-    // Monte Carlo protocol of method.md §4: 50 trials, seed 42, 20 s, dt 0.01 s.
+    // Monte Carlo protocol of docs/method.md §4: 50 trials, seed 42, 20 s, dt 0.01 s.
     let mc = &v["monte_carlo"];
     assert_eq!(mc["trials"], 50);
     assert_eq!(mc["seed"], 42);
@@ -388,7 +388,7 @@ fn text_summary_and_verify_flag() {
 
 #[test]
 fn verify_uses_the_settling_requirement_and_writes_inf() {
-    // --settling-time 10: method.md §4 extends the horizon to max(20 s, 2.5 · 10 s) = 25 s.
+    // --settling-time 10: docs/method.md §4 extends the horizon to max(20 s, 2.5 · 10 s) = 25 s.
     let m = ok_json(&[
         "synth",
         "--compleib",

@@ -232,7 +232,7 @@ fn certificates_that_claim_too_much_are_refused() {
     };
     let c = SampleTime::Continuous;
     let d = SampleTime::Discrete { ts: 1.0 };
-    // ||T_zw|| above gamma_c (1 + 1e-8): method.md section 4 says not certified.
+    // ||T_zw|| above gamma_c (1 + 1e-8): docs/method.md section 4 says not certified.
     inconsistent(
         CertificateSummary {
             hinf_recomputed: 1.5015 * (1.0 + 2e-8),
@@ -282,7 +282,7 @@ fn certificates_that_claim_too_much_are_refused() {
         },
         c,
     );
-    // A discrete design through Tustin is never certified (method.md section 3).
+    // A discrete design through Tustin is never certified (docs/method.md section 3).
     inconsistent(
         CertificateSummary {
             certified: true,
@@ -445,7 +445,7 @@ fn discrete_designs_state_what_is_verified_not_certified() {
     let a = discrete_artifact("DIS5", vec![vec![0.5, -0.25]]);
     for f in all_files(&a) {
         let t = &f.contents;
-        // The exact method.md section 3 statement, on one line.
+        // The exact docs/method.md section 3 statement, on one line.
         assert!(
             t.lines().any(|l| l.ends_with(DISCRETE_STATEMENT)),
             "{}",

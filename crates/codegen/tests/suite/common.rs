@@ -16,7 +16,7 @@ pub fn hash() -> String {
     plant_hash(br#"{"name": "test plant"}"#)
 }
 
-/// A certificate whose own numbers pass the method.md section 4 checks.
+/// A certificate whose own numbers pass the docs/method.md section 4 checks.
 pub fn cert_continuous() -> CertificateSummary {
     CertificateSummary {
         gamma: 1.5,

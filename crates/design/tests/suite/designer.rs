@@ -1,5 +1,5 @@
 //! The S2C loop end to end (issue 7 "Must show"): NN1 with the paper's sentence, every
-//! bundled problem with experiment.md's frozen requirements, and refusals of bad input.
+//! bundled problem with docs/experiment.md's frozen requirements, and refusals of bad input.
 
 use s2c_adapt::RequirementKind;
 use s2c_design::report::SynthesisNote;
@@ -31,7 +31,7 @@ fn assert_certificate_holds(report: &DesignReport) {
         ..Default::default()
     };
     let norm = hinf_norm(&cl, &opts).unwrap().value;
-    // method.md §4: ‖T_zw‖∞ ≤ γ_c (1 + 1e-8); the bisection's own tolerance is 1e-10.
+    // docs/method.md §4: ‖T_zw‖∞ ≤ γ_c (1 + 1e-8); the bisection's own tolerance is 1e-10.
     assert!(
         norm <= gamma_c * (1.0 + 1e-8),
         "{}: recomputed ‖T_zw‖∞ = {norm} > γ_c = {gamma_c}",
@@ -121,7 +121,7 @@ fn every_bundled_problem_runs_and_never_overclaims() {
             assert_certificate_holds(&report);
         }
         if *name == "DIS5" {
-            // method.md §3: a Tustin design is never `certified`, only its image.
+            // docs/method.md §3: a Tustin design is never `certified`, only its image.
             assert!(!report.certified);
             assert!(
                 report.iterations.iter().all(|it| !it.certified),
@@ -209,7 +209,7 @@ fn bad_input_is_a_typed_error() {
 
 #[test]
 fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
-    // γ* of NN4 is 1.307 (experiment.md): γ < 0.5 is infeasible.
+    // γ* of NN4 is 1.307 (docs/experiment.md): γ < 0.5 is infeasible.
     let text = "H-infinity norm below 0.5 (low priority)";
     // The paper's loop: iteration 0 has no design, and the loop adapts.
     let paper = Designer::builder()
@@ -226,7 +226,7 @@ fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
     assert!(paper.iterations.len() > 1);
     assert!(paper.outcome != Outcome::Met);
     // The default loop re-solves without the γ bound, so iteration 0 has a design at
-    // γ* (experiment.md: 1.307), and the H∞ requirement is reported as violated.
+    // γ* (docs/experiment.md: 1.307), and the H∞ requirement is reported as violated.
     let ours = Designer::builder()
         .compleib("NN4")
         .requirements_text(text)

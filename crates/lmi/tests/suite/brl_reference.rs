@@ -11,7 +11,7 @@
 //! ε = 0, 1e-8·(1+γ) and 1e-7·(1+γ) brackets it exactly where a fixed 1e-7 lies (AC15:
 //! 18.0156332, 18.0156538, 18.0158393 against the reference 18.0156441). So the
 //! comparison runs with [`MarginScaling::Absolute`]; the default `ε (1 + γ)` margin of
-//! method.md §2 is checked to be conservative: never below the reference by more than
+//! docs/method.md §2 is checked to be conservative: never below the reference by more than
 //! the solver tolerance, and above it by at most 2e-5 relative on tight problems.
 //!
 //! Every returned design must stabilise the loop and pass the certificate check with

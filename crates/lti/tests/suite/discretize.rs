@@ -1,5 +1,5 @@
 //! Tustin and ZOH conversions against scipy.signal.cont2discrete, round trips, the
-//! transfer-function identity, the discrete gain of method.md §3, and the error cases.
+//! transfer-function identity, the discrete gain of docs/method.md §3, and the error cases.
 
 use crate::common::{data, mat, rel};
 use faer::{mat, Mat, MatRef};
@@ -41,7 +41,7 @@ fn tustin_matches_scipy_and_round_trips() {
         let e1 = sys_rel(&sd, &reference);
         let back = d2c(&sd, Method::TUSTIN).unwrap();
         let e2 = sys_rel(&back, &sys);
-        // method.md's d2c applied to scipy's own discrete system recovers the original.
+        // docs/method.md's d2c applied to scipy's own discrete system recovers the original.
         let e3 = sys_rel(&d2c(&reference, Method::TUSTIN).unwrap(), &sys);
         println!("tustin case {k} (n = {}, T = {t}): c2d {e1:.2e}, round trip {e2:.2e}, d2c(scipy) {e3:.2e}", sys.nx());
         assert!(e1 <= 1e-12, "case {k}: c2d relative error {e1:e}");
@@ -73,7 +73,7 @@ fn zoh_matches_scipy_and_round_trips() {
         let reference = system(&case["zoh"], TimeDomain::discrete(t).unwrap());
         let sd = c2d(&sys, Method::Zoh, t).unwrap();
         let e1 = sys_rel(&sd, &reference);
-        // The principal log recovers A only when |Im λ| T < π (method.md §8).
+        // The principal log recovers A only when |Im λ| T < π (docs/method.md §8).
         let wt = max_imag_times(sys.a(), t);
         assert!(wt < std::f64::consts::PI, "case {k}: |Im λ| T = {wt}");
         let back = d2c(&sd, Method::Zoh).unwrap();
@@ -89,7 +89,7 @@ fn zoh_matches_scipy_and_round_trips() {
 
 #[test]
 fn zoh_round_trip_fails_beyond_nyquist() {
-    // The converse of method.md §8: with |Im λ| T > π the principal log returns a
+    // The converse of docs/method.md §8: with |Im λ| T > π the principal log returns a
     // different (aliased) A, with the same exp(A T).
     let w = 4.0;
     let sys = StateSpace::new(
@@ -200,7 +200,7 @@ proptest! {
         prop_assert!(rel(back.d(), sys.d()) <= 1e-10);
     }
 
-    /// method.md §3: A_d + B_d K_d equals the Tustin image of A_c + B_c K_c
+    /// docs/method.md §3: A_d + B_d K_d equals the Tustin image of A_c + B_c K_c
     /// (issue 2: 1e-10).
     #[test]
     fn discrete_gain_matches_tustin_image(n in 1usize..=5, nu in 1usize..=3,

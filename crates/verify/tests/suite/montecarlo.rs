@@ -1,4 +1,4 @@
-//! The Monte Carlo protocol of method.md §4 against closed-form transients.
+//! The Monte Carlo protocol of docs/method.md §4 against closed-form transients.
 
 use crate::common::ss;
 use approx::assert_relative_eq;
@@ -169,7 +169,7 @@ fn slow_loop_is_not_settled_and_extension_fixes_it() {
     let r = monte_carlo(&sys, &MonteCarloOptions::default()).unwrap();
     assert_eq!(r.settling_time.not_settled, 50);
     assert!(r.settling_time.max.is_none() && r.settling_time.median.is_none());
-    // A requirement of 20 s extends the horizon to 50 s (method.md §4).
+    // A requirement of 20 s extends the horizon to 50 s (docs/method.md §4).
     let opts = MonteCarloOptions::default()
         .extended_for_settling(20.0)
         .unwrap();
