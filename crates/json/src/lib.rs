@@ -44,13 +44,32 @@
 
 use std::fmt;
 
-use serde::de::{self, Visitor};
-use serde::{Deserializer, Serializer};
+use serde::de::{self, DeserializeOwned, Visitor};
+use serde::{Deserializer, Serialize, Serializer};
 
 /// Version of the JSON layout of s2c's reports (design, verification, controller
 /// artifact, batch results). Raised when a field changes meaning or is removed; adding a
 /// field does not raise it.
 pub const SCHEMA_VERSION: u32 = 1;
+
+/// Serialises `x` to JSON, reads it back, and checks that the value read writes the same
+/// text again (which also compares NaN fields, as `"nan"`, and every float bit for bit).
+/// Returns the value read and the text, or what went wrong.
+///
+/// ```
+/// let (back, text) = s2c_json::round_trip(&vec![1.5_f64, 2.0]).unwrap();
+/// assert_eq!(back, vec![1.5, 2.0]);
+/// assert_eq!(text, "[1.5,2.0]");
+/// ```
+pub fn round_trip<T: Serialize + DeserializeOwned>(x: &T) -> Result<(T, String), String> {
+    let text = serde_json::to_string(x).map_err(|e| format!("cannot serialise: {e}"))?;
+    let back: T = serde_json::from_str(&text).map_err(|e| format!("{e}: {text}"))?;
+    let again = serde_json::to_string(&back).map_err(|e| format!("cannot serialise: {e}"))?;
+    if again != text {
+        return Err(format!("written again differently:\n{text}\n{again}"));
+    }
+    Ok((back, text))
+}
 
 /// The text form of a non-finite float, or `None` for a finite one.
 pub fn non_finite_str(v: f64) -> Option<&'static str> {

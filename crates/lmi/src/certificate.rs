@@ -404,10 +404,7 @@ mod tests {
     }
 
     fn round_trip(c: &Certificate) -> (Certificate, String) {
-        let text = serde_json::to_string(c).unwrap();
-        let back: Certificate = serde_json::from_str(&text).unwrap();
-        assert_eq!(serde_json::to_string(&back).unwrap(), text);
-        (back, text)
+        s2c_json::round_trip(c).unwrap_or_else(|e| panic!("{e}"))
     }
 
     #[test]

@@ -18,11 +18,8 @@ fn run(plant: &str, text: &str) -> DesignReport {
 /// Serialises, reads back, compares, and checks that writing again gives the same text
 /// (so every float came back bit for bit).
 fn round_trip(r: &DesignReport) -> String {
-    let text = serde_json::to_string_pretty(r).unwrap();
-    let back: DesignReport =
-        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", r.plant.name));
+    let (back, text) = s2c_json::round_trip(r).unwrap_or_else(|e| panic!("{}: {e}", r.plant.name));
     assert_eq!(&back, r, "{}", r.plant.name);
-    assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
     assert_eq!(back.schema_version, s2c_json::SCHEMA_VERSION);
     text
 }
@@ -37,8 +34,8 @@ fn met_best_effort_and_discrete_reports_round_trip() {
     assert_eq!(best.outcome, Outcome::BestEffort);
     let text = round_trip(&best);
     // Typed reasons: the outcome reason and the proposer are data, not sentences.
-    assert!(text.contains("\"kind\": \"best_effort\""), "{text}");
-    assert!(text.contains("\"proposer\": \"rule-based\""), "{text}");
+    assert!(text.contains("\"kind\":\"best_effort\""), "{text}");
+    assert!(text.contains("\"proposer\":\"rule-based\""), "{text}");
 
     let dis5 = run("DIS5", "H-infinity norm below 20; settling time under 40 s");
     assert!(dis5.verification.as_ref().unwrap().discrete.is_some());
@@ -66,8 +63,8 @@ fn an_uncertified_report_with_infinite_values_round_trips() {
         q.measured = f64::INFINITY;
     }
     let text = round_trip(&r);
-    assert!(text.contains("\"h2\": \"inf\""), "{text}");
-    assert!(!text.contains("\"h2\": null"));
+    assert!(text.contains("\"h2\":\"inf\""), "{text}");
+    assert!(!text.contains("\"h2\":null"));
 
     // The artifact of the uncertified design: γ_c = ∞ is written and read back.
     let a = controller_artifact(&r, "2026-12-17").unwrap();

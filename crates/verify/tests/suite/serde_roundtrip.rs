@@ -14,13 +14,9 @@ use s2c_verify::{
 
 const C: TimeDomain = TimeDomain::Continuous;
 
-/// Serialises, reads back, and checks that the value read serialises to the same text
-/// (which compares NaN fields too, as "nan"). Returns the value read and the text.
+/// [`s2c_json::round_trip`], failing the test on any difference.
 fn round_trip<T: Serialize + DeserializeOwned>(x: &T) -> (T, String) {
-    let text = serde_json::to_string(x).unwrap();
-    let back: T = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
-    assert_eq!(serde_json::to_string(&back).unwrap(), text);
-    (back, text)
+    s2c_json::round_trip(x).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Bitwise equal, or both NaN.
