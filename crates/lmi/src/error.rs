@@ -56,6 +56,25 @@ pub enum LmiError {
     /// The conic solver refused the problem data.
     #[error("clarabel rejected the problem: {0}")]
     Solver(String),
+    /// A matrix that must be square is not.
+    #[error("{matrix} must be square, got {rows}x{cols}")]
+    NotSquare {
+        /// Which matrix.
+        matrix: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+    },
+    /// A function argument is outside its domain (a negative or NaN decay rate, a negative
+    /// norm hint, ...).
+    #[error("invalid argument {argument}: {reason}")]
+    InvalidArgument {
+        /// The argument's name.
+        argument: &'static str,
+        /// Why it is invalid.
+        reason: String,
+    },
     /// A plant could not be converted or a matrix could not be formed.
     #[error(transparent)]
     Lti(#[from] s2c_lti::LtiError),

@@ -7,7 +7,10 @@
 //! - [`problem`]: LMI problems, their lowering to clarabel's PSD-triangle cones, and
 //!   the typed solve status;
 //! - [`synthesis`]: the bounded-real-lemma synthesis of docs/method.md §2;
-//! - [`certificate`]: the independent re-check of a returned design.
+//! - [`certificate`]: the independent re-check of a returned design;
+//! - [`analysis`]: certificates for a fixed gain (docs/method.md §5a): the analysis
+//!   bounded-real lemma's level γ_a, the state envelope (κ, α) with its overshoot and
+//!   settling bounds, and the decay rate.
 //!
 //! # BLAS/LAPACK
 //!
@@ -41,9 +44,14 @@ pub mod problem;
 pub use error::{LmiError, Result};
 pub use expr::{FullVar, MatExpr, Scalar, SymmetricVar};
 pub use problem::{KktSolver, LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
+pub mod analysis;
 pub mod certificate;
 pub mod synthesis;
 
+pub use analysis::{
+    decay_certificate, envelope_curve, hinf_certificate, min_envelope, settling_envelope,
+    AnalysisOptions, DecayCertificate, Envelope, HinfCertificate,
+};
 pub use certificate::{check_certificate, Certificate};
 pub use synthesis::{
     hinf_state_feedback, DiscreteGain, HinfConstraints, HinfOptions, MarginScaling,

@@ -106,7 +106,7 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
-    fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         for (option, v) in [
             ("tol_gap_abs", self.tol_gap_abs),
             ("tol_gap_rel", self.tol_gap_rel),
