@@ -104,9 +104,10 @@
 //! equation with Q = I for the shifted matrix (solved here by its Kronecker form, up to
 //! [`LYAPUNOV_MAX_STATES`] states), re-checked by Cholesky; if that check fails (α very
 //! close to the decay rate), the envelope SDP at α, with its strict margin, is tried.
-//! A loop designed with its decay constraint active has max Re λ = −α exactly, where
-//! no strict certificate exists: certify α (1 − 1e-6), the tolerance of
-//! docs/method.md §4.
+//! No strict certificate exists at the poles' own rate, and close to it P becomes
+//! ill-conditioned: on the 18 bundled designs the certificate holds at
+//! α = decay·(1 − 1e-5) for every loop and at decay·(1 − 1e-6) for all but NN3 (whose
+//! loop has κ*(0) ≈ 4e6). A requirement met with less room than that is `met (measured)`.
 //!
 //! # References
 //! - S. Boyd, L. El Ghaoui, E. Feron and V. Balakrishnan, *Linear Matrix Inequalities in

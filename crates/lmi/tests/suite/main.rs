@@ -3,6 +3,7 @@
 
 mod brl_reference;
 mod conditioning;
+mod fixed_gain;
 mod gain_bound;
 mod infeasible;
 mod kkt_solver;
