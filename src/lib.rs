@@ -42,8 +42,8 @@
 
 pub use s2c_design::{
     artifact_from_design, controller_artifact, verify_design, DesignError, DesignReport, Designer,
-    DesignerBuilder, DesignerOptions, IterationRecord, Observer, Outcome, Result,
-    VerificationReport, VerifyOptions, NN1_REQUIREMENTS,
+    DesignerBuilder, DesignerOptions, IterationRecord, Observer, Outcome, Result, SearchAdvisor,
+    SearchOptions, VerificationReport, VerifyOptions, NN1_REQUIREMENTS,
 };
 
 pub use faer;

@@ -13,10 +13,11 @@
 //! Carlo trial that never settles are critical whatever `r` says.
 //!
 //! Which measured value each requirement is checked against:
-//! - `h_infinity_norm` ↔ [`Measurements::hinf_disturbance`], the paper's
-//!   disturbance-rejection metric ‖H_cl‖∞ with H_cl(s) = C1 (sI − A_cl)⁻¹ B1 (paper eq. 3,
-//!   docs/method.md §1). It is *not* the certified level γ, nor ‖T_zw‖∞, which include the
-//!   control effort D12 K; those are reported and used by the gamma floor but not checked.
+//! - `h_infinity_norm` ↔ [`Measurements::hinf_tzw`], ‖T_zw‖∞ of the closed loop
+//!   (A + B K, B1, C1 + D12 K, D11): the channel the LMI certifies and the one a user means
+//!   by "H∞ norm" (docs/method.md §5a). The paper's ‖H_cl‖∞ with H_cl(s) = C1 (sI − A_cl)⁻¹
+//!   B1 (paper eq. 3) leaves out D12 K and D11; it is [`Measurements::hinf_disturbance`],
+//!   used only by [`Basis::Paper`], the reading that reproduces the paper's counts.
 //! - `settling_time` ↔ [`Measurements::settling_time_worst`] (worst trial, docs/method.md §4
 //!   "Aggregation"), or ∞ when any trial did not settle.
 //! - `overshoot` ↔ [`Measurements::overshoot_worst`].
@@ -26,6 +27,12 @@
 //!
 //! The check is always made against the user's **original** requirements (docs/method.md §5);
 //! relaxations are reported, not checked ([`crate::Requirements::relaxed`]).
+//!
+//! A violation is found on measurements. Whether a met requirement is also *certified*
+//! for the gain is the [`judge`]ment: given the certified bounds of the delivered K (the
+//! analysis level γ_a, a Lyapunov decay certificate, the envelope bounds on settling and
+//! overshoot, docs/method.md §5a), each requirement is `met (certified)`, `met
+//! (measured)` or `not met`.
 //!
 //! # References
 //! - docs/method.md §4 (verification, severity) and §5 (two layers).
@@ -134,14 +141,46 @@ impl Measurements {
     /// assert!((m.value_of(RequirementKind::DecayRate) - 0.3).abs() < 1e-15);
     /// ```
     pub fn value_of(&self, kind: RequirementKind) -> f64 {
+        self.value_on(Basis::Certified, kind)
+    }
+
+    /// The measured value a requirement is checked against under `basis`: as
+    /// [`Self::value_of`], except that [`Basis::Paper`] reads the H∞ requirement on the
+    /// paper's ‖H_cl‖∞.
+    ///
+    /// ```
+    /// # use s2c_adapt::*;
+    /// let mut m = Measurements::failed(SynthesisStatus::Optimal);
+    /// m.hinf_tzw = 0.819;
+    /// m.hinf_disturbance = 1.758;
+    /// assert_eq!(m.value_on(Basis::Certified, RequirementKind::HInfinityNorm), 0.819);
+    /// assert_eq!(m.value_on(Basis::Paper, RequirementKind::HInfinityNorm), 1.758);
+    /// ```
+    pub fn value_on(&self, basis: Basis, kind: RequirementKind) -> f64 {
         match kind {
-            RequirementKind::HInfinityNorm => self.hinf_disturbance,
+            RequirementKind::HInfinityNorm => match basis {
+                Basis::Certified => self.hinf_tzw,
+                Basis::Paper => self.hinf_disturbance,
+            },
             RequirementKind::SettlingTime if self.not_settled > 0 => f64::INFINITY,
             RequirementKind::SettlingTime => self.settling_time_worst,
             RequirementKind::Overshoot => self.overshoot_worst,
             RequirementKind::DecayRate => -self.max_re_eig,
         }
     }
+}
+
+/// Which closed-loop norm the H∞ requirement is read on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// ‖T_zw‖∞, the channel the certificates are about (docs/method.md §5a). The loop and
+    /// every verdict use it.
+    #[default]
+    Certified,
+    /// The paper's ‖H_cl‖∞ = ‖C1 (sI − A_cl)⁻¹ B1‖∞, kept to compare with the paper's
+    /// table (docs/method.md §1, §6).
+    Paper,
 }
 
 /// How bad a violation is (docs/method.md §4). Ordered `Low < Medium < High < Critical`.
@@ -205,7 +244,7 @@ pub enum Metric {
     Synthesis,
     /// The closed loop is unstable.
     Stability,
-    /// The H∞ requirement, checked on ‖H_cl‖∞.
+    /// The H∞ requirement, checked on ‖T_zw‖∞ (or ‖H_cl‖∞ under [`Basis::Paper`]).
     HInfinityNorm,
     /// The settling-time requirement.
     SettlingTime,
@@ -285,6 +324,11 @@ pub struct Violation {
 /// requirement is checked against its metric (see the module docs). Output order is
 /// synthesis, stability, then [`RequirementKind::ALL`] order.
 pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
+    check_on(Basis::Certified, requirements, m)
+}
+
+/// [`check`] with the H∞ requirement read on `basis`.
+pub fn check_on(basis: Basis, requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
     let mut out = Vec::new();
     if !m.synthesis.has_design() {
         out.push(Violation {
@@ -313,7 +357,7 @@ pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
     }
     for req in requirements.iter() {
         let kind = req.kind();
-        let measured = m.value_of(kind);
+        let measured = m.value_on(basis, kind);
         let r = req.excess(measured);
         // A never-settled trial gives measured = ∞, hence r = ∞ and a critical violation
         // whatever the target (docs/method.md §4).
@@ -332,4 +376,147 @@ pub fn check(requirements: &Requirements, m: &Measurements) -> Vec<Violation> {
         });
     }
     out
+}
+
+/// Certified bounds for one gain K (docs/method.md §5a), each `None` when no certificate
+/// passed its re-check. For a discrete loop, the bounds are on the discrete loop.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CertifiedBounds {
+    /// γ_a: the analysis BRL certifies ‖T_zw‖∞ ≤ γ_a.
+    #[serde(with = "s2c_json::float_opt")]
+    pub hinf: Option<f64>,
+    /// A Lyapunov certificate of the decay rate: every trajectory decays at least this fast.
+    #[serde(with = "s2c_json::float_opt")]
+    pub decay_rate: Option<f64>,
+    /// The envelope bound on the 2 % settling time, seconds.
+    #[serde(with = "s2c_json::float_opt")]
+    pub settling_time: Option<f64>,
+    /// The envelope bound on the overshoot (√κ − 1), a fraction.
+    #[serde(with = "s2c_json::float_opt")]
+    pub overshoot: Option<f64>,
+}
+
+impl CertifiedBounds {
+    /// The certified bound for a requirement of this kind.
+    pub fn of(&self, kind: RequirementKind) -> Option<f64> {
+        match kind {
+            RequirementKind::HInfinityNorm => self.hinf,
+            RequirementKind::DecayRate => self.decay_rate,
+            RequirementKind::SettlingTime => self.settling_time,
+            RequirementKind::Overshoot => self.overshoot,
+        }
+    }
+}
+
+/// The verdict on one requirement for one gain (docs/method.md §5a).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The certified bound meets the requirement (and so does the measurement).
+    MetCertified,
+    /// The measurement meets the requirement; no certified bound does.
+    MetMeasured,
+    /// The measurement does not meet the requirement.
+    NotMet,
+}
+
+impl Verdict {
+    /// True unless [`Verdict::NotMet`].
+    pub fn is_met(self) -> bool {
+        !matches!(self, Verdict::NotMet)
+    }
+
+    /// The text the reports print: `met (certified)`, `met (measured)`, `not met`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::MetCertified => "met (certified)",
+            Verdict::MetMeasured => "met (measured)",
+            Verdict::NotMet => "not met",
+        }
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One requirement as judged on a gain: what was asked, measured and certified.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Judgement {
+    /// The requirement.
+    pub requirement: RequirementKind,
+    /// The user's target.
+    #[serde(with = "s2c_json::float")]
+    pub target: f64,
+    /// The user's slack.
+    #[serde(with = "s2c_json::float")]
+    pub slack: f64,
+    /// The measured value ([`Measurements::value_of`]).
+    #[serde(with = "s2c_json::float")]
+    pub measured: f64,
+    /// The certified bound, when a certificate passed its re-check.
+    #[serde(with = "s2c_json::float_opt")]
+    pub certified_bound: Option<f64>,
+    /// The verdict.
+    pub verdict: Verdict,
+}
+
+impl Judgement {
+    /// True unless the verdict is [`Verdict::NotMet`].
+    pub fn met(&self) -> bool {
+        self.verdict.is_met()
+    }
+}
+
+/// Judges every requirement on one gain: `not met` when the measurement violates it (as
+/// [`check`] decides), `met (certified)` when, in addition, the certified bound lies
+/// within target and slack, else `met (measured)`. An unstable or failed design meets
+/// nothing.
+///
+/// ```
+/// # use s2c_adapt::*;
+/// let h = Requirement::new(RequirementKind::HInfinityNorm, 2.0, None, Some(0.0))?;
+/// let r = Requirements::new([h])?;
+/// let mut m = Measurements::failed(SynthesisStatus::Optimal);
+/// m.stable = true;
+/// m.max_re_eig = -1.0;
+/// m.hinf_tzw = 1.9;
+/// let bounds = CertifiedBounds { hinf: Some(1.9000001), ..Default::default() };
+/// assert_eq!(judge(&r, &m, &bounds)[0].verdict, Verdict::MetCertified);
+/// assert_eq!(judge(&r, &m, &CertifiedBounds::default())[0].verdict, Verdict::MetMeasured);
+/// m.hinf_tzw = 2.5;
+/// assert_eq!(judge(&r, &m, &bounds)[0].verdict, Verdict::NotMet);
+/// # Ok::<(), s2c_adapt::AdaptError>(())
+/// ```
+pub fn judge(
+    requirements: &Requirements,
+    m: &Measurements,
+    bounds: &CertifiedBounds,
+) -> Vec<Judgement> {
+    let usable = m.synthesis.has_design() && !m.is_unstable();
+    requirements
+        .iter()
+        .map(|q| {
+            let kind = q.kind();
+            let measured = m.value_of(kind);
+            let certified_bound = if usable { bounds.of(kind) } else { None };
+            let verdict = if !usable || q.excess(measured) > 0.0 || q.excess(measured).is_nan() {
+                Verdict::NotMet
+            } else if certified_bound.is_some_and(|b| q.excess(b) <= 0.0) {
+                Verdict::MetCertified
+            } else {
+                Verdict::MetMeasured
+            };
+            Judgement {
+                requirement: kind,
+                target: q.target(),
+                slack: q.slack(),
+                measured,
+                certified_bound,
+                verdict,
+            }
+        })
+        .collect()
 }

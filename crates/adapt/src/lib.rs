@@ -66,7 +66,10 @@ pub mod proposal;
 pub mod requirements;
 pub mod targets;
 
-pub use check::{check, Measurements, Metric, Severity, SynthesisStatus, Violation};
+pub use check::{
+    check, check_on, judge, Basis, CertifiedBounds, Judgement, Measurements, Metric, Severity,
+    SynthesisStatus, Verdict, Violation,
+};
 pub use error::{AdaptError, Result};
 pub use floor::{base_fraction, gamma_floor, history_multiplier, transient_severity, GammaFloor};
 pub use guard::{

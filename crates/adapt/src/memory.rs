@@ -5,14 +5,17 @@
 //! records whose synthesis produced a gain, [`DesignMemory::best`] minimises
 //!
 //! ```text
-//!   (unstable?, number of violations, γ, iteration)      lexicographically
+//!   (unstable?, number of violations, Σ r over the violations, γ, iteration)
 //! ```
 //!
-//! i.e. fewest violations, then lowest γ, then the earliest iteration as a deterministic
-//! tie-break. Two refinements of the paper's rule: a record without a gain (failed
+//! lexicographically, with `r` the relative excess of docs/method.md §4: fewest
+//! violations, then the smallest sum of their severities, then the lowest certified γ,
+//! then the earliest iteration as a deterministic tie-break. (Fewest violations then
+//! lowest γ, the earlier rule, delivered NN1's 95 % overshoot design although the loop had
+//! found a 25 % one with the same single violation.) A record without a gain (failed
 //! synthesis) is never "best", since there is nothing to emit, and a stable loop is
-//! preferred over an unstable one whatever the counts. γ is compared with
-//! `f64::total_cmp`, so the order is total even for odd values.
+//! preferred over an unstable one whatever the counts. Floats are compared with
+//! `f64::total_cmp`, so the order is total even for odd values (a NaN excess sorts last).
 //!
 //! # References
 //! - docs/method.md §5 (memory of 20, best design).
@@ -65,6 +68,21 @@ impl DesignRecord {
     /// True when synthesis produced a gain.
     pub fn has_design(&self) -> bool {
         self.measurements.synthesis.has_design()
+    }
+
+    /// Σ r over the violations: the second key of [`DesignMemory::best`]. A NaN excess
+    /// counts as +∞ so that it never looks better than a number.
+    pub fn excess_sum(&self) -> f64 {
+        self.violations
+            .iter()
+            .map(|v| {
+                if v.excess.is_nan() {
+                    f64::INFINITY
+                } else {
+                    v.excess
+                }
+            })
+            .sum()
     }
 
     /// True when the design meets every requirement.
@@ -187,6 +205,7 @@ impl DesignMemory {
                     .is_unstable()
                     .cmp(&b.measurements.is_unstable())
                     .then(a.violations.len().cmp(&b.violations.len()))
+                    .then(a.excess_sum().total_cmp(&b.excess_sum()))
                     .then(a.measurements.gamma.total_cmp(&b.measurements.gamma))
                     .then(a.iteration.cmp(&b.iteration))
             })

@@ -52,6 +52,7 @@ impl DesignAdvisor for HeuristicAdvisor {
             raw_reply: None,
             fallback: None,
             usage: Usage::default(),
+            probes: Vec::new(),
         })
     }
 

@@ -99,6 +99,6 @@ pub use rules::{experiment_sentence, format_significant, RuleBasedInterpreter};
 pub use spec::{advisor_from_spec, backend_from_spec, interpreter_from_spec};
 pub use traits::{AdviceRequest, ChatBackend, DesignAdvisor, SpecInterpreter};
 pub use types::{
-    Advice, ChatRequest, Completion, Interpretation, Message, Metered, PlantSummary, Provenance,
-    Role, Usage,
+    Advice, ChatRequest, Completion, Interpretation, Message, Metered, PlantSummary, Probe,
+    Provenance, Role, Usage,
 };

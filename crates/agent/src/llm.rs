@@ -427,6 +427,7 @@ impl<B: ChatBackend> DesignAdvisor for LlmAdvisor<B> {
                 raw_reply: raw,
                 fallback: None,
                 usage: m.usage,
+                probes: Vec::new(),
             }),
             Err(e) => {
                 let mut out = self.fallback.advise(r)?;

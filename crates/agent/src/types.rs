@@ -45,6 +45,9 @@ pub enum Provenance {
     /// Given directly by the caller (requirements passed as data, not read from text); no
     /// agent of this crate returns it, it is there for reports.
     Given,
+    /// A deterministic search over the design targets that solves LMIs to decide
+    /// (`s2c_design::SearchAdvisor`).
+    Search,
     /// A language model.
     Llm {
         /// The model name as the backend reports it.
@@ -57,7 +60,7 @@ impl Provenance {
     pub fn model(&self) -> Option<&str> {
         match self {
             Provenance::Llm { model } => Some(model),
-            Provenance::RuleBased | Provenance::Given => None,
+            Provenance::RuleBased | Provenance::Given | Provenance::Search => None,
         }
     }
 
@@ -72,12 +75,13 @@ impl fmt::Display for Provenance {
         match self {
             Provenance::RuleBased => f.write_str("rule-based"),
             Provenance::Given => f.write_str("given"),
+            Provenance::Search => f.write_str("search"),
             Provenance::Llm { model } => write!(f, "llm:{model}"),
         }
     }
 }
 
-/// The inverse of `Display`: `rule-based`, `given`, or `llm:` followed by the model name
+/// The inverse of `Display`: `rule-based`, `given`, `search`, or `llm:` followed by the model name
 /// verbatim (everything after the first `:`, possibly empty, so that every
 /// [`Provenance`] round-trips).
 impl FromStr for Provenance {
@@ -86,13 +90,16 @@ impl FromStr for Provenance {
         match s {
             "rule-based" => Ok(Provenance::RuleBased),
             "given" => Ok(Provenance::Given),
+            "search" => Ok(Provenance::Search),
             _ => match s.strip_prefix("llm:") {
                 Some(model) => Ok(Provenance::Llm {
                     model: model.to_string(),
                 }),
                 None => Err(AgentError::config(
                     "provenance",
-                    format!("{s:?} is none of \"rule-based\", \"given\" and \"llm:<model>\""),
+                    format!(
+                        "{s:?} is none of \"rule-based\", \"given\", \"search\" and \"llm:<model>\""
+                    ),
                 )),
             },
         }
@@ -240,6 +247,34 @@ pub struct Advice {
     pub fallback: Option<String>,
     /// Usage of this call.
     pub usage: Usage,
+    /// The trial designs an advisor evaluated to decide (empty for advisors that do not
+    /// solve anything).
+    #[serde(default)]
+    pub probes: Vec<Probe>,
+}
+
+/// One trial design an advisor evaluated: the targets it solved with and what came out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    /// What was tried, in words (e.g. `α × 0.9`).
+    pub label: String,
+    /// The design targets solved with.
+    pub targets: s2c_adapt::DesignTargets,
+    /// The synthesis outcome.
+    pub synthesis: s2c_adapt::SynthesisStatus,
+    /// The certified level γ_c of the trial design (`None` without a design).
+    #[serde(with = "s2c_json::float_opt", default)]
+    pub gamma: Option<f64>,
+    /// Its violations of the original requirements.
+    pub violations: usize,
+    /// Σ r over them (docs/method.md §4).
+    #[serde(with = "s2c_json::float")]
+    pub excess_sum: f64,
+    /// Conic solves the trial took (re-solves included).
+    #[serde(default)]
+    pub lmi_solves: u32,
+    /// Whether this trial was the one chosen.
+    pub chosen: bool,
 }
 
 /// The author of a chat message.
@@ -350,13 +385,17 @@ mod tests {
         let all = vec![
             Provenance::RuleBased,
             Provenance::Given,
+            Provenance::Search,
             Provenance::Llm {
                 model: "gpt-5-mini".into(),
             },
         ];
         for p in &all {
             match p {
-                Provenance::RuleBased | Provenance::Given | Provenance::Llm { .. } => {}
+                Provenance::RuleBased
+                | Provenance::Given
+                | Provenance::Search
+                | Provenance::Llm { .. } => {}
             }
         }
         all

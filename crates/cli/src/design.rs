@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
-//!            [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
+//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
 //! ```
 //!
 //! Exit codes: 0 requirements met (and certified), 3 best effort, 1 failed, 2 bad input.
@@ -10,7 +10,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use s2c::{controller_artifact, DesignReport, Designer, Outcome};
+use s2c::agent::DesignAdvisor;
+use s2c::{
+    controller_artifact, DesignReport, Designer, DesignerOptions, Outcome, SearchAdvisor,
+    SearchOptions,
+};
 
 use crate::error::CliError;
 use crate::input::PlantSource;
@@ -31,6 +35,14 @@ pub struct DesignArgs {
     /// anthropic:MODEL, ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
     #[arg(long, value_name = "SPEC", default_value = "none")]
     llm: String,
+    /// Who adapts the design targets: search (solves LMIs to choose each step), rules (the
+    /// paper's rule-based AdaptAgent), llm (the --llm model, falling back to the rules), or
+    /// auto: llm when --llm is set, else search.
+    #[arg(long, value_name = "NAME", default_value = "auto")]
+    advisor: String,
+    /// The most trial designs the search advisor solves per iteration (1..=1000).
+    #[arg(long = "search-budget", value_name = "N", default_value_t = 16)]
+    search_budget: usize,
     /// N_max, the number of syntheses at most.
     #[arg(long = "max-iter", value_name = "N", default_value_t = 10)]
     max_iter: u32,
@@ -62,13 +74,36 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     };
     let interpreter = s2c::agent::interpreter_from_spec(&args.llm)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
-    let advisor = s2c::agent::advisor_from_spec(&args.llm)
+    let llm = s2c::agent::advisor_from_spec(&args.llm)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
+    let advisor: Box<dyn DesignAdvisor> = match args.advisor.as_str() {
+        "auto" if args.llm != "none" => llm,
+        "llm" => llm,
+        "auto" | "search" => {
+            let options = SearchOptions {
+                designer: DesignerOptions {
+                    gamma_floor: !args.no_floor,
+                    ..DesignerOptions::default()
+                },
+                max_probes: args.search_budget,
+            };
+            Box::new(
+                SearchAdvisor::new(plant.clone(), options)
+                    .map_err(|e| CliError::Usage(format!("--search-budget: {e}")))?,
+            )
+        }
+        "rules" => Box::new(s2c::agent::HeuristicAdvisor::default()),
+        other => {
+            return Err(CliError::Usage(format!(
+                "--advisor: {other:?} is none of auto, search, rules, llm"
+            )))
+        }
+    };
     let designer = Designer::builder()
         .plant(plant)
         .requirements_text(args.spec.clone())
         .interpreter(interpreter)
-        .advisor(advisor)
+        .boxed_advisor(advisor)
         .max_iterations(args.max_iter)
         .gamma_floor(!args.no_floor)
         .observer(|it| eprintln!("{}", progress_line(it)))
@@ -134,7 +169,7 @@ fn summary(r: &DesignReport) -> String {
     ));
     for q in &r.requirements_met {
         s.push_str(&format!(
-            "  {:<16} target {:<10} slack {:<8} measured {:<12} {}\n",
+            "  {:<16} target {:<10} slack {:<8} measured {:<12} certified {:<12} {}\n",
             q.requirement.name(),
             q.target,
             q.slack,
@@ -143,7 +178,15 @@ fn summary(r: &DesignReport) -> String {
             } else {
                 "∞".into()
             },
-            if q.met { "met" } else { "NOT met" }
+            q.certified_bound.map_or("none".to_string(), |b| {
+                let rel = if q.requirement.is_lower_bound() { "≥" } else { "≤" };
+                format!("{rel} {b:.4}")
+            }),
+            if q.met() {
+                q.verdict.to_string()
+            } else {
+                "NOT met".to_string()
+            }
         ));
     }
     if let Some(c) = &r.controller {

@@ -50,16 +50,17 @@
 use std::time::Instant;
 
 use s2c_adapt::{
-    apply, apply_with_floor, check, DesignMemory, DesignRecord, DesignTargets, Measurements,
-    Requirements, StopReason, SynthesisStatus,
+    apply, apply_with_floor, check, judge, CertifiedBounds, DesignMemory, DesignRecord,
+    DesignTargets, Judgement, Measurements, RequirementKind, Requirements, StopReason,
+    SynthesisStatus, Verdict,
 };
 use s2c_agent::{
     AdviceRequest, DesignAdvisor, HeuristicAdvisor, PlantSummary, Provenance, RuleBasedInterpreter,
     SpecInterpreter, Usage,
 };
 use s2c_lmi::{
-    hinf_state_feedback, HinfConstraints, HinfOptions, SolveStatus, StateFeedbackDesign, Synthesis,
-    SynthesisSettings,
+    hinf_state_feedback, AnalysisOptions, HinfConstraints, HinfOptions, SolveStatus,
+    StateFeedbackDesign, Synthesis, SynthesisSettings,
 };
 use s2c_lti::Plant;
 use s2c_verify::{HinfNormOptions, MonteCarloOptions, MonteCarloReport};
@@ -68,9 +69,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{DesignError, Result};
 use crate::report::{
     ControllerGain, DesignReport, Failure, GuardrailDecision, IterationRecord, OutcomeReason,
-    PlantInfo, Pole, RequirementStatus, RequirementsInfo, StageTimes, SynthesisNote, TargetsUsed,
+    PlantInfo, Pole, RequirementsInfo, StageTimes, SynthesisNote, TargetsUsed,
 };
-use crate::verification::{verify_design, VerificationReport, VerifyOptions};
+use crate::verification::{certify_gain, verify_design, VerificationReport, VerifyOptions};
 
 /// How the loop runs; `Default` is the paper's setting. What each synthesis solves is set
 /// by the design targets, never here (module docs).
@@ -93,6 +94,8 @@ pub struct DesignerOptions {
     pub resolve_without_gamma_bound: bool,
     /// How each synthesis is solved (margins, re-solves, the conic solver).
     pub synthesis: SynthesisSettings,
+    /// How the delivered gain's own certificates are computed (docs/method.md §5a).
+    pub analysis: AnalysisOptions,
 }
 
 impl Default for DesignerOptions {
@@ -104,6 +107,7 @@ impl Default for DesignerOptions {
             monte_carlo: MonteCarloOptions::default(),
             hinf: HinfNormOptions::default(),
             synthesis: SynthesisSettings::default(),
+            analysis: AnalysisOptions::default(),
         }
     }
 }
@@ -122,6 +126,7 @@ impl DesignerOptions {
                 reason: "must be between 1 and 1000",
             });
         }
+        self.analysis.validate()?;
         Ok(())
     }
 }
@@ -190,6 +195,13 @@ impl DesignerBuilder {
     #[must_use]
     pub fn advisor(mut self, advisor: impl DesignAdvisor + 'static) -> Self {
         self.advisor = Some(Box::new(advisor));
+        self
+    }
+
+    /// The Adapt role, already boxed (e.g. chosen at run time).
+    #[must_use]
+    pub fn boxed_advisor(mut self, advisor: Box<dyn DesignAdvisor>) -> Self {
+        self.advisor = Some(advisor);
         self
     }
 
@@ -290,9 +302,9 @@ pub struct Designer {
 }
 
 /// A design with its verification, kept per iteration for the final choice.
-struct Verified {
-    design: StateFeedbackDesign,
-    report: VerificationReport,
+pub(crate) struct Verified {
+    pub(crate) design: StateFeedbackDesign,
+    pub(crate) report: VerificationReport,
 }
 
 /// What the loop carries from one iteration to the next.
@@ -312,16 +324,18 @@ enum Step {
 }
 
 /// The outcome of one synthesis step.
-struct Synthesised {
-    synthesis: s2c_lmi::Result<Synthesis>,
-    note: Option<SynthesisNote>,
+pub(crate) struct Synthesised {
+    pub(crate) synthesis: s2c_lmi::Result<Synthesis>,
+    pub(crate) note: Option<SynthesisNote>,
+    /// Conic solves made (a re-solve without the γ bound, refinements, re-centrings).
+    pub(crate) solves: u32,
 }
 
 /// The outcome of one measurement step.
-struct Measured {
-    status: SynthesisStatus,
-    failure: Option<Failure>,
-    verified: Option<Verified>,
+pub(crate) struct Measured {
+    pub(crate) status: SynthesisStatus,
+    pub(crate) failure: Option<Failure>,
+    pub(crate) verified: Option<Verified>,
 }
 
 impl Designer {
@@ -416,7 +430,11 @@ impl Designer {
         state: &mut LoopState,
     ) -> Result<Step> {
         let t = Instant::now();
-        let Synthesised { synthesis, note } = self.synthesise(&state.targets);
+        let Synthesised {
+            synthesis,
+            note,
+            solves,
+        } = synthesise(&self.plant, &self.options, &state.targets);
         let synthesis_seconds = t.elapsed().as_secs_f64();
         state.timing.synthesis += synthesis_seconds;
 
@@ -425,7 +443,7 @@ impl Designer {
             status,
             failure,
             verified,
-        } = self.measure(synthesis, requirements);
+        } = measure(&self.plant, &self.options, synthesis, requirements);
         let verification_seconds = t.elapsed().as_secs_f64();
         state.timing.verification += verification_seconds;
 
@@ -447,6 +465,7 @@ impl Designer {
         row.note = note;
         row.synthesis_seconds = synthesis_seconds;
         row.verification_seconds = verification_seconds;
+        row.lmi_solves = solves;
         row.violations = violations.clone();
         state.designs.push(verified);
 
@@ -467,89 +486,6 @@ impl Designer {
         }
         state.rows.push(row);
         Ok(step)
-    }
-
-    /// Solv: the LMI with the targets' constraints and the caller's settings, re-solved
-    /// without γ ≤ γ_target when that bound alone makes it infeasible (an option).
-    fn synthesise(&self, targets: &DesignTargets) -> Synthesised {
-        let opts = HinfOptions {
-            constraints: constraints_of(targets),
-            settings: self.options.synthesis.clone(),
-        };
-        let synthesis = hinf_state_feedback(&self.plant, &opts);
-        if let (true, Ok(Synthesis::NoDesign(info)), Some(g)) = (
-            self.options.resolve_without_gamma_bound,
-            &synthesis,
-            opts.constraints.gamma_max,
-        ) {
-            if info.status == SolveStatus::PrimalInfeasible {
-                // γ_target is a design target: when no γ ≤ γ_target exists in this
-                // decay region, the best γ there still gives a design to measure.
-                let mut free = opts.clone();
-                free.constraints.gamma_max = None;
-                let retry = hinf_state_feedback(&self.plant, &free);
-                if let Ok(Synthesis::Design(d)) = &retry {
-                    let note = SynthesisNote::ResolvedWithoutGammaBound {
-                        gamma_target: g,
-                        gamma: d.gamma,
-                    };
-                    return Synthesised {
-                        synthesis: retry,
-                        note: Some(note),
-                    };
-                }
-            }
-        }
-        Synthesised {
-            synthesis,
-            note: None,
-        }
-    }
-
-    /// Tester: the independent verification of a design (or why there is none).
-    fn measure(
-        &self,
-        synthesis: s2c_lmi::Result<Synthesis>,
-        requirements: &Requirements,
-    ) -> Measured {
-        let verify_opts = VerifyOptions {
-            hinf: self.options.hinf,
-            monte_carlo: self.options.monte_carlo,
-            settling_requirement: requirements.settling_time().map(|r| r.target()),
-        };
-        match synthesis {
-            Err(e) => Measured {
-                status: SynthesisStatus::Failed,
-                failure: Some(Failure::Synthesis {
-                    message: e.to_string(),
-                }),
-                verified: None,
-            },
-            Ok(Synthesis::NoDesign(info)) => Measured {
-                status: status_of(info.status),
-                failure: Some(Failure::Solver {
-                    status: info.status,
-                }),
-                verified: None,
-            },
-            Ok(Synthesis::Design(design)) => {
-                let status = status_of(design.solve.status);
-                match verify_design(&self.plant, &design, &verify_opts) {
-                    Ok(report) => Measured {
-                        status,
-                        failure: None,
-                        verified: Some(Verified { design, report }),
-                    },
-                    Err(e) => Measured {
-                        status: SynthesisStatus::Failed,
-                        failure: Some(Failure::Verification {
-                            message: e.to_string(),
-                        }),
-                        verified: None,
-                    },
-                }
-            }
-        }
     }
 
     /// Adapt: the advisor's proposal (the deterministic one when it fails), through the
@@ -585,6 +521,8 @@ impl Designer {
         row.proposer = Some(advice.proposer.clone());
         row.fallback = advice.fallback.clone();
         row.rationale = Some(advice.proposal.rationale.clone());
+        row.lmi_solves += advice.probes.iter().map(|p| p.lmi_solves).sum::<u32>();
+        row.probes = advice.probes;
         if let Some(stop) = advice.proposal.stop {
             row.stop = Some(stop);
             return Ok(Step::Stop);
@@ -642,29 +580,32 @@ impl Designer {
             _ => memory.best().filter(|r| r.has_design()),
         };
         let chosen_iteration = chosen.map(|r| r.iteration);
-        let chosen_design = chosen_iteration.and_then(|i| designs[i as usize].as_ref());
-        let outcome_reason = classify(
-            chosen,
-            chosen_design.map(|v| &v.report),
-            !plant.time().is_continuous(),
-            rows.len(),
-        );
-        let requirements_met = chosen.map_or_else(Vec::new, |rec| {
-            requirements
-                .requirements
-                .iter()
-                .map(|q| {
-                    let measured = rec.measurements.value_of(q.kind());
-                    RequirementStatus {
-                        requirement: q.kind(),
-                        target: q.target(),
-                        slack: q.slack(),
-                        measured,
-                        met: q.excess(measured) <= 0.0,
-                    }
-                })
-                .collect()
-        });
+        let mut designs = designs;
+        let chosen_design = match chosen_iteration {
+            Some(i) => match designs[i as usize].as_mut() {
+                Some(v) => {
+                    // Certificates for the delivered gain itself (docs/method.md §5a).
+                    certify_gain(plant, &v.design, &mut v.report, &self.options.analysis)?;
+                    Some(&*v)
+                }
+                None => None,
+            },
+            None => None,
+        };
+        let lmi_solves = rows.iter().map(|r| r.lmi_solves).sum();
+        let requirements_met = match (chosen, chosen_design) {
+            (Some(rec), Some(v)) => judge(
+                &requirements.requirements,
+                &rec.measurements,
+                &v.report.bounds,
+            ),
+            (Some(rec), None) => judge(
+                &requirements.requirements,
+                &rec.measurements,
+                &CertifiedBounds::default(),
+            ),
+            _ => Vec::new(),
+        };
         let (controller, verification, poles) = match chosen_design {
             Some(v) => (
                 Some(ControllerGain::of(&v.design)),
@@ -673,7 +614,15 @@ impl Designer {
             ),
             None => (None, None, Vec::new()),
         };
+        let outcome_reason = classify(
+            chosen,
+            chosen_design.map(|v| &v.report),
+            &requirements_met,
+            !plant.time().is_continuous(),
+            rows.len(),
+        );
         Ok(DesignReport {
+            lmi_solves,
             schema_version: s2c_json::SCHEMA_VERSION,
             version: env!("CARGO_PKG_VERSION").to_string(),
             plant: plant_info(plant, summary),
@@ -701,6 +650,7 @@ impl Designer {
 fn classify(
     chosen: Option<&DesignRecord>,
     verification: Option<&VerificationReport>,
+    judged: &[Judgement],
     discrete: bool,
     iterations: usize,
 ) -> OutcomeReason {
@@ -710,20 +660,34 @@ fn classify(
     if rec.measurements.is_unstable() {
         return OutcomeReason::NoStabilisingDesign { iterations };
     }
-    let certificate_holds = v.certified || (discrete && v.certified_image);
-    match (rec.violations.is_empty(), certificate_holds) {
-        (true, true) => OutcomeReason::Met {
-            iteration: rec.iteration,
-            tustin_image_only: discrete,
-        },
-        (true, false) => OutcomeReason::CertificateFailed {
-            iteration: rec.iteration,
-            reason: v.certificate.reason.clone().unwrap_or_default(),
-        },
-        (false, _) => OutcomeReason::BestEffort {
+    if !rec.violations.is_empty() {
+        return OutcomeReason::BestEffort {
             iteration: rec.iteration,
             violated: rec.violations.iter().map(|v| v.metric).collect(),
-        },
+        };
+    }
+    // `met` needs H∞ and decay certified for this gain (docs/method.md §5a).
+    let uncertified: Vec<RequirementKind> = judged
+        .iter()
+        .filter(|j| {
+            matches!(
+                j.requirement,
+                RequirementKind::HInfinityNorm | RequirementKind::DecayRate
+            ) && j.verdict != Verdict::MetCertified
+        })
+        .map(|j| j.requirement)
+        .collect();
+    if uncertified.is_empty() {
+        OutcomeReason::Met {
+            iteration: rec.iteration,
+            tustin_image_only: discrete && !v.certified,
+        }
+    } else {
+        OutcomeReason::NotCertified {
+            iteration: rec.iteration,
+            requirements: uncertified,
+            reason: v.certificate.reason.clone().unwrap_or_default(),
+        }
     }
 }
 
@@ -836,6 +800,8 @@ fn iteration_row(
         stop: None,
         synthesis_seconds: 0.0,
         verification_seconds: 0.0,
+        lmi_solves: 0,
+        probes: Vec::new(),
     }
 }
 
@@ -887,4 +853,105 @@ pub(crate) fn closed_loop_poles(plant: &Plant, d: &StateFeedbackDesign) -> Resul
         .collect();
     p.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
     Ok(p)
+}
+
+/// Solv: the LMI with the targets' constraints and the caller's settings, re-solved
+/// without γ ≤ γ_target when that bound alone makes it infeasible (an option).
+pub(crate) fn synthesise(
+    plant: &Plant,
+    options: &DesignerOptions,
+    targets: &DesignTargets,
+) -> Synthesised {
+    let opts = HinfOptions {
+        constraints: constraints_of(targets),
+        settings: options.synthesis.clone(),
+    };
+    let synthesis = hinf_state_feedback(plant, &opts);
+    let mut solves = solves_of(&synthesis);
+    if let (true, Ok(Synthesis::NoDesign(info)), Some(g)) = (
+        options.resolve_without_gamma_bound,
+        &synthesis,
+        opts.constraints.gamma_max,
+    ) {
+        if info.status == SolveStatus::PrimalInfeasible {
+            // γ_target is a design target: when no γ ≤ γ_target exists in this
+            // decay region, the best γ there still gives a design to measure.
+            let mut free = opts.clone();
+            free.constraints.gamma_max = None;
+            let retry = hinf_state_feedback(plant, &free);
+            solves += solves_of(&retry);
+            if let Ok(Synthesis::Design(d)) = &retry {
+                let note = SynthesisNote::ResolvedWithoutGammaBound {
+                    gamma_target: g,
+                    gamma: d.gamma,
+                };
+                return Synthesised {
+                    synthesis: retry,
+                    note: Some(note),
+                    solves,
+                };
+            }
+        }
+    }
+    Synthesised {
+        synthesis,
+        note: None,
+        solves,
+    }
+}
+
+/// Conic solves behind one call of `hinf_state_feedback`.
+fn solves_of(s: &s2c_lmi::Result<Synthesis>) -> u32 {
+    match s {
+        Ok(Synthesis::Design(d)) => 1 + d.refinements + d.recentrings,
+        Ok(Synthesis::NoDesign(_)) => 1,
+        Err(_) => 0,
+    }
+}
+
+/// Tester: the independent verification of a design (or why there is none).
+pub(crate) fn measure(
+    plant: &Plant,
+    options: &DesignerOptions,
+    synthesis: s2c_lmi::Result<Synthesis>,
+    requirements: &Requirements,
+) -> Measured {
+    let verify_opts = VerifyOptions {
+        hinf: options.hinf,
+        monte_carlo: options.monte_carlo,
+        settling_requirement: requirements.settling_time().map(|r| r.target()),
+    };
+    match synthesis {
+        Err(e) => Measured {
+            status: SynthesisStatus::Failed,
+            failure: Some(Failure::Synthesis {
+                message: e.to_string(),
+            }),
+            verified: None,
+        },
+        Ok(Synthesis::NoDesign(info)) => Measured {
+            status: status_of(info.status),
+            failure: Some(Failure::Solver {
+                status: info.status,
+            }),
+            verified: None,
+        },
+        Ok(Synthesis::Design(design)) => {
+            let status = status_of(design.solve.status);
+            match verify_design(plant, &design, &verify_opts) {
+                Ok(report) => Measured {
+                    status,
+                    failure: None,
+                    verified: Some(Verified { design, report }),
+                },
+                Err(e) => Measured {
+                    status: SynthesisStatus::Failed,
+                    failure: Some(Failure::Verification {
+                        message: e.to_string(),
+                    }),
+                    verified: None,
+                },
+            }
+        }
+    }
 }

@@ -36,13 +36,18 @@ pub mod designer;
 pub mod error;
 mod markdown;
 pub mod report;
+pub mod search;
 pub mod verification;
 
 pub use artifact::{artifact_from_design, controller_artifact};
 pub use designer::{Designer, DesignerBuilder, DesignerOptions, Observer};
 pub use error::{DesignError, Result};
 pub use report::{DesignReport, IterationRecord, Outcome};
-pub use verification::{verify_design, DiscreteLoopReport, VerificationReport, VerifyOptions};
+pub use search::{SearchAdvisor, SearchOptions};
+pub use verification::{
+    certify_gain, verify_design, DiscreteLoopReport, GainCertificates, VerificationReport,
+    VerifyOptions,
+};
 
 /// The paper's NN1 requirement sentence (appendix "NN1 Showcase", "Natural Language
 /// Requirements"), the reference input of the quick start.

@@ -162,17 +162,29 @@ impl DesignReport {
         let _ = writeln!(s, "\n## Outcome: {}\n", self.outcome.as_str());
         let _ = writeln!(s, "{}\n", self.outcome_reason);
         if !self.requirements_met.is_empty() {
-            let _ = writeln!(s, "| requirement | target | slack | measured | met |");
-            let _ = writeln!(s, "|---|---|---|---|---|");
+            let _ = writeln!(
+                s,
+                "| requirement | target | slack | measured | certified bound | verdict |"
+            );
+            let _ = writeln!(s, "|---|---|---|---|---|---|");
             for q in &self.requirements_met {
+                let verdict = if q.met() {
+                    q.verdict.to_string()
+                } else {
+                    format!("**{}**", q.verdict)
+                };
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {} | {} | {} |",
+                    "| {} | {} | {} | {} | {} | {} |",
                     q.requirement.name(),
                     sig4(q.target),
                     sig4(q.slack),
                     num(Some(q.measured)),
-                    if q.met { "yes" } else { "**no**" }
+                    q.certified_bound.map_or("none".to_string(), |b| {
+                        let rel = if q.requirement.is_lower_bound() { "≥" } else { "≤" };
+                        format!("{rel} {}", sig4(b))
+                    }),
+                    verdict
                 );
             }
         }

@@ -9,12 +9,12 @@
 //! - docs/method.md §3 (what a discrete design certifies), §4 (verification), §5 (the loop).
 //! - S2C paper (`s2c-paper.tex`), Appendix "NN1 Showcase", table of iterations.
 
-use s2c_adapt::{Clamped, Metric, Rejected};
+use s2c_adapt::{Clamped, Judgement, Metric, Rejected};
 use s2c_adapt::{
     DesignTargets, Relaxation, RequirementKind, Requirements, StopReason, SynthesisStatus,
     TargetChange, Violation,
 };
-use s2c_agent::{Provenance, Usage};
+use s2c_agent::{Probe, Provenance, Usage};
 use s2c_lmi::{SolveStatus, StateFeedbackDesign};
 use serde::{Deserialize, Serialize};
 
@@ -190,24 +190,14 @@ pub struct IterationRecord {
     /// Wall time of verification, s.
     #[serde(with = "s2c_json::float")]
     pub verification_seconds: f64,
-}
-
-/// Whether one original requirement is met by the delivered design.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RequirementStatus {
-    /// Which requirement.
-    pub requirement: RequirementKind,
-    /// The user's target.
-    #[serde(with = "s2c_json::float")]
-    pub target: f64,
-    /// The user's slack.
-    #[serde(with = "s2c_json::float")]
-    pub slack: f64,
-    /// What the delivered design measures (∞ for a trial that never settled).
-    #[serde(with = "s2c_json::float")]
-    pub measured: f64,
-    /// Met within the slack.
-    pub met: bool,
+    /// Conic solves of this iteration: its synthesis (re-solves included) and every
+    /// probe of the advisor.
+    #[serde(default)]
+    pub lmi_solves: u32,
+    /// The trial designs the advisor evaluated to choose the next targets (the search
+    /// advisor's; empty for the rule-based and LLM advisors).
+    #[serde(default)]
+    pub probes: Vec<Probe>,
 }
 
 /// The delivered gain.
@@ -270,8 +260,13 @@ pub struct DesignReport {
     pub outcome_reason: OutcomeReason,
     /// The iteration whose design is delivered.
     pub chosen_iteration: Option<u32>,
-    /// Each original requirement against the delivered design.
-    pub requirements_met: Vec<RequirementStatus>,
+    /// Conic solves over the whole run (iterations, re-solves and probes); the paper's
+    /// iteration count is `iterations.len()`.
+    #[serde(default)]
+    pub lmi_solves: u32,
+    /// Each original requirement judged on the delivered design: target, slack, measured
+    /// value, certified bound and verdict (docs/method.md §5a).
+    pub requirements_met: Vec<Judgement>,
     /// Every relaxation of a requirement, with old and new values. The checks above
     /// are always against the original values.
     pub relaxations: Vec<Relaxation>,
@@ -398,11 +393,14 @@ pub enum OutcomeReason {
         /// is verified, docs/method.md §3).
         tustin_image_only: bool,
     },
-    /// The iteration meets the requirements but its certificate check failed.
-    CertificateFailed {
+    /// The iteration meets every requirement by measurement, but the H∞ or decay
+    /// requirement is not certified for its gain (docs/method.md §5a).
+    NotCertified {
         /// The delivered iteration.
         iteration: u32,
-        /// The check's reason.
+        /// The requirements met by measurement only.
+        requirements: Vec<RequirementKind>,
+        /// The certificate check's reason, if it failed.
         reason: String,
     },
     /// No iteration met every requirement; the best design in memory is delivered.
@@ -429,7 +427,7 @@ impl OutcomeReason {
     pub fn outcome(&self) -> Outcome {
         match self {
             OutcomeReason::Met { .. } => Outcome::Met,
-            OutcomeReason::CertificateFailed { .. } | OutcomeReason::BestEffort { .. } => {
+            OutcomeReason::NotCertified { .. } | OutcomeReason::BestEffort { .. } => {
                 Outcome::BestEffort
             }
             OutcomeReason::NoStabilisingDesign { .. } | OutcomeReason::NoDesign { .. } => {
@@ -454,10 +452,22 @@ impl std::fmt::Display for OutcomeReason {
                     "its certificate check passed"
                 }
             ),
-            OutcomeReason::CertificateFailed { iteration, reason } => write!(
-                f,
-                "iteration {iteration} meets the requirements but its certificate check failed: {reason}"
-            ),
+            OutcomeReason::NotCertified {
+                iteration,
+                requirements,
+                reason,
+            } => {
+                let names: Vec<&str> = requirements.iter().map(|k| k.name()).collect();
+                write!(
+                    f,
+                    "iteration {iteration} meets every requirement by measurement, but {} is not certified for its gain",
+                    names.join(" and ")
+                )?;
+                if !reason.is_empty() {
+                    write!(f, " ({reason})")?;
+                }
+                Ok(())
+            }
             OutcomeReason::BestEffort {
                 iteration,
                 violated,

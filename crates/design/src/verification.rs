@@ -21,7 +21,11 @@
 //! # References
 //! - docs/method.md §3–§4 of this project.
 
-use s2c_lmi::{check_certificate, Certificate, StateFeedbackDesign};
+use s2c_adapt::CertifiedBounds;
+use s2c_lmi::{
+    check_certificate, decay_certificate, hinf_certificate, min_envelope, settling_envelope,
+    AnalysisOptions, Certificate, DecayCertificate, Envelope, HinfCertificate, StateFeedbackDesign,
+};
 use s2c_lti::{Plant, TimeDomain};
 use s2c_verify::{
     h2_norm, hinf_norm, monte_carlo, HinfNormOptions, MonteCarloOptions, MonteCarloReport,
@@ -117,6 +121,156 @@ pub struct VerificationReport {
     pub certified: bool,
     /// The discrete plant's own loop, for designs made through Tustin.
     pub discrete: Option<DiscreteLoopReport>,
+    /// What is certified about the delivered loop, requirement by requirement
+    /// (docs/method.md §5a): from the synthesis certificate ([`certified_bounds`]) and,
+    /// once [`certify_gain`] has run, the tighter of it and the fixed-gain certificates.
+    #[serde(default)]
+    pub bounds: CertifiedBounds,
+    /// The certificates for the gain itself (analysis BRL, Lyapunov decay, envelopes);
+    /// `None` until [`certify_gain`] runs (the loop runs it on the delivered design).
+    #[serde(default)]
+    pub gain_certificates: Option<GainCertificates>,
+}
+
+/// Certificates for one fixed gain K on the loop it delivers (the discrete loop of K_d
+/// for a discrete plant), docs/method.md §5a:
+///
+/// ```text
+/// H∞        ‖T_zw‖∞ ≤ γ_a          analysis BRL in X alone, re-checked by Cholesky
+/// decay     Re λ(A_cl) < −α_c       P ≻ 0, (A_cl + α_c I)ᵀP + P(A_cl + α_c I) ≺ 0
+/// overshoot ≤ √κ*(0) − 1            the smallest envelope κ at α = 0
+/// settling  ≤ (ln 50 + ½ ln κ*(α))/α, minimised over α, on the Monte Carlo grid
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct GainCertificates {
+    /// The analysis BRL certificate (level γ_a).
+    pub hinf: HinfCertificate,
+    /// The Lyapunov decay certificate, at α_c = 0.999 × the loop's decay rate (0.99 × when
+    /// that fails).
+    pub decay: DecayCertificate,
+    /// The envelope at α = 0 (overshoot bound).
+    pub overshoot: Envelope,
+    /// The settling-optimal envelope.
+    pub settling: Envelope,
+}
+
+/// Computes the [`GainCertificates`] of a verified design and tightens its `bounds` with
+/// them (each bound is the better of the synthesis one and the fixed-gain one; both are
+/// valid certificates for the same K).
+///
+/// # Errors
+/// [`crate::DesignError::Lmi`] for malformed data (a non-finite loop); a certificate that
+/// cannot be found is reported absent, never as an error.
+pub fn certify_gain(
+    plant: &Plant,
+    design: &StateFeedbackDesign,
+    report: &mut VerificationReport,
+    opts: &AnalysisOptions,
+) -> Result<()> {
+    let (cl, hinf, decay, dt) = match (&design.discrete, &report.discrete) {
+        (Some(g), Some(d)) => (
+            plant.closed_loop(g.k_d.as_ref())?,
+            d.hinf_tzw,
+            d.decay_rate,
+            d.monte_carlo.dt,
+        ),
+        _ => (
+            design.synthesis_plant.closed_loop(design.k.as_ref())?,
+            report.hinf_tzw,
+            report.decay_rate,
+            report.monte_carlo.dt,
+        ),
+    };
+    let hint = hinf.is_finite().then_some(hinf);
+    let hinf_cert = hinf_certificate(&cl, hint, opts)?;
+    let a = cl.a();
+    let time = cl.time();
+    let rate = if decay.is_finite() && decay > 0.0 {
+        decay
+    } else {
+        0.0
+    };
+    let mut decay_cert = decay_certificate(a, time, 0.999 * rate, opts)?;
+    if !decay_cert.certified && rate > 0.0 {
+        decay_cert = decay_certificate(a, time, 0.99 * rate, opts)?;
+    }
+    let overshoot = min_envelope(a, time, 0.0, opts)?;
+    let settling = settling_envelope(a, time, opts)?;
+    let fixed = CertifiedBounds {
+        hinf: hinf_cert.gamma_a,
+        decay_rate: (decay_cert.certified && rate > 0.0).then_some(decay_cert.alpha),
+        overshoot: overshoot.overshoot_bound(),
+        settling_time: settling.settling_bound(Some(dt)),
+    };
+    let b = &mut report.bounds;
+    let lower = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, y) => x.or(y),
+    };
+    let higher = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    };
+    b.hinf = lower(b.hinf, fixed.hinf);
+    b.decay_rate = higher(b.decay_rate, fixed.decay_rate);
+    b.overshoot = lower(b.overshoot, fixed.overshoot);
+    b.settling_time = lower(b.settling_time, fixed.settling_time);
+    report.gain_certificates = Some(GainCertificates {
+        hinf: hinf_cert,
+        decay: decay_cert,
+        overshoot,
+        settling,
+    });
+    Ok(())
+}
+
+/// The certified bounds of a verified design's loop (the discrete loop for a discrete
+/// plant), from the certificates that passed their re-check:
+///
+/// ```text
+/// H∞        ‖T_zw‖∞ ≤ γ_c                                  synthesis LMI at (X, Y)
+/// decay     Re λ ≤ −α                                      its decay region
+/// overshoot max ‖x(t)‖/‖x(0)‖ − 1 ≤ √κ − 1,  κ = cond(X)   V = xᵀX⁻¹x never increases
+/// settling  T_s ≤ ⌈(ln 50 + ½ ln κ)/α / dt⌉ dt              ‖x(t)‖ ≤ √κ e^(−αt) ‖x(0)‖
+/// ```
+///
+/// The settling bound is rounded up to the Monte Carlo grid dt, because the measured
+/// settling time is a sample time (docs/method.md §4): every sample at or after the
+/// bound is inside the 2 % band, so no trial can measure more. A discrete plant designed
+/// through Tustin has none of these for its own loop (the certificate covers the image).
+pub fn certified_bounds(
+    certificate: &Certificate,
+    certified_decay_rate: Option<f64>,
+    discrete_plant: bool,
+    dt: f64,
+) -> CertifiedBounds {
+    if discrete_plant || !certificate.certified {
+        return CertifiedBounds::default();
+    }
+    let kappa = (certificate.lmi_checks_passed && certificate.x_min_eig > 0.0)
+        .then(|| certificate.x_max_eig / certificate.x_min_eig);
+    CertifiedBounds {
+        hinf: certificate.gamma_certified,
+        decay_rate: certified_decay_rate,
+        overshoot: certificate.overshoot_bound(),
+        settling_time: match (kappa, certified_decay_rate) {
+            (Some(k), Some(a)) if a > 0.0 => Some(settling_bound(k, a, dt)),
+            _ => None,
+        },
+    }
+}
+
+/// `⌈(ln 50 + ½ ln κ)/α / dt⌉ dt`: the time the envelope √κ e^(−αt) falls to 2 %, on the
+/// sample grid (see [`certified_bounds`]).
+pub fn settling_bound(kappa: f64, alpha: f64, dt: f64) -> f64 {
+    let t = (50f64.ln() + 0.5 * kappa.max(1.0).ln()) / alpha;
+    if dt > 0.0 && dt.is_finite() {
+        // A relative 1e-12 keeps an exact multiple from rounding up one sample.
+        (t / dt * (1.0 - 1e-12)).ceil() * dt
+    } else {
+        t
+    }
 }
 
 /// Verifies a design: stability, the certificate with an independent H∞ norm, the
@@ -172,8 +326,16 @@ pub fn verify_design(
         (Some(alpha), Some(m)) if m < 0.0 && certificate.lmi_checks_passed => Some(alpha),
         _ => None,
     };
+    let bounds = certified_bounds(
+        &certificate,
+        certified_decay_rate,
+        discrete_plant,
+        monte_carlo_report.dt,
+    );
     Ok(VerificationReport {
         schema_version: s2c_json::SCHEMA_VERSION,
+        bounds,
+        gain_certificates: None,
         certified_decay_rate,
         stable: max_re_eig < 0.0,
         max_re_eig,

@@ -173,14 +173,14 @@ fn decay_violation_raises_alpha() {
 fn poor_disturbance_rejection_tightens_gamma() {
     let req = nn1_no_decay();
     let t = DesignTargets::from_requirements(&req);
-    // ‖H_cl‖∞ 30: r = (30 − 22)/20 = 0.4 → medium.
+    // ‖T_zw‖∞ 30: r = (30 − 22)/20 = 0.4 → medium.
     for i in ITERS {
         let o = run(
             &req,
             &t,
             &[],
             Measurements {
-                hinf_disturbance: 30.0,
+                hinf_tzw: 30.0,
                 ..good()
             },
             i,
@@ -199,7 +199,7 @@ fn poor_disturbance_rejection_tightens_gamma() {
         &t2,
         &[],
         Measurements {
-            hinf_disturbance: 30.0,
+            hinf_tzw: 30.0,
             ..good()
         },
         5,
@@ -316,7 +316,7 @@ fn focus_in_band_1_trade_off_later() {
     // Overshoot (high priority, critical) and H∞ (high, medium) and settling (medium, low).
     let m = Measurements {
         overshoot_worst: 0.5,
-        hinf_disturbance: 30.0,
+        hinf_tzw: 30.0,
         settling_time_worst: 18.6,
         ..good()
     };

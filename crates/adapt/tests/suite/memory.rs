@@ -1,6 +1,7 @@
 //! Design memory: capacity, ordering, and best() on constructed histories.
 
 use crate::common::*;
+use approx::assert_relative_eq;
 use s2c_adapt::*;
 
 fn v(metric: Metric) -> Violation {
@@ -99,4 +100,37 @@ fn capacity_order_and_helpers() {
     assert_eq!(m.consecutive_failures(), 2);
     assert!(same(m.last_feasible_gamma().unwrap(), 14.64));
     assert_eq!(memory(vec![failed(0)]).last_feasible_gamma(), None);
+}
+
+#[test]
+fn equal_counts_are_decided_by_the_severity_sum_before_gamma() {
+    // NN1 before the rule change (issue 14): iteration 0 with overshoot 95 % and γ 14.6
+    // was delivered over iteration 8 with 25 % and γ 18, both a single violation. The
+    // overshoot target is 0.1 with slack 0.05: r = (0.95 − 0.15)/0.1 = 8 and
+    // (0.25 − 0.15)/0.1 = 1.
+    let with_overshoot = |iteration: u32, gamma: f64, os: f64| {
+        DesignRecord::checked(
+            iteration,
+            DesignTargets::from_requirements(&nn1()),
+            Measurements {
+                gamma,
+                overshoot_worst: os,
+                ..good()
+            },
+            &nn1(),
+        )
+    };
+    let a = with_overshoot(0, 14.64, 0.95);
+    let b = with_overshoot(8, 18.0, 0.25);
+    assert_eq!(a.violations.len(), 1);
+    assert_relative_eq!(a.excess_sum(), 8.0, max_relative = 1e-12);
+    assert_relative_eq!(b.excess_sum(), 1.0, max_relative = 1e-12);
+    let m = memory(vec![a.clone(), b]);
+    assert_eq!(m.best().unwrap().iteration, 8);
+    // A NaN excess never wins over a number.
+    let mut nan = with_overshoot(9, 1.0, 0.5);
+    nan.violations[0].excess = f64::NAN;
+    assert!(nan.excess_sum().is_infinite());
+    let m = memory(vec![a, nan]);
+    assert_eq!(m.best().unwrap().iteration, 0);
 }

@@ -6,6 +6,7 @@
 //! which is the same double as the literal 0.1, 0.5 or 2.0.
 
 use crate::common::*;
+use approx::assert_relative_eq;
 use s2c_adapt::*;
 
 fn up(x: f64) -> f64 {
@@ -51,7 +52,7 @@ fn slack_is_a_tolerance() {
         check(
             &r,
             &Measurements {
-                hinf_disturbance: h,
+                hinf_tzw: h,
                 ..good()
             },
         )
@@ -73,7 +74,7 @@ fn slack_is_a_tolerance() {
     assert!(check(
         &d,
         &Measurements {
-            hinf_disturbance: 21.9,
+            hinf_tzw: 21.9,
             ..good()
         }
     )
@@ -81,7 +82,7 @@ fn slack_is_a_tolerance() {
     assert!(!check(
         &d,
         &Measurements {
-            hinf_disturbance: 22.1,
+            hinf_tzw: 22.1,
             ..good()
         }
     )
@@ -89,16 +90,78 @@ fn slack_is_a_tolerance() {
 }
 
 #[test]
-fn hinf_requirement_is_checked_on_the_disturbance_norm_not_gamma() {
-    let r = req(RequirementKind::HInfinityNorm, 10.0, 0.0);
-    // γ and ‖T_zw‖∞ far above the target, ‖H_cl‖∞ below: met.
+fn hinf_requirement_is_checked_on_tzw_and_the_paper_basis_on_hcl() {
+    // AC4's case (docs/results.md, issue 14): ‖T_zw‖∞ = 0.819 meets γ_req = 0.93 while the
+    // paper's ‖H_cl‖∞ = 1.758 does not.
+    let r = req(RequirementKind::HInfinityNorm, 0.93, 0.0);
     let m = Measurements {
-        gamma: 100.0,
-        hinf_tzw: 100.0,
+        gamma: 1.9,
+        hinf_tzw: 0.819,
+        hinf_disturbance: 1.758,
+        ..good()
+    };
+    assert!(check(&r, &m).is_empty(), "γ_c is not what is judged");
+    let paper = check_on(Basis::Paper, &r, &m);
+    assert_eq!(paper.len(), 1);
+    assert!(same(paper[0].measured, 1.758));
+    // The reverse (AC17's): ‖H_cl‖∞ below, ‖T_zw‖∞ far above γ_req.
+    let m = Measurements {
+        hinf_tzw: 18.8,
         hinf_disturbance: 9.0,
         ..good()
     };
-    assert!(check(&r, &m).is_empty());
+    let r = req(RequirementKind::HInfinityNorm, 9.3, 0.93);
+    assert!(check_on(Basis::Paper, &r, &m).is_empty());
+    let v = check(&r, &m);
+    assert_eq!(v.len(), 1);
+    // r = (18.8 − 10.23) / 9.3
+    assert_relative_eq!(v[0].excess, (18.8 - 10.23) / 9.3, max_relative = 1e-12);
+}
+
+#[test]
+fn judgement_is_certified_only_by_a_bound_within_target_and_slack() {
+    let r = Requirements::from_json(
+        r#"{"h_infinity_norm": {"target": 2.0, "slack": 0.1},
+            "decay_rate": {"target": 0.5, "slack": 0.0},
+            "settling_time": {"target": 10.0, "slack": 0.0},
+            "overshoot": {"target": 0.1, "slack": 0.0}}"#,
+    )
+    .unwrap();
+    let m = Measurements {
+        hinf_tzw: 2.05,
+        max_re_eig: -0.6,
+        settling_time_worst: 8.0,
+        overshoot_worst: 0.08,
+        ..good()
+    };
+    let bounds = CertifiedBounds {
+        hinf: Some(2.0500001),
+        decay_rate: Some(0.55),
+        settling_time: Some(12.0), // above T_req: measured only
+        overshoot: None,
+    };
+    let j = judge(&r, &m, &bounds);
+    let verdict = |k| j.iter().find(|q| q.requirement == k).unwrap().verdict;
+    assert_eq!(
+        verdict(RequirementKind::HInfinityNorm),
+        Verdict::MetCertified
+    );
+    assert_eq!(verdict(RequirementKind::DecayRate), Verdict::MetCertified);
+    assert_eq!(verdict(RequirementKind::SettlingTime), Verdict::MetMeasured);
+    assert_eq!(verdict(RequirementKind::Overshoot), Verdict::MetMeasured);
+    // A measurement over the requirement is "not met" whatever a bound says, and an
+    // unstable loop meets nothing.
+    let worse = Measurements {
+        overshoot_worst: 0.2,
+        ..m.clone()
+    };
+    let j = judge(&r, &worse, &bounds);
+    assert_eq!(j.iter().filter(|q| q.verdict == Verdict::NotMet).count(), 1);
+    let unstable = Measurements { stable: false, ..m };
+    assert!(judge(&r, &unstable, &bounds)
+        .iter()
+        .all(|q| q.verdict == Verdict::NotMet && q.certified_bound.is_none()));
+    assert_eq!(Verdict::MetCertified.to_string(), "met (certified)");
 }
 
 #[test]

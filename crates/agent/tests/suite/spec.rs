@@ -244,6 +244,7 @@ fn provenance_round_trips_through_json_for_every_variant() {
     let all = [
         (Provenance::RuleBased, "rule-based"),
         (Provenance::Given, "given"),
+        (Provenance::Search, "search"),
         (
             Provenance::Llm {
                 model: "gpt-5-mini".into(),
@@ -329,6 +330,7 @@ fn interpretation_and_advice_round_trip_through_json() {
         raw_reply: Some("{}".into()),
         fallback: None,
         usage: Usage::default(),
+        probes: Vec::new(),
     };
     let json = serde_json::to_value(&advice).unwrap();
     assert_eq!(json["proposer"], "llm:claude-sonnet-4-5");

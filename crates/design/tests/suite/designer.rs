@@ -66,18 +66,18 @@ fn nn1_paper_sentence_end_to_end() {
             .unwrap()
     };
     assert!(
-        status(RequirementKind::SettlingTime).met,
+        status(RequirementKind::SettlingTime).met(),
         "{:?}",
         report.requirements_met
     );
     assert!(
-        status(RequirementKind::DecayRate).met,
+        status(RequirementKind::DecayRate).met(),
         "{:?}",
         report.requirements_met
     );
     // Overshoot: met, or reported as a violation with its measured value.
     let os = status(RequirementKind::Overshoot);
-    if !os.met {
+    if !os.met() {
         assert!(os.measured.is_finite() && os.measured > 0.15);
         assert_eq!(report.outcome, Outcome::BestEffort);
     }
@@ -137,7 +137,7 @@ fn every_bundled_problem_runs_and_never_overclaims() {
             assert!(d.spectral_radius < 1.0);
         }
         if report.outcome == Outcome::Met {
-            assert!(report.requirements_met.iter().all(|s| s.met), "{name}");
+            assert!(report.requirements_met.iter().all(|s| s.met()), "{name}");
         }
         // Relaxations, if any, are reported with old and new values and never change
         // the check: requirements_met is against the original targets.
@@ -252,7 +252,7 @@ fn an_infeasible_start_goes_to_adaptation_not_to_an_error() {
         .iter()
         .find(|q| q.requirement == RequirementKind::HInfinityNorm)
         .unwrap();
-    assert!(!h.met && h.measured > 0.55);
+    assert!(!h.met() && h.measured > 0.55);
     assert_eq!(ours.outcome, Outcome::BestEffort);
 }
 
