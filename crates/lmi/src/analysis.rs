@@ -55,9 +55,11 @@
 //! no check, and a wrong hint only costs tightness. With the hint ‖T_zw‖∞ from
 //! `s2c_verify::hinf_norm`, γ_a ≤ ‖T_zw‖∞ (1 + 1e-5) on every bundled loop but one: the
 //! synthesis design of HF2D14, whose A_cl has entries ≈ 1e7 against eigenvalues of −2 to
-//! −29 (a near-cancelling gain), is certified only ≈ 15 % above its norm, because the
-//! interior-point method's accuracy relative to data of that size does not resolve the
-//! slow modes. An unstable A_cl gives no certificate (a reason), not an error.
+//! −29 (a near-cancelling gain, ‖K‖ ≈ 1e6), is certified only ≈ 15 % above its norm: the
+//! re-check's rounding floor there (≈ 1.1e-6, from 4(m + 1)u·‖Â_cl‖‖X̂‖) exceeds the
+//! room the LMI leaves below that level, in every frame tried (the SDPs themselves agree
+//! on ≈ 6.06e5 against the norm 5.27e5). An unstable A_cl gives no certificate (a reason),
+//! not an error.
 //!
 //! # 2. Envelope (κ, α) ([`min_envelope`], [`settling_envelope`], [`envelope_curve`])
 //!
@@ -79,6 +81,14 @@
 //! rounding floor, and κ = u/ℓ is computed from bounds that factor, `P − ℓ I ≻ 0` and
 //! `u I − P ≻ 0` (ℓ, u the extreme eigenvalues of P moved outward by twice the floor),
 //! rounded up. So κ does not rely on the solver having met `P ⪰ I`.
+//!
+//! Attempts, in order, until one passes: the SDP on A_cl as given; in continuous time on
+//! c·A_cl with c a power of two near 1/‖A_cl‖_F (the inequality is homogeneous in (A, α),
+//! so this is exact); the SDP in the frame of the Lyapunov solution at α (P = L P̃ Lᵀ,
+//! mapped back and re-checked); each with up to `margin_retries` ten-fold margins. If no
+//! SDP point passes, the Lyapunov solution `(A_cl + αI)ᵀP + P(A_cl + αI) = −I` itself is a
+//! feasible P: its cond(P) is a valid κ, not the smallest, and the envelope says so
+//! (`optimal = false`). Of the 18 bundled designs only HF2D14's (‖A_cl‖ ≈ 1e7) needs it.
 //!
 //! - **Overshoot** ([`Envelope::overshoot_bound`]): max_t ‖x(t)‖/‖x(0)‖ − 1 ≤ √κ − 1, at
 //!   any α; κ is smallest (the bound tightest) at α = 0.
@@ -260,7 +270,8 @@ pub struct HinfCertificate {
     /// λ_max(Ψ_a(X, γ_a)) (negative; NaN when absent).
     #[serde(with = "s2c_json::float")]
     pub lmi_max_eig: f64,
-    /// The rounding floor of the Cholesky checks at γ_a (NaN when absent).
+    /// The rounding floor of the Cholesky checks at γ_a, on the scaled loop the check ran
+    /// on (NaN when absent).
     #[serde(with = "s2c_json::float")]
     pub rounding_floor: f64,
     /// Status of the SDP whose X certifies (`None` when no SDP returned a point).
@@ -302,14 +313,18 @@ pub struct Envelope {
     /// `A_clᵀ P A_cl − ρ² P`; NaN when no point).
     #[serde(with = "s2c_json::float")]
     pub decay_max_eig: f64,
-    /// The largest rounding floor of the re-checks (NaN when no point).
+    /// The largest rounding floor of the re-checks, for the (possibly power-of-two
+    /// scaled) inequality that was checked (NaN when no point).
     #[serde(with = "s2c_json::float")]
     pub rounding_floor: f64,
     /// Status of the last SDP (`None` when none was solved).
     pub solve_status: Option<SolveStatus>,
     /// P, row by row (empty when absent).
     pub p: Vec<Vec<f64>>,
-    /// Why there is no κ.
+    /// κ is the SDP's minimum at α (up to its tolerance and margin); `false` when P is
+    /// the Lyapunov fallback (module docs), a valid bound but not the smallest.
+    pub optimal: bool,
+    /// Why there is no κ (or, with the Lyapunov fallback, why it was used).
     pub reason: Option<String>,
 }
 
@@ -705,6 +720,7 @@ impl Scaling {
 /// A full change of coordinates `x̂ = L⁻ᵀ x̃` of a (scaled) loop, with `W = L Lᵀ` its
 /// observability Gramian (`Aᵀ W + W A = −(Cᵀ C + η I)`), so that X̃ ≈ I. Formed in f64, so
 /// not exact: a point X̃ found in it is mapped back, `X̂ = L X̃ Lᵀ`, and checked on the loop.
+/// (In general `x̂ = T x̃` and `L = T⁻ᵀ`.)
 struct Frame {
     sys: StateSpace,
     l: Mat<f64>,
@@ -741,6 +757,41 @@ impl Frame {
         let cf = sys.c() * &l_inv_t;
         let sys = StateSpace::new(a, b, cf, sys.d().to_owned(), sys.time()).ok()?;
         Some(Self { sys, l })
+    }
+
+    /// The balanced frame (Moore 1981): with `Wc = Lc Lcᵀ`, `Wo = Lo Loᵀ` and
+    /// `Loᵀ Lc = U Σ Vᵀ`, `T = Lc V Σ^(−1/2)`, `T⁻¹ = Σ^(−1/2) Uᵀ Loᵀ`, in which both
+    /// Gramians equal Σ: the coordinates in which the input–output map is best scaled.
+    fn balanced(sys: &StateSpace) -> Option<Self> {
+        let n = sys.nx();
+        if n > LYAPUNOV_MAX_STATES {
+            return None;
+        }
+        let discrete = !sys.time().is_continuous();
+        let regularised = |m: Mat<f64>| {
+            let eta = 1e-8 * (0..n).map(|i| m[(i, i)]).fold(0.0, f64::max).max(1e-300);
+            Mat::from_fn(n, n, |i, j| m[(i, j)] + if i == j { eta } else { 0.0 })
+        };
+        let qo = regularised(sys.c().transpose() * sys.c());
+        let qc = regularised(sys.b() * sys.b().transpose());
+        let wo = lyapunov_kron_q(sys.a(), qo.as_ref(), discrete)?;
+        let wc = lyapunov_kron_q(sys.a().transpose(), qc.as_ref(), discrete)?;
+        let lo = wo.llt(Side::Lower).ok()?.L().to_owned();
+        let lc = wc.llt(Side::Lower).ok()?.L().to_owned();
+        let svd = (lo.transpose() * &lc).svd().ok()?;
+        let sigma = svd.S().column_vector();
+        if (0..n).any(|i| !(sigma[i].is_finite() && sigma[i] > 0.0)) {
+            return None;
+        }
+        let t = Mat::from_fn(n, n, |i, j| (&lc * svd.V())[(i, j)] / sigma[j].sqrt());
+        let lou = &lo * svd.U();
+        // T⁻ᵀ = Lo U Σ^(−1/2).
+        let t_inv_t = Mat::from_fn(n, n, |i, j| lou[(i, j)] / sigma[j].sqrt());
+        let a = t_inv_t.transpose() * sys.a() * &t;
+        let b = t_inv_t.transpose() * sys.b();
+        let cf = sys.c() * &t;
+        let sys = StateSpace::new(a, b, cf, sys.d().to_owned(), sys.time()).ok()?;
+        Some(Self { sys, l: t_inv_t })
     }
 
     /// X̂ = L X̃ Lᵀ, symmetrised.
@@ -886,19 +937,23 @@ pub fn hinf_certificate(
     // loop); the loop as given.
     // Then up to RECENTRINGS frames at the best scaled X so far.
     const RECENTRINGS: usize = 3;
-    for candidate in 0..3 + RECENTRINGS {
-        let (which, sc) = if candidate < 2 + RECENTRINGS {
+    for candidate in 0..4 + RECENTRINGS {
+        let (which, sc) = if candidate < 3 + RECENTRINGS {
             (0, &scaled)
         } else {
             (1, &plain)
         };
         let frame = match candidate {
             0 => None,
-            1 => match Frame::gramian(&sc.sys) {
+            1 => match Frame::balanced(&sc.sys) {
                 Some(f) => Some(f),
                 None => continue,
             },
-            c if c < 2 + RECENTRINGS => {
+            2 => match Frame::gramian(&sc.sys) {
+                Some(f) => Some(f),
+                None => continue,
+            },
+            c if c < 3 + RECENTRINGS => {
                 let at_best = best.as_ref().filter(|(_, _, w)| *w == 0);
                 match at_best.and_then(|(_, p, _)| Frame::at(&sc.sys, &p.x)) {
                     Some(f) => Some(f),
@@ -919,6 +974,12 @@ pub fn hinf_certificate(
             };
             if let Some(level_hat) = certified_level(&sc.sys, &p.x, hi) {
                 let level = level_hat / sc.s2;
+                if std::env::var("S2C_DEBUG").is_ok() {
+                    eprintln!(
+                        "  candidate {candidate} level {level:.9e} status {:?}",
+                        p.status
+                    );
+                }
                 if best.as_ref().is_none_or(|(b, _, _)| level < *b) {
                     *best = Some((level, p, which));
                 }
@@ -1025,21 +1086,30 @@ fn decay_lhs(a: MatRef<'_, f64>, time: TimeDomain, alpha: f64, p: &Mat<f64>) -> 
     }
 }
 
-/// The SDP of the module docs, §2, with margin `margin` on the decay inequality.
+/// The SDP of the module docs, §2, with margin `margin` on the decay inequality. With a
+/// frame `L` (P = L P̃ Lᵀ) it is posed in P̃ for Ã = Lᵀ A L⁻ᵀ, the same constraints by
+/// congruence with `M = L⁻¹ L⁻ᵀ` in place of I: `P̃ ⪰ M`, `P̃ ⪯ t M`, decay `⪯ −margin M`;
+/// the returned P is mapped back, `L P̃ Lᵀ`.
 fn envelope_sdp(
     a: MatRef<'_, f64>,
     time: TimeDomain,
     alpha: f64,
     margin: f64,
+    frame: Option<&EnvelopeFrame>,
     opts: &AnalysisOptions,
 ) -> Result<(Option<Mat<f64>>, SolveStatus)> {
     let n = a.nrows();
+    let identity = Mat::<f64>::identity(n, n);
+    let (a, m) = match frame {
+        Some(f) => (f.a.as_ref(), f.m.as_ref()),
+        None => (a, identity.as_ref()),
+    };
     let mut prob = LmiProblem::new();
     let pv = prob.symmetric(n);
     let t = prob.scalar();
     let p = pv.expr();
-    prob.psd("P >= I", &p.add(&MatExpr::identity(n, -1.0))?, 0.0)?;
-    prob.psd("P <= t I", &t.times_identity(n).sub(&p)?, 0.0)?;
+    prob.psd("P >= I", &p.sub(&MatExpr::constant(m))?, 0.0)?;
+    prob.psd("P <= t I", &t.times(m).sub(&p)?, 0.0)?;
     let lhs = match time {
         TimeDomain::Continuous => p.right_mul(a)?.he()?.add(&p.scale(2.0 * alpha))?,
         TimeDomain::Discrete { .. } => {
@@ -1051,14 +1121,60 @@ fn envelope_sdp(
                 .sub(&p.scale(r2))?
         }
     };
-    prob.nsd("decay inequality", &lhs, margin)?;
+    let lhs = lhs.add(&MatExpr::constant((m * margin).as_ref()))?;
+    prob.nsd("decay inequality", &lhs, 0.0)?;
     prob.minimize(&t.expr())?;
     let sol = prob.solve(&opts.solver)?;
     let status = sol.info.status;
     if !status.has_solution() {
         return Ok((None, status));
     }
-    Ok((Some(symmetrised(&sol.symmetric(pv)?)), status))
+    let p = symmetrised(&sol.symmetric(pv)?);
+    Ok((
+        Some(match frame {
+            Some(f) => symmetrised(&(&f.l * &p * f.l.transpose())),
+            None => p,
+        }),
+        status,
+    ))
+}
+
+/// The frame of [`envelope_sdp`]: `L` from the Lyapunov solution `P₀ = L Lᵀ` of the decay
+/// equation at α with Q = I, so that P̃₀ = I satisfies the decay inequality in it.
+struct EnvelopeFrame {
+    l: Mat<f64>,
+    m: Mat<f64>,
+    a: Mat<f64>,
+}
+
+impl EnvelopeFrame {
+    fn new(a: MatRef<'_, f64>, time: TimeDomain, alpha: f64) -> Option<Self> {
+        let n = a.nrows();
+        if n > LYAPUNOV_MAX_STATES {
+            return None;
+        }
+        let shifted = match time {
+            TimeDomain::Continuous => {
+                Mat::from_fn(n, n, |i, j| a[(i, j)] + if i == j { alpha } else { 0.0 })
+            }
+            TimeDomain::Discrete { .. } => {
+                let r = rho_of(alpha, time);
+                Mat::from_fn(n, n, |i, j| a[(i, j)] / r)
+            }
+        };
+        let p0 = lyapunov_kron(shifted.as_ref(), !time.is_continuous())?;
+        let l = p0.llt(Side::Lower).ok()?.L().to_owned();
+        let mut l_inv = Mat::<f64>::identity(n, n);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            l.as_ref(),
+            l_inv.as_mut(),
+            faer::Par::Seq,
+        );
+        let m = symmetrised(&(&l_inv * l_inv.transpose()));
+        let af = l.transpose() * a * l_inv.transpose();
+        let finite = |x: &Mat<f64>| (0..n).all(|j| (0..n).all(|i| x[(i, j)].is_finite()));
+        (finite(&m) && finite(&af)).then_some(Self { l, m, a: af })
+    }
 }
 
 /// The scale of the decay inequality's margin for P ⪰ I.
@@ -1127,6 +1243,7 @@ fn absent_envelope(time: TimeDomain, alpha: f64, reason: String) -> Envelope {
         rounding_floor: f64::NAN,
         solve_status: None,
         p: Vec::new(),
+        optimal: false,
         reason: Some(reason),
     }
 }
@@ -1186,17 +1303,27 @@ fn envelope_checked(
         TimeDomain::Discrete { .. } => 1.0,
     };
     let mut out = absent_envelope(time, alpha, "no SDP was solved".into());
-    let scales: &[f64] = if (c - 1.0).abs() < 0.5 {
-        &[1.0]
+    // The loop as given, then scaled, then scaled and in the frame of its Lyapunov
+    // solution (a congruence formed in f64; P is mapped back and re-checked).
+    let attempts: &[(f64, bool)] = if (c - 1.0).abs() < 0.5 {
+        &[(1.0, false), (1.0, true)]
     } else {
-        &[1.0, c]
+        &[(1.0, false), (c, false), (c, true)]
     };
-    for &c in scales {
+    for &(c, framed) in attempts {
         let a_scaled = Mat::from_fn(a.nrows(), a.ncols(), |i, j| c * a[(i, j)]);
         let (a, alpha_s) = (a_scaled.as_ref(), c * alpha);
+        let frame = if framed {
+            match EnvelopeFrame::new(a, time, alpha_s) {
+                Some(f) => Some(f),
+                None => continue,
+            }
+        } else {
+            None
+        };
         let mut margin = opts.strict_margin * margin_scale(a, time);
         for _ in 0..=opts.margin_retries {
-            let (p, status) = envelope_sdp(a, time, alpha_s, margin, opts)?;
+            let (p, status) = envelope_sdp(a, time, alpha_s, margin, frame.as_ref(), opts)?;
             out.solve_status = Some(status);
             let Some(p) = p else {
                 out.reason = Some(format!("the envelope SDP ended with status {status}"));
@@ -1210,11 +1337,44 @@ fn envelope_checked(
                 out.p_lower = l;
                 out.p_upper = u;
                 out.p = mat_to_rows(&p);
+                out.optimal = true;
                 out.reason = None;
                 return Ok(out);
             }
             out.reason = Some(why);
             margin = (10.0 * margin).max(1e-12);
+        }
+    }
+    // No SDP point passed: the Lyapunov solution at α (Q = I) is a feasible P, so its
+    // condition number is a valid, if not the smallest, κ.
+    let scales = [1.0, c];
+    let scales = if (c - 1.0).abs() < 0.5 {
+        &scales[..1]
+    } else {
+        &scales[..]
+    };
+    for &c in scales {
+        let a_scaled = Mat::from_fn(a.nrows(), a.ncols(), |i, j| c * a[(i, j)]);
+        let (a, alpha_s) = (a_scaled.as_ref(), c * alpha);
+        let Some(frame) = EnvelopeFrame::new(a, time, alpha_s) else {
+            continue;
+        };
+        let p = symmetrised(&(&frame.l * frame.l.transpose()));
+        let (ok, decay_max, floor, _) = recheck_envelope(a, time, alpha_s, &p);
+        if let Some((l, u, kappa)) = ok {
+            out.kappa = Some(kappa);
+            out.p_lower = l;
+            out.p_upper = u;
+            out.decay_max_eig = decay_max / c;
+            out.rounding_floor = floor;
+            out.p = mat_to_rows(&p);
+            out.optimal = false;
+            out.reason = Some(format!(
+                "the SDP found no certified point ({}); κ is cond(P) of the Lyapunov solution \
+                 at α: a valid bound, not the smallest",
+                out.reason.take().unwrap_or_default()
+            ));
+            return Ok(out);
         }
     }
     Ok(out)

@@ -255,6 +255,7 @@ fn jordan_block_kappa_matches_brute_force() {
         let a = mat![[-1.0, c], [0.0, -1.0]];
         let e = min_envelope(a.as_ref(), TimeDomain::Continuous, 0.0, &opts).unwrap();
         let k = e.kappa.unwrap();
+        assert!(e.optimal, "{e:?}");
         let brute = jordan_brute_force(c);
         // The SDP's optimum is not above a feasible point (solver tolerance 1e-6), and the
         // refined grid is within 1e-4 of the optimum.
@@ -331,11 +332,13 @@ fn decay_certificate_brackets_the_decay_rate() {
 /// envelopes against every Monte Carlo trial, the decay certificate against the poles
 /// (s2c-lti's eigenvalues).
 ///
-/// HF2D14 is the exception: its design's A_cl has entries ≈ 1e7 against eigenvalues of
-/// −2 to −29 (a near-cancelling gain), and clarabel's accuracy relative to data of that
-/// size does not resolve the slow modes. There γ_a is still a valid certificate (≥ the
-/// norm) but only within 25 % of it (seen 15 %), and the envelope SDP ends in a numerical
-/// error, which must be reported as an absent κ, not as a bound.
+/// HF2D14 is the exception: its design's A_cl has entries ≈ 1e7 against slow eigenvalues
+/// of −2 to −29 (a near-cancelling gain, ‖K‖ ≈ 1e6). The Cholesky re-check's rounding
+/// floor (≈ 1.1e-6 there, from 4(m + 1)u·‖A_cl‖‖X‖) exceeds the BRL's room below
+/// ≈ 1.15 ‖T_zw‖∞, in every frame tried, so γ_a is a valid certificate (≥ the norm) only
+/// within 25 % of it (seen 15 %); and the envelope SDP ends in a numerical error, so κ
+/// comes from the Lyapunov fallback (κ ≈ 3.3e7, valid but loose), reported as not
+/// optimal, and its bounds must still hold on every trial.
 #[test]
 fn bundled_plants_certificates_bound_their_measurements() {
     let opts = AnalysisOptions::default();
@@ -362,7 +365,12 @@ fn bundled_plants_certificates_bound_their_measurements() {
         );
         if *name == "HF2D14" {
             assert!(g <= 1.25 * norm, "{name}: γ_a = {g}, norm {norm}");
-            assert!(e0.kappa.is_none() && e0.reason.is_some(), "{name}: {e0:?}");
+            // The SDP fails; the Lyapunov fallback is a valid (loose) envelope, marked so.
+            assert!(
+                e0.kappa.is_some() && !e0.optimal && e0.reason.is_some(),
+                "{e0:?}"
+            );
+            check_monte_carlo(name, &cl, &e0, &es);
             continue;
         }
         assert!(gamma_tight(g, norm), "{name}: γ_a = {g}, ‖T_zw‖∞ = {norm}");
@@ -373,7 +381,10 @@ fn bundled_plants_certificates_bound_their_measurements() {
             gamma_tight(g0, norm),
             "{name}: no hint: γ_a = {g0}, norm {norm}"
         );
-        assert!(e0.kappa.is_some(), "{name}: no envelope at α = 0: {e0:?}");
+        assert!(
+            e0.kappa.is_some() && e0.optimal,
+            "{name}: no SDP envelope at α = 0: {e0:?}"
+        );
         assert!(es.kappa.is_some(), "{name}: no settling envelope: {es:?}");
         let (os, ts) = check_monte_carlo(name, &cl, &e0, &es);
         worst_os = worst_os.max(os);
