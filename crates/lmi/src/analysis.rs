@@ -1623,3 +1623,74 @@ pub fn decay_certificate(
     ));
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A loop whose scaling is not trivial: states of very different sizes, a level far
+    /// from 1.
+    fn uneven_loop(time: TimeDomain) -> StateSpace {
+        let a = faer::mat![[-3.0, 200.0, 0.01], [0.0, -1.5, 0.3], [0.4, -7.0, -90.0]];
+        let a = match time {
+            TimeDomain::Continuous => a,
+            TimeDomain::Discrete { .. } => Mat::from_fn(3, 3, |i, j| a[(i, j)] * 1e-3),
+        };
+        StateSpace::new(
+            a,
+            faer::mat![[1.0, 0.0], [0.0, 30.0], [0.5, 0.001]],
+            faer::mat![[100.0, 0.0, 1.0], [0.0, 0.01, 2.0]],
+            faer::mat![[0.5, 0.0], [0.0, 3.0]],
+            time,
+        )
+        .unwrap()
+    }
+
+    /// The claim of the module docs: with powers of two, Ψ̂_a(TᵀXT, s²γ) is *bitwise*
+    /// diag(T, sI, sI) Ψ_a(X, γ) diag(T, sI, sI), so the re-check on the scaled loop is the
+    /// re-check of the loop's own inequality.
+    #[test]
+    fn power_of_two_scaling_is_an_exact_congruence() {
+        for time in [TimeDomain::Continuous, TimeDomain::discrete(0.1).unwrap()] {
+            let sys = uneven_loop(time);
+            let sc = Scaling::new(&sys, 1234.5);
+            assert!(sc.t.iter().any(|&t| (t - 1.0).abs() > 0.5), "{:?}", sc.t);
+            assert!((sc.s2 - 1.0).abs() > 0.5);
+            let s = sc.s2.sqrt();
+            let x = faer::mat![[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.7]];
+            let x_hat = Mat::from_fn(3, 3, |i, j| x[(i, j)] * sc.t[i] * sc.t[j]);
+            let gamma = 7.25;
+            let psi = psi_a(&sys, &x, gamma);
+            let psi_hat = psi_a(&sc.sys, &x_hat, sc.s2 * gamma);
+            let w = |i: usize| if i < 3 { sc.t[i] } else { s };
+            for j in 0..psi.ncols() {
+                for i in 0..psi.nrows() {
+                    let expected = w(i) * psi[(i, j)] * w(j);
+                    assert_eq!(
+                        psi_hat[(i, j)].to_bits(),
+                        expected.to_bits(),
+                        "{time:?} ({i}, {j}): {} vs {expected}",
+                        psi_hat[(i, j)]
+                    );
+                }
+            }
+            // And X maps back exactly.
+            let back = sc.x_of(&x_hat);
+            assert!((0..3).all(|j| (0..3).all(|i| back[(i, j)].to_bits() == x[(i, j)].to_bits())));
+        }
+    }
+
+    /// The bisection returns the threshold: it passes there and fails just below.
+    #[test]
+    fn certified_level_is_the_threshold() {
+        let sys = uneven_loop(TimeDomain::Continuous);
+        assert!(sys.is_stable().unwrap());
+        let c = hinf_certificate(&sys, None, &AnalysisOptions::default()).unwrap();
+        let g = c.gamma_a.unwrap_or_else(|| panic!("{c:?}"));
+        let x = c.x_matrix();
+        // The X is reported in the loop's coordinates; at γ_a (and not below it) it passes
+        // the unscaled check too, up to the floors' different weights: allow 1e-6.
+        assert!(brl_passes(&sys, &x, g * (1.0 + 1e-6)), "{c:?}");
+        assert!(!brl_passes(&sys, &x, g * (1.0 - 1e-6)), "{c:?}");
+    }
+}

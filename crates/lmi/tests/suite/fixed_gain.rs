@@ -445,7 +445,7 @@ fn loops() -> impl Strategy<Value = StateSpace> {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 24,
+        cases: 96,
         rng_seed: RngSeed::Fixed(20261218),
         ..ProptestConfig::default()
     })]
