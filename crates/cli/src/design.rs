@@ -162,10 +162,12 @@ fn progress_line(it: &s2c::IterationRecord) -> String {
 fn summary(r: &DesignReport) -> String {
     let mut s = String::new();
     s.push_str(&format!(
-        "plant {}: outcome {} — {}\n",
+        "plant {}: outcome {} — {} ({} iterations, {} LMI solves)\n",
         r.plant.name,
         r.outcome.as_str(),
-        r.outcome_reason
+        r.outcome_reason,
+        r.iterations.len(),
+        r.lmi_solves
     ));
     for q in &r.requirements_met {
         s.push_str(&format!(
@@ -179,7 +181,11 @@ fn summary(r: &DesignReport) -> String {
                 "∞".into()
             },
             q.certified_bound.map_or("none".to_string(), |b| {
-                let rel = if q.requirement.is_lower_bound() { "≥" } else { "≤" };
+                let rel = if q.requirement.is_lower_bound() {
+                    "≥"
+                } else {
+                    "≤"
+                };
                 format!("{rel} {b:.4}")
             }),
             if q.met() {
@@ -188,6 +194,20 @@ fn summary(r: &DesignReport) -> String {
                 "NOT met".to_string()
             }
         ));
+    }
+    if let Some(d) = &r.diagnosis {
+        s.push_str(&format!("  conflict: {}\n", d.statement));
+        for f in &d.frontiers {
+            let pts: Vec<String> = f
+                .points
+                .iter()
+                .map(|p| match p.y {
+                    Some(y) => format!("{:.4}→{:.4}", p.x, y),
+                    None => format!("{:.4}→{:?}", p.x, p.status),
+                })
+                .collect();
+            s.push_str(&format!("    {}: {}\n", f.description, pts.join(", ")));
+        }
     }
     if let Some(c) = &r.controller {
         s.push_str(&format!("  K = {:?}\n", c.k));

@@ -128,6 +128,33 @@ pub struct ControllerArtifact {
     /// Date of generation, given by the caller (no clock is read here, so output is
     /// reproducible).
     pub date: String,
+    /// Each requirement as judged on this gain (docs/method.md §5a), for the generated
+    /// comments; empty when the caller judged none ([`ControllerArtifact::with_requirements`]).
+    pub requirements: Vec<RequirementLine>,
+}
+
+/// One requirement as judged on the delivered gain: what was asked, measured and
+/// certified, and the verdict (`met (certified)`, `met (measured)`, `not met`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequirementLine {
+    /// The requirement's name (`h_infinity_norm`, `settling_time`, ...).
+    pub name: String,
+    /// True for a lower bound (the decay rate), false for an upper bound.
+    pub lower_bound: bool,
+    /// The user's target.
+    #[serde(with = "s2c_json::float")]
+    pub target: f64,
+    /// The user's slack.
+    #[serde(with = "s2c_json::float")]
+    pub slack: f64,
+    /// The measured value.
+    #[serde(with = "s2c_json::float")]
+    pub measured: f64,
+    /// The certified bound, if a certificate passed its re-check.
+    #[serde(with = "s2c_json::float_opt", default)]
+    pub certified_bound: Option<f64>,
+    /// The verdict, as the report prints it.
+    pub verdict: String,
 }
 
 /// The version of a file without `schema_version`: files written before the field existed.
@@ -150,6 +177,8 @@ struct RawArtifact {
     poles: Vec<Pole>,
     generator_version: String,
     date: String,
+    #[serde(default)]
+    requirements: Vec<RequirementLine>,
 }
 
 impl TryFrom<RawArtifact> for ControllerArtifact {
@@ -167,6 +196,7 @@ impl TryFrom<RawArtifact> for ControllerArtifact {
             poles: r.poles,
             generator_version: r.generator_version,
             date: r.date,
+            requirements: r.requirements,
         };
         a.validate()?;
         Ok(a)
@@ -297,9 +327,17 @@ impl ControllerArtifact {
             poles,
             generator_version: clean_name(generator_version),
             date: clean_name(date),
+            requirements: Vec::new(),
         };
         a.validate()?;
         Ok(a)
+    }
+
+    /// The artifact with its requirement verdicts, printed in the generated comments.
+    #[must_use]
+    pub fn with_requirements(mut self, requirements: Vec<RequirementLine>) -> Self {
+        self.requirements = requirements;
+        self
     }
 
     /// Parse an artifact from JSON and [`validate`](Self::validate) it.

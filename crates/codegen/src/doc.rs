@@ -231,6 +231,25 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
         );
     }
 
+    if !a.requirements.is_empty() {
+        l.push(String::new());
+        l.push("Requirements, judged on this gain (docs/method.md section 5a):".to_string());
+        for q in &a.requirements {
+            let rel = if q.lower_bound { ">=" } else { "<=" };
+            let bound = q
+                .certified_bound
+                .map_or("none".to_string(), |b| format!("{rel} {}", doc_number(b)));
+            l.push(format!(
+                "  {} {rel} {} (slack {}): measured {}, certified {bound}: {}",
+                clean_name(&q.name),
+                doc_number(q.target),
+                doc_number(q.slack),
+                doc_number(q.measured),
+                clean_name(&q.verdict)
+            ));
+        }
+    }
+
     l.push(String::new());
     let which = if discrete.is_some() {
         "eigenvalues of A_d + B_d K_d, z-plane"

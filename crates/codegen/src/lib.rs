@@ -52,7 +52,7 @@ pub mod error;
 pub mod hash;
 pub mod text;
 
-pub use artifact::{CertificateSummary, ControllerArtifact, Pole, SampleTime};
+pub use artifact::{CertificateSummary, ControllerArtifact, Pole, RequirementLine, SampleTime};
 pub use doc::{
     certificate_text, DISCRETE_STATEMENT, DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER,
 };

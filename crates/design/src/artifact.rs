@@ -42,7 +42,20 @@ pub fn controller_artifact(report: &DesignReport, date: &str) -> Result<Controll
     let (Some(c), Some(v)) = (&report.controller, &report.verification) else {
         return Err(DesignError::NoController(report.outcome_reason.to_string()));
     };
-    build(
+    let requirements = report
+        .requirements_met
+        .iter()
+        .map(|q| s2c_codegen::RequirementLine {
+            name: q.requirement.name().to_string(),
+            lower_bound: q.requirement.is_lower_bound(),
+            target: q.target,
+            slack: q.slack,
+            measured: q.measured,
+            certified_bound: q.certified_bound,
+            verdict: q.verdict.to_string(),
+        })
+        .collect();
+    Ok(build(
         &report.plant.name,
         &report.plant.hash,
         c,
@@ -50,7 +63,8 @@ pub fn controller_artifact(report: &DesignReport, date: &str) -> Result<Controll
         report.poles.clone(),
         &report.version,
         date,
-    )
+    )?
+    .with_requirements(requirements))
 }
 
 /// The artifact of a stand-alone design on `plant` and its verification, dated `date`.

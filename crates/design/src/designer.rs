@@ -66,10 +66,11 @@ use s2c_lti::Plant;
 use s2c_verify::{HinfNormOptions, MonteCarloOptions, MonteCarloReport};
 use serde::{Deserialize, Serialize};
 
+use crate::diagnosis::diagnose;
 use crate::error::{DesignError, Result};
 use crate::report::{
-    ControllerGain, DesignReport, Failure, GuardrailDecision, IterationRecord, OutcomeReason,
-    PlantInfo, Pole, RequirementsInfo, StageTimes, SynthesisNote, TargetsUsed,
+    ControllerGain, DesignReport, Failure, GuardrailDecision, IterationRecord, Outcome,
+    OutcomeReason, PlantInfo, Pole, RequirementsInfo, StageTimes, SynthesisNote, TargetsUsed,
 };
 use crate::verification::{certify_gain, verify_design, VerificationReport, VerifyOptions};
 
@@ -96,6 +97,9 @@ pub struct DesignerOptions {
     pub synthesis: SynthesisSettings,
     /// How the delivered gain's own certificates are computed (docs/method.md §5a).
     pub analysis: AnalysisOptions,
+    /// When the outcome is not `met`, sample the certified trade-offs and name the
+    /// conflicting requirements ([`crate::diagnose`]; on).
+    pub diagnose: bool,
 }
 
 impl Default for DesignerOptions {
@@ -108,6 +112,7 @@ impl Default for DesignerOptions {
             hinf: HinfNormOptions::default(),
             synthesis: SynthesisSettings::default(),
             analysis: AnalysisOptions::default(),
+            diagnose: true,
         }
     }
 }
@@ -592,7 +597,7 @@ impl Designer {
             },
             None => None,
         };
-        let lmi_solves = rows.iter().map(|r| r.lmi_solves).sum();
+        let mut lmi_solves: u32 = rows.iter().map(|r| r.lmi_solves).sum();
         let requirements_met = match (chosen, chosen_design) {
             (Some(rec), Some(v)) => judge(
                 &requirements.requirements,
@@ -621,8 +626,15 @@ impl Designer {
             !plant.time().is_continuous(),
             rows.len(),
         );
+        let diagnosis = if self.options.diagnose && outcome_reason.outcome() != Outcome::Met {
+            diagnose(plant, &requirements.requirements, &self.options)?
+        } else {
+            None
+        };
+        lmi_solves += diagnosis.as_ref().map_or(0, |d| d.lmi_solves);
         Ok(DesignReport {
             lmi_solves,
+            diagnosis,
             schema_version: s2c_json::SCHEMA_VERSION,
             version: env!("CARGO_PKG_VERSION").to_string(),
             plant: plant_info(plant, summary),

@@ -33,6 +33,7 @@
 
 pub mod artifact;
 pub mod designer;
+pub mod diagnosis;
 pub mod error;
 mod markdown;
 pub mod report;
@@ -41,6 +42,7 @@ pub mod verification;
 
 pub use artifact::{artifact_from_design, controller_artifact};
 pub use designer::{Designer, DesignerBuilder, DesignerOptions, Observer};
+pub use diagnosis::{diagnose, ConflictDiagnosis, Frontier, FrontierPoint};
 pub use error::{DesignError, Result};
 pub use report::{DesignReport, IterationRecord, Outcome};
 pub use search::{SearchAdvisor, SearchOptions};

@@ -181,11 +181,37 @@ impl DesignReport {
                     sig4(q.slack),
                     num(Some(q.measured)),
                     q.certified_bound.map_or("none".to_string(), |b| {
-                        let rel = if q.requirement.is_lower_bound() { "≥" } else { "≤" };
+                        let rel = if q.requirement.is_lower_bound() {
+                            "≥"
+                        } else {
+                            "≤"
+                        };
                         format!("{rel} {}", sig4(b))
                     }),
                     verdict
                 );
+            }
+        }
+        if let Some(d) = &self.diagnosis {
+            let _ = writeln!(s, "\n### Conflict diagnosis\n\n{}", d.statement);
+            for f in &d.frontiers {
+                let _ = writeln!(
+                    s,
+                    "\n{} ({} ↔ {}):\n\n| x | certified y | solver | certified |\n|---|---|---|---|",
+                    f.description,
+                    f.x_requirement.name(),
+                    f.y_requirement.name()
+                );
+                for p in &f.points {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {:?} | {} |",
+                        sig4(p.x),
+                        p.y.map_or("—".to_string(), sig4),
+                        p.status,
+                        if p.certified { "yes" } else { "no" }
+                    );
+                }
             }
         }
         if self.relaxations.is_empty() {

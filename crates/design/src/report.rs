@@ -18,6 +18,7 @@ use s2c_agent::{Probe, Provenance, Usage};
 use s2c_lmi::{SolveStatus, StateFeedbackDesign};
 use serde::{Deserialize, Serialize};
 
+use crate::diagnosis::ConflictDiagnosis;
 use crate::verification::VerificationReport;
 
 pub use s2c_codegen::Pole;
@@ -260,10 +261,14 @@ pub struct DesignReport {
     pub outcome_reason: OutcomeReason,
     /// The iteration whose design is delivered.
     pub chosen_iteration: Option<u32>,
-    /// Conic solves over the whole run (iterations, re-solves and probes); the paper's
-    /// iteration count is `iterations.len()`.
+    /// Conic solves over the whole run (iterations, re-solves, probes and the
+    /// diagnosis); the paper's iteration count is `iterations.len()`.
     #[serde(default)]
     pub lmi_solves: u32,
+    /// When the outcome is not `met`: which requirements conflict, with the sampled
+    /// certified trade-off as evidence ([`crate::diagnose`]).
+    #[serde(default)]
+    pub diagnosis: Option<ConflictDiagnosis>,
     /// Each original requirement judged on the delivered design: target, slack, measured
     /// value, certified bound and verdict (docs/method.md §5a).
     pub requirements_met: Vec<Judgement>,

@@ -142,3 +142,45 @@ fn bench_suite_runs_a_small_subset_and_writes_its_files() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("method"), "{}", stderr(&o));
 }
+
+#[test]
+fn design_refuses_a_bad_advisor_or_search_budget_naming_the_flag() {
+    for (flag, value, needle) in [
+        ("--advisor", "oracle", "--advisor"),
+        ("--search-budget", "0", "--search-budget"),
+        ("--search-budget", "5000", "--search-budget"),
+        ("--search-budget", "many", "--search-budget"),
+    ] {
+        let o = s2c(&[
+            "design",
+            "--compleib",
+            "NN4",
+            "--spec",
+            "H-infinity norm below 2.5",
+            flag,
+            value,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(needle),
+            "{flag} {value}: {}",
+            stderr(&o)
+        );
+    }
+    // The rule-based advisor stays available, and the default (search) prints its solves.
+    let o = s2c(&[
+        "design",
+        "--compleib",
+        "NN4",
+        "--spec",
+        "H-infinity norm below 2.5",
+        "--advisor",
+        "rules",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("met (certified)") && out.contains("LMI solves"),
+        "{out}"
+    );
+}

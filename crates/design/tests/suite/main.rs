@@ -2,6 +2,7 @@
 
 mod broken_llm;
 mod certification;
+mod certified_requirements;
 mod codegen;
 mod designer;
 mod overshoot_bound;
