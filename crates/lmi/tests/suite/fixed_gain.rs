@@ -370,7 +370,13 @@ fn bundled_plants_certificates_bound_their_measurements() {
                 e0.kappa.is_some() && !e0.optimal && e0.reason.is_some(),
                 "{e0:?}"
             );
-            check_monte_carlo(name, &cl, &e0, &es);
+            let (os, ts) = check_monte_carlo(name, &cl, &e0, &es);
+            eprintln!(
+                "{name}: γ_a/‖T_zw‖∞ − 1 = {:.3e}, κ = {:.3e}, overshoot/bound = {os:.4}, \
+                 settling/bound = {ts:.3}",
+                g / norm - 1.0,
+                e0.kappa.unwrap()
+            );
             continue;
         }
         assert!(gamma_tight(g, norm), "{name}: γ_a = {g}, ‖T_zw‖∞ = {norm}");
