@@ -47,9 +47,11 @@
 //!    is the most interior point at γ_t, so the f64 re-check passes there with room, and
 //!    the bisection then finds γ_a ∈ [‖T_zw‖∞, γ_t];
 //! 3. while the best level is still not within `centre_offset` of γ_ref: the same two
-//!    SDPs in a full change of coordinates, first the frame of the Gramian, then (up to
-//!    three times) the frame of the best X so far (in which it becomes I), each X mapped
-//!    back and re-checked on the scaled loop; finally the loop as given, unscaled.
+//!    SDPs in a full change of coordinates formed in f64, first the balanced frame
+//!    (both Gramians equal and diagonal), then the frame of the observability Gramian,
+//!    then (up to three times) the frame of the best X so far (in which it becomes I),
+//!    each X mapped back and re-checked on the scaled loop; finally the loop as given,
+//!    unscaled. On 17 of the 18 bundled designs step 1 is enough.
 //!
 //! The lowest level that passes is returned. The hint is only a place to look: it enters
 //! no check, and a wrong hint only costs tightness. With the hint ‖T_zw‖∞ from
@@ -121,8 +123,10 @@
 //!
 //! # References
 //! - S. Boyd, L. El Ghaoui, E. Feron and V. Balakrishnan, *Linear Matrix Inequalities in
-//!   System and Control Theory*, SIAM 1994: §2.7.3 (bounded-real lemma), §5.1 (decay
-//!   rate), §6.3.3 (bounds on the state, the envelope).
+//!   System and Control Theory*, SIAM 1994: §2.7.3 (bounded-real lemma), §5.1
+//!   (quadratic stability and decay rate, from which the envelope follows).
+//! - B. C. Moore, *Principal component analysis in linear systems: controllability,
+//!   observability, and model reduction*, IEEE TAC 26(1), 1981 (the balanced frame).
 //! - P. Gahinet and P. Apkarian, *A linear matrix inequality approach to H∞ control*,
 //!   Int. J. Robust Nonlinear Control 4(4), 1994 (discrete bounded-real lemma).
 //! - N. J. Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., SIAM 2002,
