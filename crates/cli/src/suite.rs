@@ -34,8 +34,8 @@ pub struct SuiteArgs {
     /// Only this reading of time (default: both).
     #[arg(long, value_name = "as-stated|paper")]
     time_reading: Option<String>,
-    /// Comma-separated methods: brl, brl-alpha, s2c-no-floor, s2c-full, lqr-h2, pid
-    /// (default: all six).
+    /// Comma-separated methods: brl, brl-alpha, s2c-no-floor, s2c-full, s2c-search,
+    /// lqr-h2, pid (default: all seven).
     #[arg(long, value_name = "LIST")]
     methods: Option<String>,
     /// Write every result as JSON.
@@ -152,13 +152,14 @@ pub fn run(args: SuiteArgs) -> Result<(), CliError> {
         .chain(results.hf2d_summaries.iter())
     {
         s.push_str(&format!(
-            "{:<9} {:<15} n={:<2} success {:>5.1}%  conv≤6 {:>5.1}% (no OS {:>5.1}%)  ‖H_cl‖/BRL {:>7.1}%  γ/γ_req {:>7.1}%  DecaySat {:>6.1}%\n",
+            "{:<9} {:<15} n={:<2} success {:>5.1}%  conv≤6 paper (no OS) {:>5.1}%  certified {:>5.1}% (no OS {:>5.1}%)  ‖H_cl‖/BRL {:>7.1}%  γ/γ_req {:>7.1}%  DecaySat {:>6.1}%\n",
             m.reading.as_str(),
             m.method.paper_name(),
             m.problems,
             100.0 * m.success,
-            100.0 * m.converged,
             100.0 * m.converged_without_overshoot,
+            100.0 * m.converged_certified,
+            100.0 * m.converged_certified_without_overshoot,
             100.0 * m.hinf_cl_vs_brl,
             100.0 * m.gamma_ratio,
             100.0 * m.decay_sat

@@ -1,11 +1,16 @@
-//! The paper's experiment, rerun as docs/experiment.md fixes it: six methods
-//! on the COMPleib problems, five medians, under two readings of time.
+//! The paper's experiment, rerun as docs/experiment.md fixes it: the paper's six methods
+//! and s2c's search loop on the COMPleib problems, five medians, under two readings of
+//! time.
 //!
 //! For each problem p with frozen requirements (γ_req, T_req, α_req) and each method m:
 //!
 //! ```text
 //!   success_m    = frac_p [ the loop is stabilising ]
-//!   conv≤6_m     = frac_p [ every ORIGINAL requirement met within 6 iterations ]
+//!   conv≤6_m (a) = frac_p [ an iteration i ≤ 5 meets every ORIGINAL requirement but
+//!                           overshoot, H∞ read on ‖H_cl‖∞ ]                 (the paper's)
+//!   conv≤6_m (b) = frac_p [ an iteration i ≤ 5 meets every ORIGINAL requirement (resp.
+//!                           all but overshoot), H∞ on ‖T_zw‖∞, and so does the
+//!                           delivered design, its H∞ verdict met (certified) ]   (ours)
 //!   ‖H_cl‖ ratio = median_p ‖C1 (sI − A_cl)⁻¹ B1‖∞ / the same for BRL
 //!   γ/γ_req      = median_p γ_c / γ_req          (‖T_zw‖∞ for LQR–H2 and PID)
 //!   DecaySat     = median_p α_achieved / α_req   (−max Re λ; −ln ρ / T when discrete)
@@ -23,15 +28,24 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use s2c_adapt::{check, Measurements, RequirementKind, Requirements, SynthesisStatus};
+use s2c_adapt::{
+    check_on, judge, Basis, CertifiedBounds, Judgement, Measurements, RequirementKind,
+    Requirements, SynthesisStatus, Verdict, Violation,
+};
 use s2c_agent::{PlantSummary, RuleBasedInterpreter, SpecInterpreter};
-use s2c_lmi::{hinf_state_feedback, HinfConstraints, HinfOptions, Synthesis};
+use s2c_lmi::{
+    hinf_certificate, hinf_state_feedback, AnalysisOptions, HinfConstraints, HinfOptions, Synthesis,
+};
 use s2c_lti::{Plant, StateSpace, TimeDomain};
 use s2c_verify::{hinf_norm, monte_carlo, HinfNormOptions, MonteCarloOptions};
 use serde::{Deserialize, Serialize};
 
 use s2c_design::designer::{loop_measurements as loop_of, measurements, plant_summary};
-use s2c_design::{verify_design, Designer, VerifyOptions};
+use s2c_design::verification::certify_gain;
+use s2c_design::{
+    verify_design, DesignReport, Designer, DesignerOptions, IterationRecord, SearchAdvisor,
+    SearchOptions, VerifyOptions,
+};
 
 pub use error::{ExperimentError, Result};
 
@@ -84,7 +98,7 @@ impl std::str::FromStr for TimeReading {
     }
 }
 
-/// The six methods of the experiment.
+/// The methods of the experiment: the paper's six and s2c's search loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ExperimentMethod {
@@ -96,6 +110,10 @@ pub enum ExperimentMethod {
     S2cNoFloor,
     /// The S2C loop with the gamma floor.
     S2cFull,
+    /// The S2C loop with the gamma floor and the search advisor
+    /// ([`s2c_design::SearchAdvisor`], which solves LMIs to choose each step) in place of
+    /// the paper's rule-based one.
+    S2cSearch,
     /// CARE with Q = C1ᵀC1, R = I.
     LqrH2,
     /// SISO PID y₁ → u₁ tuned on ITAE by Nelder–Mead.
@@ -103,12 +121,13 @@ pub enum ExperimentMethod {
 }
 
 impl ExperimentMethod {
-    /// All methods, in the paper's table order.
-    pub const ALL: [ExperimentMethod; 6] = [
+    /// All methods, in the paper's table order, with S2C (search) after S2C (full).
+    pub const ALL: [ExperimentMethod; 7] = [
         ExperimentMethod::Brl,
         ExperimentMethod::BrlAlpha,
         ExperimentMethod::S2cNoFloor,
         ExperimentMethod::S2cFull,
+        ExperimentMethod::S2cSearch,
         ExperimentMethod::LqrH2,
         ExperimentMethod::Pid,
     ];
@@ -120,6 +139,7 @@ impl ExperimentMethod {
             ExperimentMethod::BrlAlpha => "brl-alpha",
             ExperimentMethod::S2cNoFloor => "s2c-no-floor",
             ExperimentMethod::S2cFull => "s2c-full",
+            ExperimentMethod::S2cSearch => "s2c-search",
             ExperimentMethod::LqrH2 => "lqr-h2",
             ExperimentMethod::Pid => "pid",
         }
@@ -132,6 +152,7 @@ impl ExperimentMethod {
             ExperimentMethod::BrlAlpha => "BRL+α",
             ExperimentMethod::S2cNoFloor => "S2C (no floor)",
             ExperimentMethod::S2cFull => "S2C (full)",
+            ExperimentMethod::S2cSearch => "S2C (search)",
             ExperimentMethod::LqrH2 => "LQR–H2",
             ExperimentMethod::Pid => "PID",
         }
@@ -140,6 +161,14 @@ impl ExperimentMethod {
     /// The LMI methods, whose γ is the certified level.
     pub fn is_lmi(self) -> bool {
         !matches!(self, ExperimentMethod::LqrH2 | ExperimentMethod::Pid)
+    }
+
+    /// The S2C loops (several iterations, one report each).
+    pub fn is_loop(self) -> bool {
+        matches!(
+            self,
+            ExperimentMethod::S2cNoFloor | ExperimentMethod::S2cFull | ExperimentMethod::S2cSearch
+        )
     }
 }
 
@@ -152,7 +181,8 @@ impl std::str::FromStr for ExperimentMethod {
             .ok_or(ExperimentError::InvalidOption {
                 field: "method",
                 value: s.to_string(),
-                reason: "expected brl, brl-alpha, s2c-no-floor, s2c-full, lqr-h2 or pid",
+                reason:
+                    "expected brl, brl-alpha, s2c-no-floor, s2c-full, s2c-search, lqr-h2 or pid",
             })
     }
 }
@@ -359,6 +389,9 @@ pub struct ExperimentOptions {
     pub max_iterations: u32,
     /// "Converged within" this many iterations (6).
     pub convergence_iterations: u32,
+    /// The most probes the search advisor of S2C (search) solves per loop iteration
+    /// ([`SearchOptions::max_probes`]).
+    pub search_probes: usize,
 }
 
 impl Default for ExperimentOptions {
@@ -368,6 +401,22 @@ impl Default for ExperimentOptions {
             hinf: HinfNormOptions::default(),
             max_iterations: 10,
             convergence_iterations: 6,
+            search_probes: SearchOptions::default().max_probes,
+        }
+    }
+}
+
+impl ExperimentOptions {
+    /// The loop options of an S2C method: the experiment's iterations, Monte Carlo and
+    /// norm settings, the gamma floor on except for S2C (no floor), everything else the
+    /// designer's default. The search advisor's probes use exactly these.
+    pub fn designer_options(&self, method: ExperimentMethod) -> DesignerOptions {
+        DesignerOptions {
+            max_iterations: self.max_iterations,
+            gamma_floor: method != ExperimentMethod::S2cNoFloor,
+            monte_carlo: self.monte_carlo,
+            hinf: self.hinf,
+            ..DesignerOptions::default()
         }
     }
 }
@@ -383,18 +432,52 @@ pub struct MethodResult {
     pub method: ExperimentMethod,
     /// A stabilising controller was found.
     pub success: bool,
-    /// Every original requirement met within the convergence budget.
+    /// Reading (a), the paper's: every original requirement met within the convergence
+    /// budget, with the H∞ requirement read on ‖H_cl‖∞ (`s2c_adapt::Basis::Paper`), no
+    /// certificate asked for.
     pub converged: bool,
-    /// The same with overshoot not counted.
+    /// Reading (a) with overshoot not counted: the paper's "conv ≤ 6".
     pub converged_without_overshoot: bool,
-    /// Iterations used until every requirement was met (`None`: never).
+    /// Reading (a): iterations used until an iteration met every requirement (`None`:
+    /// never).
     pub iterations_to_converge: Option<u32>,
-    /// Iterations until every requirement but overshoot was met.
+    /// Reading (a): iterations until one met every requirement but overshoot.
     pub iterations_to_converge_without_overshoot: Option<u32>,
+    /// Reading (b), ours: the H∞ requirement on ‖T_zw‖∞, an iteration within the budget
+    /// meets every original requirement, and so does the delivered design with its H∞
+    /// verdict `met (certified)` ([`convergence`]).
+    pub converged_certified: bool,
+    /// Reading (b) with overshoot not counted.
+    pub converged_certified_without_overshoot: bool,
+    /// Reading (b): iterations used until the first iteration that met every requirement
+    /// (`None` when none did, or the delivered design is not certified).
+    pub iterations_to_certified: Option<u32>,
+    /// Reading (b), overshoot not counted.
+    pub iterations_to_certified_without_overshoot: Option<u32>,
+    /// The first iteration meeting every requirement but overshoot on ‖T_zw‖∞, as
+    /// iterations used, whatever the delivered design (`None`: none did).
+    pub iterations_to_meet_without_overshoot: Option<u32>,
+    /// The delivered iteration of an S2C loop (from 0).
+    pub chosen_iteration: Option<u32>,
+    /// Each original requirement judged on the delivered design (H∞ on ‖T_zw‖∞): target,
+    /// slack, measured value, certified bound and verdict (docs/method.md §5a).
+    pub requirements_met: Vec<Judgement>,
     /// Iterations run (1 for the single-shot methods).
     pub iterations: u32,
+    /// Conic solves of an S2C loop (iterations, re-solves and the advisor's probes).
+    pub lmi_solves: Option<u32>,
+    /// How an S2C loop ended (the report's outcome sentence).
+    pub outcome: Option<String>,
+    /// The requirements an S2C loop's conflict diagnosis names as conflicting (empty
+    /// without a diagnosis).
+    pub conflicting: Vec<RequirementKind>,
+    /// The statement of the conflict diagnosis, with its scope.
+    pub conflict_statement: Option<String>,
     /// ‖H_cl‖∞ (discrete-time norm for a discrete plant).
     pub hinf_cl: f64,
+    /// ‖T_zw‖∞ of the delivered loop, recomputed (the value the H∞ requirement is
+    /// judged on under reading (b)).
+    pub hinf_tzw: f64,
     /// ‖H_cl‖∞ divided by BRL's on the same problem.
     pub hinf_cl_vs_brl: Option<f64>,
     /// γ_c for LMI methods, the recomputed ‖T_zw‖∞ otherwise.
@@ -463,8 +546,20 @@ fn failed(
         converged_without_overshoot: false,
         iterations_to_converge: None,
         iterations_to_converge_without_overshoot: None,
+        converged_certified: false,
+        converged_certified_without_overshoot: false,
+        iterations_to_certified: None,
+        iterations_to_certified_without_overshoot: None,
+        iterations_to_meet_without_overshoot: None,
+        chosen_iteration: None,
+        requirements_met: Vec::new(),
         iterations: 0,
+        lmi_solves: None,
+        outcome: None,
+        conflicting: Vec::new(),
+        conflict_statement: None,
         hinf_cl: f64::INFINITY,
+        hinf_tzw: f64::INFINITY,
         hinf_cl_vs_brl: None,
         gamma: f64::INFINITY,
         gamma_ratio: f64::INFINITY,
@@ -484,16 +579,11 @@ fn failed(
     }
 }
 
-/// Fills the metric fields of a result from one design's measurements.
-fn fill(
-    res: &mut MethodResult,
-    row: &FrozenRow,
-    m: &Measurements,
-    gamma: f64,
-    requirements: &Requirements,
-) {
+/// Fills the metric fields of a result from the delivered design's measurements.
+fn fill(res: &mut MethodResult, row: &FrozenRow, m: &Measurements, gamma: f64) {
     res.success = !m.is_unstable();
     res.hinf_cl = m.hinf_disturbance;
+    res.hinf_tzw = m.hinf_tzw;
     res.gamma = gamma;
     res.gamma_ratio = gamma / row.gamma_req;
     res.decay_rate = -m.max_re_eig;
@@ -517,16 +607,223 @@ fn fill(
         res.settling_worst = None;
         res.settling_median = None;
     }
-    let v = check(requirements, m);
-    let met = v.is_empty();
-    let met_no_os = v
+}
+
+/// True when `violations` are none, or (with `skip_overshoot`) overshoot only.
+pub fn meets(violations: &[Violation], skip_overshoot: bool) -> bool {
+    violations
         .iter()
-        .all(|v| v.metric.requirement() == Some(RequirementKind::Overshoot));
-    res.iterations = 1;
-    res.iterations_to_converge = met.then_some(1);
-    res.iterations_to_converge_without_overshoot = met_no_os.then_some(1);
-    res.converged = met;
-    res.converged_without_overshoot = met_no_os;
+        .all(|v| skip_overshoot && v.metric.requirement() == Some(RequirementKind::Overshoot))
+}
+
+/// True when the delivered design's judgements meet every requirement (overshoot
+/// excepted with `skip_overshoot`) and the H∞ one is `met (certified)`; false without a
+/// design.
+pub fn delivered_certified(judged: &[Judgement], skip_overshoot: bool) -> bool {
+    !judged.is_empty()
+        && judged.iter().all(|j| {
+            (j.met() || (skip_overshoot && j.requirement == RequirementKind::Overshoot))
+                && (j.requirement != RequirementKind::HInfinityNorm
+                    || j.verdict == Verdict::MetCertified)
+        })
+}
+
+/// What the check sees of one loop iteration, rebuilt from its record (the measurements
+/// the loop judged it on; a record without a design is a failed synthesis).
+pub fn record_measurements(it: &IterationRecord) -> Measurements {
+    let (Some(max_re), Some(tzw), Some(hd), Some(os)) = (
+        it.max_re_eig,
+        it.hinf_tzw,
+        it.hinf_disturbance,
+        it.overshoot_worst,
+    ) else {
+        return Measurements::failed(it.synthesis);
+    };
+    Measurements {
+        synthesis: it.synthesis,
+        stable: max_re < 0.0,
+        max_re_eig: max_re,
+        gamma: it.gamma_certified.or(it.gamma).unwrap_or(f64::INFINITY),
+        hinf_tzw: tzw,
+        hinf_disturbance: hd,
+        settling_time_worst: it.settling_worst.unwrap_or(f64::INFINITY),
+        settling_time_median: f64::NAN,
+        overshoot_worst: os,
+        overshoot_median: f64::NAN,
+        not_settled: it.not_settled,
+    }
+}
+
+/// The four convergence counts of one run (docs/experiment.md §5), as iterations used
+/// (`Some(i + 1)` for the first qualifying iteration i, counted from 0):
+///
+/// ```text
+///   (a) paper      first i with check_on(Basis::Paper, R, m_i) ⊆ {overshoot}      [no OS]
+///                  first i with check_on(Basis::Paper, R, m_i) = ∅                [all]
+///   (b) certified  first i with check(R, m_i) = ∅ (resp. ⊆ {overshoot}), provided the
+///                  delivered design meets R (resp. R without overshoot) with its H∞
+///                  verdict met (certified)
+/// ```
+///
+/// `records` holds one measurement list per iteration (one for a single-shot method),
+/// `judged` the delivered design's judgements. Returns `[(a) all, (a) no OS, (b) all,
+/// (b) no OS]`.
+pub fn convergence(
+    requirements: &Requirements,
+    records: &[Measurements],
+    judged: &[Judgement],
+) -> [Option<u32>; 4] {
+    let first = |basis: Basis, skip: bool| {
+        records
+            .iter()
+            .position(|m| meets(&check_on(basis, requirements, m), skip))
+            .map(|p| p as u32 + 1)
+    };
+    let certified =
+        |skip: bool| first(Basis::Certified, skip).filter(|_| delivered_certified(judged, skip));
+    [
+        first(Basis::Paper, false),
+        first(Basis::Paper, true),
+        certified(false),
+        certified(true),
+    ]
+}
+
+/// Sets the convergence fields from [`convergence`] and the budget.
+fn set_convergence(
+    res: &mut MethodResult,
+    requirements: &Requirements,
+    records: &[Measurements],
+    judged: Vec<Judgement>,
+    budget: u32,
+) {
+    let [a, a_no_os, b, b_no_os] = convergence(requirements, records, &judged);
+    let within = |n: Option<u32>| n.is_some_and(|n| n <= budget);
+    res.iterations = records.len() as u32;
+    res.iterations_to_meet_without_overshoot = records
+        .iter()
+        .position(|m| meets(&check_on(Basis::Certified, requirements, m), true))
+        .map(|p| p as u32 + 1);
+    res.iterations_to_converge = a;
+    res.iterations_to_converge_without_overshoot = a_no_os;
+    res.iterations_to_certified = b;
+    res.iterations_to_certified_without_overshoot = b_no_os;
+    res.converged = within(a);
+    res.converged_without_overshoot = within(a_no_os);
+    res.converged_certified = within(b);
+    res.converged_certified_without_overshoot = within(b_no_os);
+    res.requirements_met = judged;
+}
+
+/// The H∞ certificate of a fixed loop without an LMI design (LQR–H2, PID): the analysis
+/// BRL level γ_a of `cl` (s2c_lmi::hinf_certificate), the only certified bound these
+/// methods carry.
+fn fixed_loop_bounds(cl: &StateSpace, m: &Measurements) -> Result<CertifiedBounds> {
+    if m.is_unstable() {
+        return Ok(CertifiedBounds::default());
+    }
+    let hint = m.hinf_tzw.is_finite().then_some(m.hinf_tzw);
+    let cert = hinf_certificate(cl, hint, &AnalysisOptions::default())?;
+    Ok(CertifiedBounds {
+        hinf: cert.gamma_a,
+        ..CertifiedBounds::default()
+    })
+}
+
+/// Why a run does not converge under reading (b) (`None` when it does): the delivered
+/// design's unmet requirements with their measured values, an H∞ requirement met only by
+/// measurement, or a first qualifying iteration beyond the budget; then an iteration that
+/// qualified but was not delivered, and the requirements the loop's conflict diagnosis
+/// names.
+pub fn miss_reason(r: &MethodResult, skip_overshoot: bool, budget: u32) -> Option<String> {
+    use std::fmt::Write as _;
+    let (converged, first) = if skip_overshoot {
+        (
+            r.converged_certified_without_overshoot,
+            r.iterations_to_certified_without_overshoot,
+        )
+    } else {
+        (r.converged_certified, r.iterations_to_certified)
+    };
+    if converged {
+        return None;
+    }
+    if !r.success || r.requirements_met.is_empty() {
+        return Some(
+            r.note
+                .clone()
+                .unwrap_or_else(|| "no stabilising design".into()),
+        );
+    }
+    let mut parts: Vec<String> = r
+        .requirements_met
+        .iter()
+        .filter(|j| !(skip_overshoot && j.requirement == RequirementKind::Overshoot))
+        .filter_map(|j| {
+            let limit = j.target + j.slack;
+            match (j.requirement, j.verdict) {
+                (RequirementKind::DecayRate, Verdict::NotMet) => Some(format!(
+                    "decay_rate {} < {}",
+                    g4(j.measured),
+                    g4(j.target - j.slack)
+                )),
+                (k, Verdict::NotMet) => Some(format!(
+                    "{} {} > {}",
+                    k.name(),
+                    if k == RequirementKind::Overshoot {
+                        pct(j.measured)
+                    } else {
+                        g4(j.measured)
+                    },
+                    if k == RequirementKind::Overshoot {
+                        pct(limit)
+                    } else {
+                        g4(limit)
+                    }
+                )),
+                (RequirementKind::HInfinityNorm, Verdict::MetMeasured) => Some(format!(
+                    "h_infinity_norm met by measurement only (‖T_zw‖∞ = {}, certified bound {})",
+                    g4(j.measured),
+                    j.certified_bound.map_or("none".into(), g4)
+                )),
+                _ => None,
+            }
+        })
+        .collect();
+    if parts.is_empty() {
+        parts.push(match first {
+            Some(n) => format!("first met at iteration {n} > {budget}"),
+            None => "no iteration met the requirements".into(),
+        });
+    }
+    let mut why = parts.join("; ");
+    if let Some(i) = r.chosen_iteration {
+        why = format!("delivered iteration {i}: {why}");
+    }
+    // An iteration met the requirements but overshoot, and the delivery order
+    // (docs/method.md §5) preferred a design that trades one of them for overshoot.
+    if let Some(n) = r
+        .iterations_to_meet_without_overshoot
+        .filter(|&n| skip_overshoot && n <= budget && r.chosen_iteration != Some(n - 1))
+    {
+        let _ = write!(
+            why,
+            "; iteration {} had met every requirement but overshoot, but the delivery order (fewest violations, then Σ r, then γ) prefers the delivered design",
+            n - 1
+        );
+    }
+    if !r.conflicting.is_empty() {
+        let _ = write!(
+            why,
+            "; conflict diagnosis: {}",
+            r.conflicting
+                .iter()
+                .map(|k| k.name())
+                .collect::<Vec<_>>()
+                .join(" + ")
+        );
+    }
+    Some(why)
 }
 
 /// Runs one method on one problem (docs/experiment.md "Methods").
@@ -569,6 +866,7 @@ fn run_inner(
     };
     let mut res = failed(problem, reading, method, String::new());
     res.note = None;
+    let budget = opts.convergence_iterations;
     // A numerical failure of one method on one problem is a result of the experiment,
     // not a reason to stop the suite.
     let run = |res: &mut MethodResult| -> Result<()> {
@@ -585,71 +883,66 @@ fn run_inner(
                         res.note = Some(format!("no design: solver status {:?}", info.status))
                     }
                     Ok(Synthesis::Design(d)) => {
-                        let r = verify_design(&plant, &d, &verify)?;
+                        let mut r = verify_design(&plant, &d, &verify)?;
                         let m = measurements(SynthesisStatus::Optimal, &r);
+                        // The gain's own certificates, as the loop gives its delivered
+                        // design (docs/method.md §5a).
+                        certify_gain(&plant, &d, &mut r, &AnalysisOptions::default())?;
                         let gamma = r.gamma_certified.unwrap_or(f64::INFINITY);
-                        fill(res, &row, &m, gamma, &requirements);
+                        fill(res, &row, &m, gamma);
+                        let judged = judge(&requirements, &m, &r.bounds);
+                        set_convergence(res, &requirements, &[m], judged, budget);
                         res.certified = r.certified;
                         res.certified_image = r.certified_image;
                     }
                 }
             }
-            ExperimentMethod::S2cNoFloor | ExperimentMethod::S2cFull => {
-                let report = Designer::builder()
-                    .plant(plant.clone())
-                    .requirements(requirements.clone())
-                    .gamma_floor(method == ExperimentMethod::S2cFull)
-                    .max_iterations(opts.max_iterations)
-                    .monte_carlo(opts.monte_carlo)
-                    .hinf_norm(opts.hinf)
-                    .build()?
-                    .run()?;
-                res.iterations = report.iterations.len() as u32;
-                res.relaxations = report.relaxations.len();
-                if let (Some(i), Some(v)) = (report.chosen_iteration, &report.verification) {
+            ExperimentMethod::S2cNoFloor
+            | ExperimentMethod::S2cFull
+            | ExperimentMethod::S2cSearch => {
+                let report = run_loop(&plant, &requirements, method, opts)?;
+                if let (Some(_), Some(v)) = (report.chosen_iteration, &report.verification) {
                     let m = measurements(SynthesisStatus::Optimal, v);
                     let gamma = v.gamma_certified.unwrap_or(f64::INFINITY);
-                    fill(res, &row, &m, gamma, &requirements);
-                    let _ = i;
+                    fill(res, &row, &m, gamma);
                     res.certified = report.certified;
                     res.certified_image = report.certified_image;
                 } else {
                     res.note = Some(report.outcome_reason.to_string());
                 }
-                let first = |skip_os: bool| {
-                    report
-                        .iterations
-                        .iter()
-                        .position(|it| {
-                            it.violations.iter().all(|v| {
-                                skip_os
-                                    && v.metric.requirement() == Some(RequirementKind::Overshoot)
-                            })
-                        })
-                        .map(|p| p as u32 + 1)
-                };
-                res.iterations_to_converge = first(false);
-                res.iterations_to_converge_without_overshoot = first(true);
-                res.converged = res
-                    .iterations_to_converge
-                    .is_some_and(|n| n <= opts.convergence_iterations);
-                res.converged_without_overshoot = res
-                    .iterations_to_converge_without_overshoot
-                    .is_some_and(|n| n <= opts.convergence_iterations);
+                let records: Vec<Measurements> =
+                    report.iterations.iter().map(record_measurements).collect();
+                set_convergence(
+                    res,
+                    &requirements,
+                    &records,
+                    report.requirements_met.clone(),
+                    budget,
+                );
+                res.iterations = report.iterations.len() as u32;
+                res.relaxations = report.relaxations.len();
+                res.lmi_solves = Some(report.lmi_solves);
+                res.chosen_iteration = report.chosen_iteration;
+                if let Some(d) = &report.diagnosis {
+                    res.conflicting = d.conflicting.clone();
+                    res.conflict_statement = Some(d.statement.clone());
+                }
+                res.outcome = Some(report.outcome_reason.to_string());
             }
             ExperimentMethod::LqrH2 => match s2c_baselines::lqr_h2(&plant) {
                 Err(e) => res.note = Some(format!("LQR–H2 failed: {e}")),
                 Ok(d) => {
                     let synth = s2c_lmi::synthesis::synthesis_plant(&plant)?;
-                    let m = state_feedback_measurements(
+                    let (m, cl) = state_feedback_measurements(
                         &plant,
                         &synth,
                         d.k.as_ref(),
                         d.discrete_k.as_ref().map(|k| k.as_ref()),
                         &verify,
                     )?;
-                    let gamma = m.hinf_tzw;
-                    fill(res, &row, &m, gamma, &requirements);
+                    fill(res, &row, &m, m.hinf_tzw);
+                    let judged = judge(&requirements, &m, &fixed_loop_bounds(&cl, &m)?);
+                    set_convergence(res, &requirements, &[m], judged, budget);
                 }
             },
             ExperimentMethod::Pid => {
@@ -660,7 +953,9 @@ fn run_inner(
                         // PID), as for every other method.
                         let cl = d.discrete_closed_loop.as_ref().unwrap_or(&d.closed_loop);
                         let m = loop_measurements(cl, d.hinf_disturbance, &verify)?;
-                        fill(res, &row, &m, m.hinf_tzw, &requirements);
+                        fill(res, &row, &m, m.hinf_tzw);
+                        let judged = judge(&requirements, &m, &fixed_loop_bounds(cl, &m)?);
+                        set_convergence(res, &requirements, &[m], judged, budget);
                         res.pid = Some(PidExtras {
                             kp: d.gains.kp,
                             ki: d.gains.ki,
@@ -687,6 +982,49 @@ fn run_inner(
     Ok(res)
 }
 
+/// Runs an S2C loop as the experiment does (docs/experiment.md §3): S2C (no floor) and
+/// S2C (full) with the rule-based advisor, S2C (search) with the search advisor, whose
+/// probes use exactly the loop's options.
+///
+/// # Errors
+/// [`ExperimentError::Design`] for invalid options or requirements; infeasible syntheses
+/// are part of the report.
+pub fn run_loop(
+    plant: &Plant,
+    requirements: &Requirements,
+    method: ExperimentMethod,
+    opts: &ExperimentOptions,
+) -> Result<DesignReport> {
+    let o = opts.designer_options(method);
+    let mut b = Designer::builder()
+        .plant(plant.clone())
+        .requirements(requirements.clone())
+        .gamma_floor(o.gamma_floor)
+        .max_iterations(o.max_iterations)
+        .monte_carlo(o.monte_carlo)
+        .hinf_norm(o.hinf)
+        .resolve_without_gamma_bound(o.resolve_without_gamma_bound)
+        .synthesis(o.synthesis.clone());
+    if method == ExperimentMethod::S2cSearch {
+        // The search's other settings (its step limit) stay at their defaults.
+        let mut search = SearchOptions {
+            designer: o.clone(),
+            ..SearchOptions::default()
+        };
+        search.max_probes = opts.search_probes;
+        b = b.advisor(SearchAdvisor::new(plant.clone(), search)?);
+    }
+    let designer = b.build()?;
+    if designer.options() != &o {
+        return Err(ExperimentError::InvalidOption {
+            field: "designer",
+            value: method.as_str().into(),
+            reason: "the loop's options differ from those its advisor probes with",
+        });
+    }
+    Ok(designer.run()?)
+}
+
 fn mc_options(v: &VerifyOptions) -> Result<MonteCarloOptions> {
     Ok(match v.settling_requirement {
         Some(t) => v.monte_carlo.extended_for_settling(t)?,
@@ -702,7 +1040,7 @@ fn state_feedback_measurements(
     k: faer::MatRef<'_, f64>,
     k_d: Option<faer::MatRef<'_, f64>>,
     v: &VerifyOptions,
-) -> Result<Measurements> {
+) -> Result<(Measurements, StateSpace)> {
     let (p, k) = match (plant.time().sample_time(), k_d) {
         (Some(_), Some(kd)) => (plant, kd),
         _ => (synthesis_plant, k),
@@ -726,7 +1064,7 @@ fn state_feedback_measurements(
         (f64::INFINITY, f64::INFINITY)
     };
     let mc = monte_carlo(&cl, &mc_options(v)?).map_err(verify_err)?;
-    Ok(loop_of(stable, max_re, tzw, hd, &mc))
+    Ok((loop_of(stable, max_re, tzw, hd, &mc), cl))
 }
 
 /// Measurements of a closed loop with controller states (PID).
@@ -776,6 +1114,8 @@ pub struct SuiteResults {
     pub wall_seconds: f64,
     /// Worker threads used.
     pub threads: usize,
+    /// The convergence budget the counts use ([`ExperimentOptions::convergence_iterations`]).
+    pub convergence_iterations: u32,
 }
 
 /// The five medians of one method (docs/experiment.md "Metrics").
@@ -789,10 +1129,15 @@ pub struct MethodSummary {
     pub problems: usize,
     /// Fraction with a stabilising controller.
     pub success: f64,
-    /// Fraction converged within the budget, overshoot counted.
+    /// Reading (a), the paper's (‖H_cl‖∞): fraction converged within the budget,
+    /// overshoot counted.
     pub converged: f64,
-    /// Fraction converged within the budget, overshoot not counted.
+    /// Reading (a), overshoot not counted: the paper's "conv ≤ 6".
     pub converged_without_overshoot: f64,
+    /// Reading (b), ours (certified ‖T_zw‖∞): fraction converged, every requirement.
+    pub converged_certified: f64,
+    /// Reading (b), overshoot not counted.
+    pub converged_certified_without_overshoot: f64,
     /// Median ‖H_cl‖∞ / BRL's.
     pub hinf_cl_vs_brl: f64,
     /// Median γ / γ_req.
@@ -849,6 +1194,7 @@ pub fn run_suite(
         hf2d_summaries,
         wall_seconds: t.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
+        convergence_iterations: spec.options.convergence_iterations,
     })
 }
 
@@ -912,6 +1258,10 @@ fn summarise(results: &[MethodResult], set: &[&str]) -> Vec<MethodSummary> {
                 success: frac(&|r| r.success),
                 converged: frac(&|r| r.converged),
                 converged_without_overshoot: frac(&|r| r.converged_without_overshoot),
+                converged_certified: frac(&|r| r.converged_certified),
+                converged_certified_without_overshoot: frac(&|r| {
+                    r.converged_certified_without_overshoot
+                }),
                 hinf_cl_vs_brl: med(&|r| {
                     if r.success {
                         r.hinf_cl_vs_brl.unwrap_or(f64::INFINITY)
@@ -968,6 +1318,15 @@ fn g4(x: f64) -> String {
     }
 }
 
+/// A median of counts: whole numbers without decimals, halves with one.
+fn count_text(x: f64) -> String {
+    if x.is_finite() && x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
+    }
+}
+
 fn opt4(x: Option<f64>) -> String {
     x.map_or("—".into(), g4)
 }
@@ -976,12 +1335,12 @@ fn summary_table(s: &mut String, sums: &[MethodSummary], reading: TimeReading, w
     use std::fmt::Write as _;
     let _ = writeln!(
         s,
-        "| method | success | conv ≤ 6 | conv ≤ 6 (no OS) | ‖H_cl‖ vs BRL | γ/γ_req | DecaySat | certified |{}",
+        "| method | success | conv ≤ 6 (a) paper: ‖H_cl‖∞, no OS | conv ≤ 6 (b) certified ‖T_zw‖∞ | (b) no OS | ‖H_cl‖ vs BRL | γ/γ_req | DecaySat | certified |{}",
         if with_paper { " paper: success | conv ≤ 6 | ‖H_cl‖ vs BRL | γ/γ_target | DecaySat |" } else { "" }
     );
     let _ = writeln!(
         s,
-        "|---|---|---|---|---|---|---|---|{}",
+        "|---|---|---|---|---|---|---|---|---|{}",
         if with_paper {
             "---|---|---|---|---|"
         } else {
@@ -990,40 +1349,70 @@ fn summary_table(s: &mut String, sums: &[MethodSummary], reading: TimeReading, w
     );
     for m in sums.iter().filter(|m| m.reading == reading) {
         let mut line = format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             m.method.paper_name(),
             pct(m.success),
-            pct(m.converged),
             pct(m.converged_without_overshoot),
+            pct(m.converged_certified),
+            pct(m.converged_certified_without_overshoot),
             pct(m.hinf_cl_vs_brl),
             pct(m.gamma_ratio),
             pct(m.decay_sat),
             pct(m.certified)
         );
         if with_paper {
-            if let Some(p) = PAPER_TABLE.iter().find(|p| p.0 == m.method) {
-                let _ = write!(
-                    line,
-                    " {} | {} | {} | {} | {} |",
-                    pct(p.1),
-                    pct(p.2),
-                    pct(p.3),
-                    pct(p.4),
-                    pct(p.5)
-                );
+            match PAPER_TABLE.iter().find(|p| p.0 == m.method) {
+                Some(p) => {
+                    let _ = write!(
+                        line,
+                        " {} | {} | {} | {} | {} |",
+                        pct(p.1),
+                        pct(p.2),
+                        pct(p.3),
+                        pct(p.4),
+                        pct(p.5)
+                    );
+                }
+                None => line.push_str(" — | — | — | — | — |"),
             }
         }
         let _ = writeln!(s, "{line}");
     }
 }
 
+/// `yes (n)` / `no` for an iteration count and its budget.
+fn conv_cell(n: Option<u32>, within: bool) -> String {
+    match (n, within) {
+        (Some(n), true) => format!("yes ({n})"),
+        (Some(n), false) => format!("no ({n})"),
+        (None, _) => "no".into(),
+    }
+}
+
+/// The H∞ verdict of the delivered design, with its certified bound.
+fn hinf_cell(r: &MethodResult) -> String {
+    r.requirements_met
+        .iter()
+        .find(|j| j.requirement == RequirementKind::HInfinityNorm)
+        .map_or("—".into(), |j| match j.verdict {
+            Verdict::MetCertified => {
+                format!("cert. ≤ {}", g4(j.certified_bound.unwrap_or(f64::NAN)))
+            }
+            Verdict::MetMeasured => "measured".into(),
+            Verdict::NotMet => "not met".into(),
+        })
+}
+
 fn problem_table(s: &mut String, results: &[MethodResult], reading: TimeReading, set: &[&str]) {
     use std::fmt::Write as _;
     let _ = writeln!(
         s,
-        "| problem | method | stable | conv (it) | conv no OS (it) | ‖H_cl‖∞ | vs BRL | γ/γ_req | DecaySat | T_s worst / median (s) | OS worst / median | certified | note |"
+        "| problem | method | stable | (a) paper no OS (it) | (b) cert. (it) | (b) no OS (it) | it / LMI solves | ‖T_zw‖∞ (H∞ verdict) | ‖H_cl‖∞ | vs BRL | γ/γ_req | DecaySat | T_s worst / median (s) | OS worst / median | certified | note |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for p in set {
         for r in results
             .iter()
@@ -1040,14 +1429,28 @@ fn problem_table(s: &mut String, results: &[MethodResult], reading: TimeReading,
             };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
                 r.problem,
                 r.method.paper_name(),
                 if r.success { "yes" } else { "**no**" },
-                r.iterations_to_converge
-                    .map_or("no".into(), |n| format!("yes ({n})")),
-                r.iterations_to_converge_without_overshoot
-                    .map_or("no".into(), |n| format!("yes ({n})")),
+                conv_cell(
+                    r.iterations_to_converge_without_overshoot,
+                    r.converged_without_overshoot
+                ),
+                conv_cell(r.iterations_to_certified, r.converged_certified),
+                conv_cell(
+                    r.iterations_to_certified_without_overshoot,
+                    r.converged_certified_without_overshoot
+                ),
+                match r.lmi_solves {
+                    Some(n) => format!("{} / {n}", r.iterations),
+                    None => format!("{}", r.iterations),
+                },
+                if r.success {
+                    format!("{} ({})", g4(r.hinf_tzw), hinf_cell(r))
+                } else {
+                    "—".into()
+                },
                 g4(r.hinf_cl),
                 r.hinf_cl_vs_brl.map_or("—".into(), pct),
                 pct(r.gamma_ratio),
@@ -1125,8 +1528,17 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "Definitions: success = a stabilising controller; conv ≤ 6 = every *original* requirement met \
-         by the 6th iteration (single-shot methods: by their one design); ‖H_cl‖ = ‖C1(sI − A_cl)⁻¹B1‖∞ \
+        "Definitions: success = a stabilising controller; conv ≤ 6 is counted against the *original* \
+         requirements in two ways. (a) The paper's: one of the first 6 iterations (index 0–5; a single-shot \
+         method: its one design) meets every requirement but overshoot, with the H∞ requirement read on \
+         ‖H_cl‖∞ (`s2c_adapt::Basis::Paper`) and no certificate asked for. (b) Ours: one of the first 6 \
+         iterations meets every requirement (\"(b) no OS\": every one but overshoot) with H∞ read on ‖T_zw‖∞, \
+         and the delivered design meets the same requirements with its H∞ verdict *met (certified)*: a certified \
+         bound within γ_req + slack (the synthesis γ_c or the analysis BRL level γ_a of the fixed gain; LQR–H2 \
+         and PID have only γ_a). \"yes (n)\" gives the iterations used up to the first qualifying one, \"no (n)\" \
+         one found after the 6th; \"it / LMI solves\" are the loop's iterations and conic solves (probes of the \
+         search advisor included). S2C (no floor) and S2C (full) use the paper's rule-based advisor, S2C (search) \
+         the search advisor with the same loop options. ‖H_cl‖ = ‖C1(sI − A_cl)⁻¹B1‖∞ \
          normalised per problem to BRL; γ = the certified level γ_c for LMI methods and the recomputed \
          ‖T_zw‖∞ for LQR–H2 and PID; DecaySat = achieved decay rate / α_req. A method without a stabilising \
          controller counts with ‖H_cl‖ = γ = ∞ and DecaySat = 0. Overshoot is the state-norm peak of \
@@ -1172,6 +1584,7 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
 
 fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
     use std::fmt::Write as _;
+    let budget = res.convergence_iterations;
     let rs: Vec<&MethodResult> = res
         .results
         .iter()
@@ -1186,12 +1599,6 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
     };
     let full_unstable: Vec<_> = of(ExperimentMethod::S2cFull)
         .filter(|r| !r.success)
-        .collect();
-    let full_not_conv: Vec<_> = of(ExperimentMethod::S2cFull)
-        .filter(|r| r.success && !r.converged)
-        .collect();
-    let full_not_conv_os: Vec<_> = of(ExperimentMethod::S2cFull)
-        .filter(|r| r.success && !r.converged_without_overshoot)
         .collect();
     let _ = writeln!(
         s,
@@ -1212,18 +1619,80 @@ fn findings(s: &mut String, res: &SuiteResults, reading: TimeReading) {
             )
         }
     );
+    let count =
+        |m: ExperimentMethod, f: &dyn Fn(&MethodResult) -> bool| of(m).filter(|r| f(r)).count();
+    let n_of = |m: ExperimentMethod| of(m).count();
+    let list_or_none = |v: Vec<&&MethodResult>| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            names(v)
+        }
+    };
     let _ = writeln!(
         s,
-        "- **Convergence against the original requirements.** S2C (full) meets every requirement within 6 \
-         iterations on {} of {} problems; not on {}. With overshoot not counted, it misses {}. \
-         The paper counts convergence against the specification its AdaptAgent relaxed; s2c never relaxes a \
-         requirement silently (relaxations reported per run: {} in total).",
-        of(ExperimentMethod::S2cFull).filter(|r| r.converged).count(),
-        of(ExperimentMethod::S2cFull).count(),
-        if full_not_conv.is_empty() { "none".into() } else { names(full_not_conv) },
-        if full_not_conv_os.is_empty() { "none".into() } else { names(full_not_conv_os) },
+        "- **Convergence against the original requirements, two ways** (within {budget} iterations; (a) the paper's: H∞ on ‖H_cl‖∞, overshoot not counted, no certificate; (b) ours: H∞ on ‖T_zw‖∞ and certified on the delivered design, every requirement / overshoot not counted). Problems converged, (a) / (b) / (b) without overshoot: {}. S2C (full) misses under (a): {}; under (b) without overshoot: {}. The paper counts convergence against the specification its AdaptAgent relaxed; s2c never relaxes a requirement silently (relaxations reported per run: {} in total for S2C (full)).",
+        ExperimentMethod::ALL
+            .iter()
+            .filter(|m| n_of(**m) > 0)
+            .map(|&m| format!(
+                "{} {}/{}/{} of {}",
+                m.paper_name(),
+                count(m, &|r| r.converged_without_overshoot),
+                count(m, &|r| r.converged_certified),
+                count(m, &|r| r.converged_certified_without_overshoot),
+                n_of(m)
+            ))
+            .collect::<Vec<_>>()
+            .join(", "),
+        list_or_none(
+            of(ExperimentMethod::S2cFull)
+                .filter(|r| !r.converged_without_overshoot)
+                .collect()
+        ),
+        list_or_none(
+            of(ExperimentMethod::S2cFull)
+                .filter(|r| !r.converged_certified_without_overshoot)
+                .collect()
+        ),
         of(ExperimentMethod::S2cFull).map(|r| r.relaxations).sum::<usize>()
     );
+    let search = ExperimentMethod::S2cSearch;
+    if n_of(search) > 0 {
+        let misses: Vec<String> = of(search)
+            .filter_map(|r| {
+                miss_reason(r, true, budget).map(|why| format!("{} ({why})", r.problem))
+            })
+            .collect();
+        let with_os: Vec<_> = of(search).filter(|r| r.converged_certified).collect();
+        let mut solves: Vec<f64> = of(search)
+            .filter_map(|r| r.lmi_solves)
+            .map(f64::from)
+            .collect();
+        let mut its: Vec<f64> = of(search)
+            .filter(|r| r.lmi_solves.is_some())
+            .map(|r| f64::from(r.iterations))
+            .collect();
+        let total: u32 = of(search).filter_map(|r| r.lmi_solves).sum();
+        let _ = writeln!(
+            s,
+            "- **S2C (search)** (the same loop with the search advisor, which solves LMIs to choose each step) converges under (b) without overshoot on {} of {} problems{}. With overshoot counted it converges on {} ({}). Under the paper's reading (a): {} of {}. Median {} loop iterations and {} LMI solves per problem ({} solves in all; the iteration count is the paper's, the solves include every probe).",
+            count(search, &|r| r.converged_certified_without_overshoot),
+            n_of(search),
+            if misses.is_empty() {
+                String::new()
+            } else {
+                format!("; it misses {}", misses.join(", "))
+            },
+            with_os.len(),
+            list_or_none(with_os.clone()),
+            count(search, &|r| r.converged_without_overshoot),
+            n_of(search),
+            count_text(median(&mut its)),
+            count_text(median(&mut solves)),
+            total
+        );
+    }
     let os_over: Vec<_> = of(ExperimentMethod::S2cFull)
         .filter(|r| r.success && r.overshoot_worst > 0.15)
         .collect();

@@ -5,7 +5,7 @@
 
 use s2c_experiment::{
     frozen_row, parsed_requirements, run_one, run_suite, ExperimentMethod, ExperimentOptions,
-    SuiteSpec, TimeReading, FROZEN_AS_STATED, FROZEN_PAPER, PAPER_PROBLEMS,
+    SuiteSpec, TimeReading, FROZEN_AS_STATED, FROZEN_PAPER, PAPER_DISCRETE, PAPER_PROBLEMS,
 };
 use serde_json::Value;
 
@@ -43,6 +43,7 @@ fn a_three_problem_suite_is_identical_across_runs_and_thread_counts() {
         methods: ExperimentMethod::ALL.to_vec(),
         options: ExperimentOptions::default(),
     };
+    let n_methods = spec.methods.len();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -56,7 +57,7 @@ fn a_three_problem_suite_is_identical_across_runs_and_thread_counts() {
     let c = run(1);
     assert_eq!(a, b, "two runs differ");
     assert_eq!(a, c, "1 thread and 2 threads differ");
-    assert_eq!(a["results"].as_array().unwrap().len(), 3 * 2 * 6);
+    assert_eq!(a["results"].as_array().unwrap().len(), 3 * 2 * n_methods);
 }
 
 #[test]
@@ -156,4 +157,39 @@ fn s2c_full_stabilises_all_fourteen_and_its_certificates_hold() {
     let s = &res.summaries[0];
     assert_eq!(s.method, ExperimentMethod::S2cFull);
     assert!((s.success - 1.0).abs() < 1e-15);
+
+    // Reading (a), the paper's count (‖H_cl‖∞, overshoot not counted), reproduces the
+    // numbers of issue 14: 12 of 14 as-stated, missing AC4 and AC17 ...
+    let misses = |rs: &[&s2c_experiment::MethodResult]| {
+        let mut v: Vec<String> = rs
+            .iter()
+            .filter(|r| !r.converged_without_overshoot)
+            .map(|r| r.problem.clone())
+            .collect();
+        v.sort();
+        v
+    };
+    let as_stated: Vec<_> = res.results.iter().collect();
+    assert_eq!(misses(&as_stated), ["AC17", "AC4"]);
+    // ... and 10 of 14 under the paper's reading of time, missing NN2, NN8, AC4 and AC17.
+    // Only the four problems that reading makes discrete change (their plants and frozen
+    // rows; docs/experiment.md §1–§2), so the other ten are the as-stated runs.
+    let paper = run_suite(
+        &SuiteSpec {
+            problems: PAPER_DISCRETE.iter().map(|s| s.to_string()).collect(),
+            readings: vec![TimeReading::Paper],
+            methods: vec![ExperimentMethod::S2cFull],
+            options: ExperimentOptions::default(),
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let mixed: Vec<_> = res
+        .results
+        .iter()
+        .filter(|r| !PAPER_DISCRETE.contains(&r.problem.as_str()))
+        .chain(paper.results.iter())
+        .collect();
+    assert_eq!(mixed.len(), 14);
+    assert_eq!(misses(&mixed), ["AC17", "AC4", "NN2", "NN8"]);
 }

@@ -1,3 +1,4 @@
 //! The crate's integration tests, one binary.
 
 mod experiment;
+mod search;
