@@ -3,7 +3,7 @@
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use s2c::Designer;
+use s2c::{Designer, SearchAdvisor, SearchOptions};
 use s2c_experiment::{
     experiment_plant, frozen_row, parsed_requirements, TimeReading, HF2D_PROBLEMS, PAPER_PROBLEMS,
 };
@@ -51,5 +51,39 @@ fn nn1(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, nn1);
+/// One adaptation step of each advisor: iteration 0, the advisor's step (the search's
+/// probes included), iteration 1 and the delivery (the fixed-gain certificates of the
+/// delivered K); the conflict diagnosis is off so that only the loop is timed.
+fn iteration(c: &mut Criterion) {
+    let mut g = c.benchmark_group("design_iteration");
+    g.sample_size(10);
+    for name in ["NN1", "AC15"] {
+        let plant = experiment_plant(name, TimeReading::AsStated).unwrap();
+        let row = frozen_row(name, TimeReading::AsStated).unwrap().unwrap();
+        let summary = s2c::design::designer::plant_summary(&plant).unwrap();
+        let req = parsed_requirements(&row, &summary).unwrap();
+        for advisor in ["rules", "search"] {
+            g.bench_function(format!("{advisor}/{name}"), |b| {
+                b.iter(|| {
+                    let builder = Designer::builder()
+                        .plant(plant.clone())
+                        .requirements(black_box(req.clone()))
+                        .max_iterations(2)
+                        .diagnose(false);
+                    let builder = if advisor == "search" {
+                        let s =
+                            SearchAdvisor::new(plant.clone(), SearchOptions::default()).unwrap();
+                        builder.advisor(s)
+                    } else {
+                        builder.advisor(s2c::agent::HeuristicAdvisor::default())
+                    };
+                    black_box(builder.build().unwrap().run().unwrap().lmi_solves)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, nn1, iteration);
 criterion_main!(benches);

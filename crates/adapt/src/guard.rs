@@ -201,7 +201,36 @@ pub fn apply(
     requirements: &Requirements,
     iteration: u32,
 ) -> Result<Applied> {
+    apply_within(targets, proposal, requirements, iteration, None)
+}
+
+/// [`apply`] with the change limit of the design targets set to `target_limit` instead of
+/// the band's ℓ (requirement relaxations keep the band's limit). An advisor whose every
+/// step has been solved and measured before it is proposed may declare a wider limit
+/// (`s2c_agent::DesignAdvisor::change_limit`); every other rule still applies.
+///
+/// # Errors
+/// [`crate::AdaptError::InvalidIteration`] for `iteration = 0`,
+/// [`crate::AdaptError::InvalidValue`] for a limit outside (0, 0.95] (a larger one could
+/// step a knob to zero or below).
+pub fn apply_within(
+    targets: &DesignTargets,
+    proposal: &Proposal,
+    requirements: &Requirements,
+    iteration: u32,
+    target_limit: Option<f64>,
+) -> Result<Applied> {
     let limit = Band::of(iteration)?.max_change();
+    if let Some(l) = target_limit {
+        if !(l > 0.0 && l <= 0.95) {
+            return Err(crate::AdaptError::InvalidValue {
+                field: "change_limit".into(),
+                value: l,
+                reason: "must be in (0, 0.95]".into(),
+            });
+        }
+    }
+    let target_limit = target_limit.unwrap_or(limit);
     let mut out = Applied {
         targets: targets.clone(),
         relaxations: Vec::new(),
@@ -222,7 +251,7 @@ pub fn apply(
                 continue;
             }
             first = false;
-            apply_target(&mut out, u, limit, iteration);
+            apply_target(&mut out, u, target_limit, iteration);
         }
     }
     let mut seen: Vec<RequirementKind> = Vec::new();
@@ -258,7 +287,31 @@ pub fn apply_with_floor(
     gamma_last: Option<f64>,
     iteration: u32,
 ) -> Result<Applied> {
-    let mut a = apply(targets, proposal, requirements, iteration)?;
+    apply_with_floor_within(
+        targets,
+        proposal,
+        requirements,
+        violations,
+        gamma_last,
+        iteration,
+        None,
+    )
+}
+
+/// [`apply_with_floor`] with the targets' change limit of [`apply_within`].
+///
+/// # Errors
+/// Those of [`apply_within`] and [`crate::gamma_floor`].
+pub fn apply_with_floor_within(
+    targets: &DesignTargets,
+    proposal: &Proposal,
+    requirements: &Requirements,
+    violations: &[Violation],
+    gamma_last: Option<f64>,
+    iteration: u32,
+    target_limit: Option<f64>,
+) -> Result<Applied> {
+    let mut a = apply_within(targets, proposal, requirements, iteration, target_limit)?;
     a.targets = a
         .targets
         .raise_gamma_floor(violations, gamma_last, iteration)?;

@@ -73,8 +73,8 @@ pub use check::{
 pub use error::{AdaptError, Result};
 pub use floor::{base_fraction, gamma_floor, history_multiplier, transient_severity, GammaFloor};
 pub use guard::{
-    apply, apply_with_floor, Applied, Clamped, ProposedUpdate, Rejected, Rule, CHANGE_TOLERANCE,
-    CONDITION_MIN, CONDITION_STEP,
+    apply, apply_with_floor, apply_with_floor_within, apply_within, Applied, Clamped,
+    ProposedUpdate, Rejected, Rule, CHANGE_TOLERANCE, CONDITION_MIN, CONDITION_STEP,
 };
 pub use heuristic::{step_size, HeuristicAdapter, HeuristicOptions, CONDITION_START};
 pub use memory::{DesignMemory, DesignRecord, MEMORY_CAPACITY};

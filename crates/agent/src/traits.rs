@@ -72,6 +72,15 @@ pub trait DesignAdvisor: Send + Sync {
         "design-advisor".to_string()
     }
 
+    /// The relative change limit ℓ the guardrails apply to this advisor's target updates
+    /// at `iteration`; `None` (the default) is the band limit of docs/method.md §5 (10 %,
+    /// 20 %, 40 %). Only an advisor that has solved and measured each step it proposes
+    /// should claim more (`s2c_adapt::apply_within`).
+    fn change_limit(&self, iteration: u32) -> Option<f64> {
+        let _ = iteration;
+        None
+    }
+
     /// Model usage summed over all calls so far (zero for deterministic advisors).
     fn usage(&self) -> Usage {
         Usage::default()

@@ -50,9 +50,9 @@
 use std::time::Instant;
 
 use s2c_adapt::{
-    apply, apply_with_floor, check, judge, CertifiedBounds, DesignMemory, DesignRecord,
-    DesignTargets, Judgement, Measurements, RequirementKind, Requirements, StopReason,
-    SynthesisStatus, Verdict,
+    apply_with_floor_within, apply_within, check, judge, CertifiedBounds, DesignMemory,
+    DesignRecord, DesignTargets, Judgement, Measurements, RequirementKind, Requirements,
+    StopReason, SynthesisStatus, Verdict,
 };
 use s2c_agent::{
     AdviceRequest, DesignAdvisor, HeuristicAdvisor, PlantSummary, Provenance, RuleBasedInterpreter,
@@ -249,6 +249,20 @@ impl DesignerBuilder {
     #[must_use]
     pub fn synthesis(mut self, settings: SynthesisSettings) -> Self {
         self.options.synthesis = settings;
+        self
+    }
+
+    /// How the delivered gain's own certificates are computed.
+    #[must_use]
+    pub fn analysis(mut self, options: AnalysisOptions) -> Self {
+        self.options.analysis = options;
+        self
+    }
+
+    /// Diagnose the conflict when the outcome is not `met` (on).
+    #[must_use]
+    pub fn diagnose(mut self, on: bool) -> Self {
+        self.options.diagnose = on;
         self
     }
 
@@ -532,17 +546,30 @@ impl Designer {
             row.stop = Some(stop);
             return Ok(Step::Stop);
         }
+        // The advisor's own change limit, unless the deterministic fallback answered.
+        let limit = if advice.fallback.is_none() {
+            self.advisor.change_limit(it + 1)
+        } else {
+            None
+        };
         let applied = if self.options.gamma_floor {
-            apply_with_floor(
+            apply_with_floor_within(
                 &state.targets,
                 &advice.proposal,
                 requirements,
                 violations,
                 state.memory.last_feasible_gamma(),
                 it + 1,
+                limit,
             )?
         } else {
-            apply(&state.targets, &advice.proposal, requirements, it + 1)?
+            apply_within(
+                &state.targets,
+                &advice.proposal,
+                requirements,
+                it + 1,
+                limit,
+            )?
         };
         let before = state.targets.history().len();
         row.target_changes = applied.targets.history()[before..].to_vec();

@@ -2,40 +2,48 @@
 //!
 //! One LMI solve costs milliseconds, so instead of guessing a step from the violations (the
 //! paper's AdaptAgent, [`s2c_agent::HeuristicAdvisor`]), [`SearchAdvisor`] tries steps and
-//! measures them. At loop iteration i (band limit ℓ of [`Band::max_change`], 10 % in
-//! iterations 1–3, 20 % in 4–7, 40 % from 8 on) it probes, for each active knob
-//! k ∈ {α, cond(X) bound κ, γ_target, x_min}:
+//! measures them. At each loop iteration it probes, up to [`SearchOptions::max_probes`]:
 //!
 //! ```text
-//!   k ← k · f      for f ∈ {1 + ℓ, 1 − ℓ, 1 + ℓ/2, 1 − ℓ/2}
-//!   κ ← 30         when no condition bound is set yet (the heuristic's first bound)
+//!   α ← α · f          f ∈ {1.25, 1.6, 0.75, 0.5, 0.2}
+//!   κ ← κ · f          f ∈ {0.5, 0.25, 1.8}          (κ = 30 or 5 when no bound is set)
+//!   γ_target ← γ · f   f ∈ {0.9, 0.75, 1.25}
+//!   x_min ← x_min · f  f ∈ {1.8, 0.5, 0.2}
+//!   (α, x_min) ← (0.2 α, 0.2 x_min)                    a looser region, at once
+//!   (α, κ) = (c ln 50 / T_ok, 50^(2(c − 1)))          c ∈ {1.15, 1.4, 1.8, 2.5}
 //! ```
 //!
-//! then one joint probe that combines the best improving step of every knob. Each probe's
-//! targets are exactly those the guardrails and the gamma floor would produce from its
-//! proposal (`s2c_adapt::apply_with_floor`), and each is synthesised and verified as the
-//! loop would (same options), so the advisor proposes a step whose result it has seen. The
-//! score is the delivery order of docs/method.md §5,
+//! The last line are the envelope pairs: with α and cond(X) ≤ κ the synthesis certificate
+//! bounds the settling time by (ln 50 + ½ ln κ)/α = T_ok = T_req + slack, so each pair
+//! *certifies* the settling requirement if it is feasible. Then one joint probe combines
+//! the best improving single step of every knob. Each probe's targets are exactly those
+//! the guardrails and the gamma floor produce from its proposal
+//! (`s2c_adapt::apply_with_floor_within`), and each is synthesised and verified as the loop
+//! would (same options), so the advisor proposes a step whose result it has seen. The score
+//! is the delivery order of docs/method.md §5,
 //!
 //! ```text
-//!   (unstable?, number of violations, Σ r, γ_c)          lexicographically,
+//!   (no design or unstable?, number of violations, Σ r, γ_c)       lexicographically,
 //! ```
 //!
 //! and the proposal is the best probe when it beats the current design; otherwise the
 //! advisor stops with [`StopReason::NoImprovement`] and the loop delivers its best design.
-//! Every probe is returned in [`Advice::probes`], so the report shows what was tried.
+//! Every probe is returned in [`Advice::probes`] (and so in the iteration's record), with
+//! its LMI solves.
 //!
-//! Because the proposal lies within the guardrails' band by construction, nothing the
-//! search proposes is clamped: the guardrails still decide, the search only chooses among
-//! the steps they allow.
+//! **Guardrails.** The search claims a change limit ℓ = [`SearchOptions::change_limit`]
+//! (0.8) instead of the band's 10–40 % ([`DesignAdvisor::change_limit`]), because each step
+//! it proposes has been solved and measured first. Everything else the guardrails do still
+//! applies to it: the gamma floor and its cap, positivity and finiteness, and requirement
+//! relaxations, which it never proposes.
 //!
 //! # References
 //! - docs/method.md §5 (guardrails, the delivery order).
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (the band limits).
 
 use s2c_adapt::{
-    apply, apply_with_floor, check, Band, DesignTargets, Measurements, Proposal, StopReason,
-    SynthesisStatus, TargetField, TargetUpdate, CONDITION_START,
+    apply_with_floor_within, apply_within, check, DesignTargets, Measurements, Proposal,
+    StopReason, SynthesisStatus, TargetField, TargetUpdate, CONDITION_START,
 };
 use s2c_agent::{Advice, AdviceRequest, AgentError, DesignAdvisor, Probe, Provenance, Usage};
 use s2c_lti::Plant;
@@ -51,15 +59,21 @@ pub struct SearchOptions {
     /// How each probe is synthesised and measured; must be the loop's own options so that
     /// a probe predicts the next iteration exactly.
     pub designer: DesignerOptions,
-    /// The most probes one call may solve (16; at least 1).
+    /// The most probes one call may solve (24; at least 1).
     pub max_probes: usize,
+    /// The relative change limit ℓ the search claims for its target updates (0.8: a knob
+    /// may move to between 0.2× and 1.8× per iteration). Wider than the band of the
+    /// rule-based and LLM advisors because each proposed step has been solved and
+    /// measured first; in (0, 0.95].
+    pub change_limit: f64,
 }
 
 impl Default for SearchOptions {
     fn default() -> Self {
         Self {
             designer: DesignerOptions::default(),
-            max_probes: 16,
+            max_probes: 24,
+            change_limit: 0.8,
         }
     }
 }
@@ -75,6 +89,13 @@ impl SearchOptions {
                 field: "max_probes",
                 value: self.max_probes.to_string(),
                 reason: "must be between 1 and 1000",
+            });
+        }
+        if !(self.change_limit > 0.0 && self.change_limit <= 0.95) {
+            return Err(DesignError::InvalidOption {
+                field: "change_limit",
+                value: self.change_limit.to_string(),
+                reason: "must be in (0, 0.95]",
             });
         }
         self.designer.validate()
@@ -173,17 +194,19 @@ impl SearchAdvisor {
         r: &AdviceRequest<'_>,
         proposal: &Proposal,
     ) -> s2c_adapt::Result<DesignTargets> {
+        let limit = Some(self.options.change_limit);
         let applied = if self.options.designer.gamma_floor {
-            apply_with_floor(
+            apply_with_floor_within(
                 r.targets,
                 proposal,
                 r.requirements,
                 r.violations,
                 r.memory.last_feasible_gamma(),
                 r.iteration,
+                limit,
             )?
         } else {
-            apply(r.targets, proposal, r.requirements, r.iteration)?
+            apply_within(r.targets, proposal, r.requirements, r.iteration, limit)?
         };
         Ok(applied.targets)
     }
@@ -218,29 +241,85 @@ impl SearchAdvisor {
         (score, probe)
     }
 
-    fn candidates(&self, targets: &DesignTargets, band: f64) -> Vec<(TargetField, f64, String)> {
+    /// The steps to try: single-knob steps, then (α, κ) pairs whose envelope certifies
+    /// the settling requirement (module docs).
+    fn candidates(&self, r: &AdviceRequest<'_>) -> Vec<Candidate> {
+        let t = r.targets;
         let mut out = Vec::new();
-        let factors = [1.0 + band, 1.0 - band, 1.0 + band / 2.0, 1.0 - band / 2.0];
-        let mut knob = |field: TargetField, value: Option<f64>, name: &str| {
+        let mut knob = |field: TargetField, value: Option<f64>, name: &str, factors: &[f64]| {
             if let Some(v) = value.filter(|v| v.is_finite() && *v > 0.0) {
-                for f in factors {
-                    out.push((field, v * f, format!("{name} × {f:.3}")));
+                for &f in factors {
+                    out.push(Candidate {
+                        updates: vec![(field, v * f)],
+                        label: format!("{name} × {f}"),
+                    });
                 }
             }
         };
-        knob(TargetField::Alpha, Some(targets.alpha()), "α");
-        knob(TargetField::ConditionBound, targets.condition_bound(), "κ");
-        knob(TargetField::GammaTarget, targets.gamma_target(), "γ_target");
-        knob(TargetField::XMinEig, Some(targets.x_min_eig()), "x_min");
-        if targets.condition_bound().is_none() {
-            out.push((
-                TargetField::ConditionBound,
-                CONDITION_START,
-                format!("κ = {CONDITION_START}"),
-            ));
+        knob(
+            TargetField::Alpha,
+            Some(t.alpha()),
+            "α",
+            &[1.25, 1.6, 0.75, 0.5, 0.2],
+        );
+        knob(
+            TargetField::ConditionBound,
+            t.condition_bound(),
+            "κ",
+            &[0.5, 0.25, 1.8],
+        );
+        knob(
+            TargetField::GammaTarget,
+            t.gamma_target(),
+            "γ_target",
+            &[0.9, 0.75, 1.25],
+        );
+        knob(
+            TargetField::XMinEig,
+            Some(t.x_min_eig()),
+            "x_min",
+            &[1.8, 0.5, 0.2],
+        );
+        // Loosen the whole region at once: a slow LMI decay with a small X bound often
+        // gives a gain that is fast anyway (the requirement is checked on K, not on α).
+        out.push(Candidate {
+            updates: vec![
+                (TargetField::Alpha, t.alpha() * 0.2),
+                (TargetField::XMinEig, t.x_min_eig() * 0.2),
+            ],
+            label: "α × 0.2, x_min × 0.2".to_string(),
+        });
+        if t.condition_bound().is_none() {
+            for k in [CONDITION_START, 5.0] {
+                out.push(Candidate {
+                    updates: vec![(TargetField::ConditionBound, k)],
+                    label: format!("κ = {k}"),
+                });
+            }
+        }
+        if let Some(q) = r.requirements.settling_time() {
+            // (ln 50 + ½ ln κ)/α = T_ok: α = c ln 50 / T_ok and κ = 50^(2(c − 1)).
+            let t_ok = q.target() + q.slack();
+            for c in [1.15, 1.4, 1.8, 2.5] {
+                let alpha = c * 50f64.ln() / t_ok;
+                let kappa = 50f64.powf(2.0 * (c - 1.0));
+                out.push(Candidate {
+                    updates: vec![
+                        (TargetField::Alpha, alpha),
+                        (TargetField::ConditionBound, kappa),
+                    ],
+                    label: format!("envelope pair α = {alpha:.4}, κ = {kappa:.4}"),
+                });
+            }
         }
         out
     }
+}
+
+/// One step to try: target updates and a label.
+struct Candidate {
+    updates: Vec<(TargetField, f64)>,
+    label: String,
 }
 
 fn proposal_of(updates: Vec<TargetUpdate>, rationale: String) -> Proposal {
@@ -253,7 +332,6 @@ fn proposal_of(updates: Vec<TargetUpdate>, rationale: String) -> Proposal {
 
 impl DesignAdvisor for SearchAdvisor {
     fn advise(&self, r: &AdviceRequest<'_>) -> std::result::Result<Advice, AgentError> {
-        let band = Band::of(r.iteration)?.max_change();
         let current = r
             .memory
             .last()
@@ -261,16 +339,20 @@ impl DesignAdvisor for SearchAdvisor {
         let mut tried: Vec<Tried> = Vec::new();
         let mut seen: Vec<DesignTargets> = vec![r.targets.clone()];
         let budget = self.options.max_probes;
-        for (field, value, label) in self.candidates(r.targets, band) {
+        for Candidate { updates, label } in self.candidates(r) {
             if tried.len() >= budget.saturating_sub(1).max(1) {
                 break;
             }
-            let update = TargetUpdate {
-                field,
-                value,
-                reason: format!("search: {label}"),
-            };
-            let proposal = proposal_of(vec![update.clone()], format!("search: {label}"));
+            let updates: Vec<TargetUpdate> = updates
+                .into_iter()
+                .map(|(field, value)| TargetUpdate {
+                    field,
+                    value,
+                    reason: format!("search: {label}"),
+                })
+                .collect();
+            let single = (updates.len() == 1).then(|| updates[0].clone());
+            let proposal = proposal_of(updates, format!("search: {label}"));
             let Ok(next) = self.next_targets(r, &proposal) else {
                 continue;
             };
@@ -284,8 +366,8 @@ impl DesignAdvisor for SearchAdvisor {
                 probe,
                 proposal,
                 score,
-                field: Some(field),
-                update: Some(update),
+                field: single.as_ref().map(|u| u.field),
+                update: single,
             });
         }
         // The joint step: the best improving step of each knob together.
@@ -349,9 +431,9 @@ impl DesignAdvisor for SearchAdvisor {
                 Proposal {
                     stop: Some(StopReason::NoImprovement),
                     rationale: format!(
-                        "search: none of {} probes within the ±{:.0} % band improves on the current design",
+                        "search: none of {} probes (change limit ±{:.0} %) improves on the current design",
                         tried.len(),
-                        band * 100.0
+                        self.options.change_limit * 100.0
                     ),
                     ..Proposal::default()
                 },
@@ -378,5 +460,9 @@ impl DesignAdvisor for SearchAdvisor {
 
     fn name(&self) -> String {
         "search".to_string()
+    }
+
+    fn change_limit(&self, _iteration: u32) -> Option<f64> {
+        Some(self.options.change_limit)
     }
 }

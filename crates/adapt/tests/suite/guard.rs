@@ -544,3 +544,36 @@ fn condition_bound_moves_by_a_factor_three_and_stays_at_least_one() {
     assert_eq!(d.rejected[0].rule, Rule::NonPositive);
     assert!(d.rejected[0].detail.contains("condition_bound"));
 }
+
+#[test]
+fn a_declared_change_limit_widens_targets_only() {
+    let req = nn1();
+    let t = DesignTargets::from_requirements(&req); // α 0.25
+                                                    // ℓ = 0.8 lets α go to 0.2× in iteration 1, where the band allows 10 %.
+    let p = prop(
+        vec![upd(TargetField::Alpha, 0.01)],
+        vec![relax(RequirementKind::Overshoot, 0.2)],
+    );
+    let a = apply_within(&t, &p, &req, 1, Some(0.8)).unwrap();
+    assert_relative_eq!(a.targets.alpha(), 0.25 * 0.2, max_relative = 1e-12);
+    assert_eq!(
+        a.clamped
+            .iter()
+            .filter(|c| c.rule == Rule::ChangeLimit)
+            .count(),
+        2
+    );
+    // The relaxation keeps the band's 10 %: 0.1 → 0.11, whatever the declared limit.
+    assert_eq!(a.relaxations.len(), 1);
+    assert_relative_eq!(a.relaxations[0].new, 0.11, max_relative = 1e-12);
+    // Without a declared limit it is `apply`.
+    assert_eq!(
+        apply_within(&t, &p, &req, 1, None).unwrap(),
+        apply(&t, &p, &req, 1).unwrap()
+    );
+    // A limit that could step a knob to zero or below is refused, naming it.
+    for bad in [0.0, 0.96, f64::NAN, -0.1] {
+        let e = apply_within(&t, &p, &req, 1, Some(bad)).unwrap_err();
+        assert!(e.to_string().contains("change_limit"), "{e}");
+    }
+}
