@@ -86,6 +86,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
                     ..DesignerOptions::default()
                 },
                 max_probes: args.search_budget,
+                ..SearchOptions::default()
             };
             Box::new(
                 SearchAdvisor::new(plant.clone(), options)
@@ -138,7 +139,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
 fn progress_line(it: &s2c::IterationRecord) -> String {
     let f = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.4}"));
     format!(
-        "iteration {}: γ_target {} γ_min {:.4} α {:.4} κ {} | {:?} γ_c {} maxReλ {} ‖H_cl‖∞ {} OS {} T_s {} | {} violation(s){}",
+        "iteration {}: γ_target {} γ_min {:.4} α {:.4} κ {} | {:?} γ_c {} maxReλ {} ‖T_zw‖∞ {} ‖H_cl‖∞ {} OS {} T_s {} | {} violation(s), {} LMI solves{}",
         it.iteration,
         f(it.targets.gamma_target),
         it.targets.gamma_min,
@@ -147,10 +148,12 @@ fn progress_line(it: &s2c::IterationRecord) -> String {
         it.synthesis,
         f(it.gamma_certified),
         f(it.max_re_eig),
+        f(it.hinf_tzw),
         f(it.hinf_disturbance),
         it.overshoot_worst.map_or("—".into(), |o| format!("{:.1}%", 100.0 * o)),
         if it.not_settled > 0 { format!("{} not settled", it.not_settled) } else { f(it.settling_worst) },
         it.violations.len(),
+        it.lmi_solves,
         match (&it.stop, &it.proposer) {
             (Some(s), _) => format!(" → stop: {s:?}"),
             (None, Some(p)) => format!(" → next by {p}{}", it.fallback.as_ref().map(|f| format!(" (fallback: {f})")).unwrap_or_default()),

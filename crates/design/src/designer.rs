@@ -654,7 +654,12 @@ impl Designer {
             rows.len(),
         );
         let diagnosis = if self.options.diagnose && outcome_reason.outcome() != Outcome::Met {
-            diagnose(plant, &requirements.requirements, &self.options)?
+            diagnose(
+                plant,
+                &requirements.requirements,
+                &self.options,
+                chosen_design.map(|v| &v.report),
+            )?
         } else {
             None
         };

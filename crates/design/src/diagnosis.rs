@@ -38,6 +38,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::designer::DesignerOptions;
 use crate::error::Result;
+use crate::verification::VerificationReport;
 
 /// One sampled point of a trade-off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -176,7 +177,8 @@ fn excess(r: &Requirements, kind: RequirementKind, v: f64) -> f64 {
 }
 
 /// Samples the frontiers that the requirements make relevant and names the conflicts
-/// (module docs). `None` when the requirements have no pair to trade (no H∞ requirement,
+/// (module docs). `delivered`, the verification of the design the loop delivers (with its
+/// fixed-gain certificates), joins the sampled gains. `None` when the requirements have no pair to trade (no H∞ requirement,
 /// or no speed or overshoot requirement beside it).
 ///
 /// # Errors
@@ -186,6 +188,7 @@ pub fn diagnose(
     plant: &Plant,
     requirements: &Requirements,
     opts: &DesignerOptions,
+    delivered: Option<&VerificationReport>,
 ) -> Result<Option<ConflictDiagnosis>> {
     let Some(h) = requirements.h_infinity_norm() else {
         return Ok(None);
@@ -245,6 +248,19 @@ pub fn diagnose(
         // judged by its own certificates: γ_a of the analysis BRL and the envelope bound
         // √κ*(0) − 1, and by its worst Monte Carlo overshoot.
         let mut samples: Vec<(f64, f64, f64)> = Vec::new(); // (γ_a, OS bound, OS measured)
+                                                            // The delivered design is a sampled gain too, with its own certificates.
+        if let Some(v) = delivered {
+            if let (Some(g), Some(b)) = (
+                v.gain_certificates.as_ref().and_then(|c| c.hinf.gamma_a),
+                v.bounds.overshoot,
+            ) {
+                let mc = v
+                    .discrete
+                    .as_ref()
+                    .map_or(&v.monte_carlo, |d| &d.monte_carlo);
+                samples.push((g, b, mc.overshoot.max));
+            }
+        }
         let decay = need.filter(|_| requirements.decay_rate().is_some());
         for gamma_max in [None, Some(gamma_ok)] {
             for i in 0..8 {
@@ -296,7 +312,7 @@ pub fn diagnose(
             RequirementKind::HInfinityNorm,
             RequirementKind::Overshoot,
             format!(
-                "minimal certified overshoot bound √κ*(0) − 1 (and, beside it, the minimal measured overshoot) among {} sampled gains whose analysis level γ_a is at most x",
+                "minimal certified overshoot bound √κ*(0) − 1 (and, beside it, the minimal measured overshoot) among {} sampled gains (the delivered one included) whose analysis level γ_a is at most x",
                 samples.len()
             ),
             points,

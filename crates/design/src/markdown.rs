@@ -197,7 +197,7 @@ impl DesignReport {
             for f in &d.frontiers {
                 let _ = writeln!(
                     s,
-                    "\n{} ({} ↔ {}):\n\n| x | certified y | solver | certified |\n|---|---|---|---|",
+                    "\n{} ({} ↔ {}):\n\n| x | certified y | measured y | solver | certified |\n|---|---|---|---|---|",
                     f.description,
                     f.x_requirement.name(),
                     f.y_requirement.name()
@@ -205,9 +205,10 @@ impl DesignReport {
                 for p in &f.points {
                     let _ = writeln!(
                         s,
-                        "| {} | {} | {:?} | {} |",
+                        "| {} | {} | {} | {:?} | {} |",
                         sig4(p.x),
                         p.y.map_or("—".to_string(), sig4),
+                        p.measured.map_or("—".to_string(), sig4),
                         p.status,
                         if p.certified { "yes" } else { "no" }
                     );

@@ -9,8 +9,10 @@
 //!   κ ← κ · f          f ∈ {0.5, 0.25, 1.8}          (κ = 30 or 5 when no bound is set)
 //!   γ_target ← γ · f   f ∈ {0.9, 0.75, 1.25}
 //!   x_min ← x_min · f  f ∈ {1.8, 0.5, 0.2}
+//!   (κ, γ_target) ← (0.5 κ, 1.5 γ), (0.25 κ, 1.8 γ)     conditioning for H∞ room
 //!   (α, x_min) ← (0.2 α, 0.2 x_min)                    a looser region, at once
 //!   (α, κ) = (c ln 50 / T_ok, 50^(2(c − 1)))          c ∈ {1.15, 1.4, 1.8, 2.5}
+//!   the rule-based advisor's target updates             (its relaxations are not taken)
 //! ```
 //!
 //! The last line are the envelope pairs: with α and cond(X) ≤ κ the synthesis certificate
@@ -280,6 +282,19 @@ impl SearchAdvisor {
             "x_min",
             &[1.8, 0.5, 0.2],
         );
+        // Trade H∞ room for conditioning: a tighter cond(X) bound needs a looser γ bound
+        // to stay feasible (the overshoot–γ trade-off of the diagnosis).
+        if let (Some(k), Some(g)) = (t.condition_bound(), t.gamma_target()) {
+            for (fk, fg) in [(0.5, 1.5), (0.25, 1.8)] {
+                out.push(Candidate {
+                    updates: vec![
+                        (TargetField::ConditionBound, k * fk),
+                        (TargetField::GammaTarget, g * fg),
+                    ],
+                    label: format!("κ × {fk}, γ_target × {fg}"),
+                });
+            }
+        }
         // Loosen the whole region at once: a slow LMI decay with a small X bound often
         // gives a gain that is fast anyway (the requirement is checked on K, not on α).
         out.push(Candidate {
@@ -294,6 +309,22 @@ impl SearchAdvisor {
                 out.push(Candidate {
                     updates: vec![(TargetField::ConditionBound, k)],
                     label: format!("κ = {k}"),
+                });
+            }
+        }
+        // The paper's rule-based step is one more candidate, so that the search is at
+        // least as good per iteration as the rules (its relaxations are not taken).
+        if let Ok(a) = s2c_agent::HeuristicAdvisor::default().advise(r) {
+            let updates: Vec<(TargetField, f64)> = a
+                .proposal
+                .target_updates
+                .iter()
+                .map(|u| (u.field, u.value))
+                .collect();
+            if !updates.is_empty() {
+                out.push(Candidate {
+                    updates,
+                    label: "the rule-based step".to_string(),
                 });
             }
         }
