@@ -290,6 +290,24 @@ impl From<RequirementKind> for Metric {
     }
 }
 
+impl Violation {
+    /// The relative excess `r` for ordering designs: a NaN excess counts as +∞, so that it
+    /// never looks better than a number.
+    pub fn ordering_excess(&self) -> f64 {
+        if self.excess.is_nan() {
+            f64::INFINITY
+        } else {
+            self.excess
+        }
+    }
+}
+
+/// Σ r over `violations` ([`Violation::ordering_excess`]): the second key of the delivery
+/// order of docs/method.md §5.
+pub fn excess_sum(violations: &[Violation]) -> f64 {
+    violations.iter().map(Violation::ordering_excess).sum()
+}
+
 /// One requirement (or stability, or synthesis) not met by a design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Violation {

@@ -641,13 +641,7 @@ impl HeuristicAdapter {
         let worst = |r: &crate::memory::DesignRecord| {
             r.violations
                 .iter()
-                .map(|v| {
-                    if v.excess.is_nan() {
-                        f64::INFINITY
-                    } else {
-                        v.excess
-                    }
-                })
+                .map(crate::check::Violation::ordering_excess)
                 .fold(f64::NEG_INFINITY, f64::max)
         };
         let (last, first) = (recent[0], recent[w]);

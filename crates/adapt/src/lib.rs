@@ -67,8 +67,8 @@ pub mod requirements;
 pub mod targets;
 
 pub use check::{
-    check, check_on, judge, Basis, CertifiedBounds, Judgement, Measurements, Metric, Severity,
-    SynthesisStatus, Verdict, Violation,
+    check, check_on, excess_sum, judge, Basis, CertifiedBounds, Judgement, Measurements, Metric,
+    Severity, SynthesisStatus, Verdict, Violation,
 };
 pub use error::{AdaptError, Result};
 pub use floor::{base_fraction, gamma_floor, history_multiplier, transient_severity, GammaFloor};

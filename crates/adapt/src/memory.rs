@@ -73,16 +73,7 @@ impl DesignRecord {
     /// Σ r over the violations: the second key of [`DesignMemory::best`]. A NaN excess
     /// counts as +∞ so that it never looks better than a number.
     pub fn excess_sum(&self) -> f64 {
-        self.violations
-            .iter()
-            .map(|v| {
-                if v.excess.is_nan() {
-                    f64::INFINITY
-                } else {
-                    v.excess
-                }
-            })
-            .sum()
+        crate::check::excess_sum(&self.violations)
     }
 
     /// True when the design meets every requirement.

@@ -136,16 +136,7 @@ struct Score {
 
 impl Score {
     fn of(m: &Measurements, violations: &[s2c_adapt::Violation]) -> Self {
-        let excess = violations
-            .iter()
-            .map(|v| {
-                if v.excess.is_nan() {
-                    f64::INFINITY
-                } else {
-                    v.excess
-                }
-            })
-            .sum();
+        let excess = s2c_adapt::excess_sum(violations);
         Self {
             unstable: !m.synthesis.has_design() || m.is_unstable(),
             violations: violations.len(),
