@@ -9,7 +9,8 @@
 //!   κ ← κ · f          f ∈ {0.5, 0.25, 1.8}          (κ = 30 or 5 when no bound is set)
 //!   γ_target ← γ · f   f ∈ {0.9, 0.75, 1.25}
 //!   x_min ← x_min · f  f ∈ {1.8, 0.5, 0.2}
-//!   (κ, γ_target) ← (0.5 κ, 1.5 γ), (0.25 κ, 1.8 γ)     conditioning for H∞ room
+//!   (κ, γ_target) ← (f κ, g γ), (f, g) ∈ {(0.8, 1.1), (0.6, 1.25), (0.5, 1.5), (0.25, 1.8)}
+//!                                                      conditioning for H∞ room
 //!   (α, x_min) ← (0.2 α, 0.2 x_min)                    a looser region, at once
 //!   (α, κ) = (c ln 50 / T_ok, 50^(2(c − 1)))          c ∈ {1.15, 1.4, 1.8, 2.5}
 //!   the rule-based advisor's target updates             (its relaxations are not taken)
@@ -61,7 +62,7 @@ pub struct SearchOptions {
     /// How each probe is synthesised and measured; must be the loop's own options so that
     /// a probe predicts the next iteration exactly.
     pub designer: DesignerOptions,
-    /// The most probes one call may solve (24; at least 1).
+    /// The most probes one call may solve (28; at least 1).
     pub max_probes: usize,
     /// The relative change limit ℓ the search claims for its target updates (0.8: a knob
     /// may move to between 0.2× and 1.8× per iteration). Wider than the band of the
@@ -74,7 +75,7 @@ impl Default for SearchOptions {
     fn default() -> Self {
         Self {
             designer: DesignerOptions::default(),
-            max_probes: 24,
+            max_probes: 28,
             change_limit: 0.8,
         }
     }
@@ -276,7 +277,7 @@ impl SearchAdvisor {
         // Trade H∞ room for conditioning: a tighter cond(X) bound needs a looser γ bound
         // to stay feasible (the overshoot–γ trade-off of the diagnosis).
         if let (Some(k), Some(g)) = (t.condition_bound(), t.gamma_target()) {
-            for (fk, fg) in [(0.5, 1.5), (0.25, 1.8)] {
+            for (fk, fg) in [(0.8, 1.1), (0.6, 1.25), (0.5, 1.5), (0.25, 1.8)] {
                 out.push(Candidate {
                     updates: vec![
                         (TargetField::ConditionBound, k * fk),

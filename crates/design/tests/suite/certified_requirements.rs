@@ -59,10 +59,9 @@ fn nn1_delivers_the_best_design_with_verdicts_and_a_frontier() {
         let delivered = &r.iterations[r.chosen_iteration.unwrap() as usize];
         // The old rule delivered iteration 0 with 95 % overshoot (issue 14). Judged on
         // ‖T_zw‖∞, the rules deliver 27.9 % (iteration 7; the 25 % design of iteration 8
-        // has ‖T_zw‖∞ > 22, a second violation) and the search 32.2 %: a regression guard,
-        // not the issue's "about 25 %", which neither reaches.
+        // has ‖T_zw‖∞ > 22, a second violation) and the search 21.8 %.
         let os = delivered.overshoot_worst.unwrap();
-        let cap = if search { 0.35 } else { 0.3 };
+        let cap = if search { 0.25 } else { 0.3 };
         assert!(os <= cap, "search = {search}: delivered overshoot {os}");
         assert!(
             os <= best_os + 0.1,
