@@ -76,6 +76,18 @@ impl DesignRecord {
         crate::check::excess_sum(&self.violations)
     }
 
+    /// The delivery order of docs/method.md §5 without the iteration tie-break: an unstable
+    /// loop (a record without a gain counts as one) after a stable one, then fewer
+    /// violations, then a smaller [`Self::excess_sum`], then a lower γ.
+    pub fn delivery_cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.measurements
+            .is_unstable()
+            .cmp(&other.measurements.is_unstable())
+            .then(self.violations.len().cmp(&other.violations.len()))
+            .then(self.excess_sum().total_cmp(&other.excess_sum()))
+            .then(self.measurements.gamma.total_cmp(&other.measurements.gamma))
+    }
+
     /// True when the design meets every requirement.
     pub fn meets_requirements(&self) -> bool {
         self.has_design() && self.violations.is_empty()
@@ -191,15 +203,7 @@ impl DesignMemory {
         self.records
             .iter()
             .filter(|r| r.has_design())
-            .min_by(|a, b| {
-                a.measurements
-                    .is_unstable()
-                    .cmp(&b.measurements.is_unstable())
-                    .then(a.violations.len().cmp(&b.violations.len()))
-                    .then(a.excess_sum().total_cmp(&b.excess_sum()))
-                    .then(a.measurements.gamma.total_cmp(&b.measurements.gamma))
-                    .then(a.iteration.cmp(&b.iteration))
-            })
+            .min_by(|a, b| a.delivery_cmp(b).then(a.iteration.cmp(&b.iteration)))
     }
 
     /// γ of the most recent design with a gain and a positive finite γ: the γ_last of the

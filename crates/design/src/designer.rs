@@ -466,13 +466,7 @@ impl Designer {
         let verification_seconds = t.elapsed().as_secs_f64();
         state.timing.verification += verification_seconds;
 
-        let m = match &verified {
-            Some(v) => measurements(status, &v.report),
-            None => Measurements::failed(match status {
-                SynthesisStatus::Optimal | SynthesisStatus::Inaccurate => SynthesisStatus::Failed,
-                s => s,
-            }),
-        };
+        let m = measurements_of(status, verified.as_ref());
         let violations = check(requirements, &m);
         state.memory.push(DesignRecord::checked(
             it,
@@ -753,6 +747,21 @@ fn status_of(s: SolveStatus) -> SynthesisStatus {
         SolveStatus::AlmostOptimal => SynthesisStatus::Inaccurate,
         SolveStatus::PrimalInfeasible => SynthesisStatus::Infeasible,
         _ => SynthesisStatus::Failed,
+    }
+}
+
+/// What the check sees of one measured iteration: [`measurements`] of its verification,
+/// or a failed synthesis (a design whose verification failed counts as failed).
+pub(crate) fn measurements_of(
+    status: SynthesisStatus,
+    verified: Option<&Verified>,
+) -> Measurements {
+    match verified {
+        Some(v) => measurements(status, &v.report),
+        None => Measurements::failed(match status {
+            SynthesisStatus::Optimal | SynthesisStatus::Inaccurate => SynthesisStatus::Failed,
+            s => s,
+        }),
     }
 }
 

@@ -45,14 +45,14 @@
 //! - S2C paper (`s2c-paper.tex`), Appendix "AdaptAgent" (the band limits).
 
 use s2c_adapt::{
-    apply_with_floor_within, apply_within, check, DesignTargets, Measurements, Proposal,
-    StopReason, SynthesisStatus, TargetField, TargetUpdate, CONDITION_START,
+    apply_with_floor_within, apply_within, check, DesignRecord, DesignTargets, Proposal,
+    StopReason, TargetField, TargetUpdate, CONDITION_START,
 };
 use s2c_agent::{Advice, AdviceRequest, AgentError, DesignAdvisor, Probe, Provenance, Usage};
 use s2c_lti::Plant;
 use serde::{Deserialize, Serialize};
 
-use crate::designer::{measure, measurements, synthesise, DesignerOptions, Measured};
+use crate::designer::{measure, measurements_of, synthesise, DesignerOptions, Measured};
 use crate::error::{DesignError, Result};
 
 /// How the search runs.
@@ -126,32 +126,14 @@ pub struct SearchAdvisor {
     options: SearchOptions,
 }
 
-/// The delivery order's key of one evaluated design.
-#[derive(Debug, Clone, Copy)]
-struct Score {
-    unstable: bool,
-    violations: usize,
-    excess: f64,
-    gamma: f64,
-}
+/// One evaluated design, ordered by the delivery order of docs/method.md §5
+/// ([`DesignRecord::delivery_cmp`]).
+#[derive(Debug, Clone)]
+struct Score(DesignRecord);
 
 impl Score {
-    fn of(m: &Measurements, violations: &[s2c_adapt::Violation]) -> Self {
-        let excess = s2c_adapt::excess_sum(violations);
-        Self {
-            unstable: !m.synthesis.has_design() || m.is_unstable(),
-            violations: violations.len(),
-            excess,
-            gamma: m.gamma,
-        }
-    }
-
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.unstable
-            .cmp(&o.unstable)
-            .then(self.violations.cmp(&o.violations))
-            .then(self.excess.total_cmp(&o.excess))
-            .then(self.gamma.total_cmp(&o.gamma))
+        self.0.delivery_cmp(&o.0)
     }
 
     fn better_than(&self, o: &Self) -> bool {
@@ -213,22 +195,22 @@ impl SearchAdvisor {
         let Measured {
             status, verified, ..
         } = measure(&self.plant, opts, s.synthesis, r.requirements);
-        let m = match &verified {
-            Some(v) => measurements(status, &v.report),
-            None => Measurements::failed(match status {
-                SynthesisStatus::Optimal | SynthesisStatus::Inaccurate => SynthesisStatus::Failed,
-                s => s,
-            }),
-        };
+        let m = measurements_of(status, verified.as_ref());
         let violations = check(r.requirements, &m);
-        let score = Score::of(&m, &violations);
+        let score = Score(DesignRecord {
+            iteration: r.iteration,
+            targets: targets.clone(),
+            measurements: m,
+            violations,
+        });
+        let m = &score.0.measurements;
         let probe = Probe {
             label: String::new(),
             targets: targets.clone(),
             synthesis: m.synthesis,
             gamma: m.synthesis.has_design().then_some(m.gamma),
-            violations: violations.len(),
-            excess_sum: score.excess,
+            violations: score.0.violations.len(),
+            excess_sum: score.0.excess_sum(),
             lmi_solves: s_solves,
             chosen: false,
         };
@@ -355,10 +337,7 @@ fn proposal_of(updates: Vec<TargetUpdate>, rationale: String) -> Proposal {
 
 impl DesignAdvisor for SearchAdvisor {
     fn advise(&self, r: &AdviceRequest<'_>) -> std::result::Result<Advice, AgentError> {
-        let current = r
-            .memory
-            .last()
-            .map(|rec| Score::of(&rec.measurements, &rec.violations));
+        let current = r.memory.last().cloned().map(Score);
         let mut tried: Vec<Tried> = Vec::new();
         let mut seen: Vec<DesignTargets> = vec![r.targets.clone()];
         let budget = self.options.max_probes;
@@ -400,7 +379,7 @@ impl DesignAdvisor for SearchAdvisor {
                 let best = tried
                     .iter()
                     .filter(|t| t.field == Some(field))
-                    .filter(|t| current.is_none_or(|c| t.score.better_than(&c)))
+                    .filter(|t| current.as_ref().is_none_or(|c| t.score.better_than(c)))
                     .min_by(|a, b| a.score.cmp(&b.score));
                 if let Some(u) = best.and_then(|t| t.update.clone()) {
                     updates.push(u);
@@ -432,9 +411,9 @@ impl DesignAdvisor for SearchAdvisor {
             .iter()
             .enumerate()
             .min_by(|(_, a), (_, b)| a.score.cmp(&b.score))
-            .map(|(i, t)| (i, t.score));
-        let improves = match (best, current) {
-            (Some((_, b)), Some(c)) => b.better_than(&c),
+            .map(|(i, t)| (i, t.score.clone()));
+        let improves = match (&best, &current) {
+            (Some((_, b)), Some(c)) => b.better_than(c),
             (Some(_), None) => true,
             (None, _) => false,
         };
@@ -445,8 +424,8 @@ impl DesignAdvisor for SearchAdvisor {
                     "{} (best of {} probes: {} violation(s), Σr = {:.4})",
                     p.rationale,
                     tried.len(),
-                    tried[i].score.violations,
-                    tried[i].score.excess
+                    tried[i].score.0.violations.len(),
+                    tried[i].score.0.excess_sum()
                 );
                 (p, Some(i))
             }

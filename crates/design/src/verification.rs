@@ -23,8 +23,9 @@
 
 use s2c_adapt::CertifiedBounds;
 use s2c_lmi::{
-    check_certificate, decay_certificate, hinf_certificate, min_envelope, settling_envelope,
-    AnalysisOptions, Certificate, DecayCertificate, Envelope, HinfCertificate, StateFeedbackDesign,
+    analysis::settling_time_bound, check_certificate, decay_certificate, hinf_certificate,
+    min_envelope, settling_envelope, AnalysisOptions, Certificate, DecayCertificate, Envelope,
+    HinfCertificate, StateFeedbackDesign,
 };
 use s2c_lti::{Plant, TimeDomain};
 use s2c_verify::{
@@ -255,21 +256,9 @@ pub fn certified_bounds(
         decay_rate: certified_decay_rate,
         overshoot: certificate.overshoot_bound(),
         settling_time: match (kappa, certified_decay_rate) {
-            (Some(k), Some(a)) if a > 0.0 => Some(settling_bound(k, a, dt)),
+            (Some(k), Some(a)) => settling_time_bound(k, a, Some(dt)),
             _ => None,
         },
-    }
-}
-
-/// `⌈(ln 50 + ½ ln κ)/α / dt⌉ dt`: the time the envelope √κ e^(−αt) falls to 2 %, on the
-/// sample grid (see [`certified_bounds`]).
-pub fn settling_bound(kappa: f64, alpha: f64, dt: f64) -> f64 {
-    let t = (50f64.ln() + 0.5 * kappa.max(1.0).ln()) / alpha;
-    if dt > 0.0 && dt.is_finite() {
-        // A relative 1e-12 keeps an exact multiple from rounding up one sample.
-        (t / dt * (1.0 - 1e-12)).ceil() * dt
-    } else {
-        t
     }
 }
 

@@ -332,6 +332,30 @@ pub struct Envelope {
     pub reason: Option<String>,
 }
 
+/// The 2 % settling bound of an envelope √κ e^(−αt): T = (ln 50 + ½ ln κ)/α, and with
+/// `dt = Some(step)` on the sample grid, ⌈T/dt⌉·dt, which no Monte Carlo settling
+/// measurement at that step exceeds ([`Envelope::settling_bound`]). `None` at α ≤ 0, NaN,
+/// or a step that is not finite and positive.
+///
+/// ```
+/// let t = s2c_lmi::analysis::settling_time_bound(1.0, 0.5, None).unwrap();
+/// assert!((t - 50f64.ln() / 0.5).abs() < 1e-12);
+/// ```
+pub fn settling_time_bound(kappa: f64, alpha: f64, dt: Option<f64>) -> Option<f64> {
+    if alpha.is_nan() || alpha <= 0.0 {
+        return None;
+    }
+    let t = ((1.0 / SETTLING_BAND).ln() + 0.5 * kappa.ln()) / alpha;
+    match dt {
+        None => Some(t),
+        Some(dt) if dt.is_finite() && dt > 0.0 => {
+            let k = (t / dt * (1.0 + 1e-12)).ceil().max(0.0);
+            Some(k * dt)
+        }
+        Some(_) => None,
+    }
+}
+
 impl Envelope {
     /// √κ − 1: no trajectory's ‖x(t)‖/‖x(0)‖ − 1 exceeds it (`None` without κ).
     pub fn overshoot_bound(&self) -> Option<f64> {
@@ -358,19 +382,7 @@ impl Envelope {
     /// assert!(on_grid >= t && on_grid < t + 0.01 + 1e-12);
     /// ```
     pub fn settling_bound(&self, dt: Option<f64>) -> Option<f64> {
-        let kappa = self.kappa?;
-        if self.alpha.is_nan() || self.alpha <= 0.0 {
-            return None;
-        }
-        let t = ((1.0 / SETTLING_BAND).ln() + 0.5 * kappa.ln()) / self.alpha;
-        match dt {
-            None => Some(t),
-            Some(dt) if dt.is_finite() && dt > 0.0 => {
-                let k = (t / dt * (1.0 + 1e-12)).ceil().max(0.0);
-                Some(k * dt)
-            }
-            Some(_) => None,
-        }
+        settling_time_bound(self.kappa?, self.alpha, dt)
     }
 
     /// The envelope's bound on ‖x(t)‖/‖x(0)‖ at time t ≥ 0 (`None` without κ).
