@@ -132,6 +132,9 @@ macro_rules! forward_impls {
             fn name(&self) -> String {
                 (**self).name()
             }
+            fn change_limit(&self, iteration: u32) -> Option<f64> {
+                (**self).change_limit(iteration)
+            }
             fn usage(&self) -> Usage {
                 (**self).usage()
             }

@@ -462,3 +462,35 @@ proptest! {
         }
     }
 }
+
+/// An advisor that declares a change limit, to check that every pointer forwards it.
+struct Declares(f64);
+
+impl s2c_agent::DesignAdvisor for Declares {
+    fn advise(&self, r: &s2c_agent::AdviceRequest<'_>) -> Result<s2c_agent::Advice, AgentError> {
+        s2c_agent::HeuristicAdvisor::default().advise(r)
+    }
+
+    fn name(&self) -> String {
+        "declares".into()
+    }
+
+    fn change_limit(&self, _iteration: u32) -> Option<f64> {
+        Some(self.0)
+    }
+}
+
+#[test]
+fn boxed_and_borrowed_advisors_forward_the_declared_change_limit() {
+    use s2c_agent::DesignAdvisor;
+    let d = Declares(0.8);
+    let boxed: Box<dyn DesignAdvisor> = Box::new(Declares(0.8));
+    let by_ref: &dyn DesignAdvisor = &d;
+    // The default trait method would answer None (the band limit) for a pointer that
+    // does not forward, and the loop would silently clamp a search's measured steps.
+    assert_eq!(boxed.change_limit(1), Some(0.8));
+    assert_eq!(by_ref.change_limit(1), Some(0.8));
+    let nested: Box<&dyn DesignAdvisor> = Box::new(&d);
+    assert_eq!(nested.change_limit(2), Some(0.8));
+    assert_eq!(s2c_agent::HeuristicAdvisor::default().change_limit(1), None);
+}

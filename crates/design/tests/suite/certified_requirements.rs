@@ -210,3 +210,29 @@ fn search_options_are_validated() {
     };
     assert!(SearchAdvisor::new(plant, bad).is_err());
 }
+
+#[test]
+fn each_search_iteration_is_the_probe_the_search_chose() {
+    // The search proposes a step it has solved; the loop must then solve exactly that
+    // step (same targets under the same guardrails, so the same design). This failed
+    // while `Box<dyn DesignAdvisor>` did not forward the declared change limit: the loop
+    // clamped the step to the band's 10 % and solved something the search never saw.
+    let r = nn1(true);
+    let mut checked = 0;
+    for w in r.iterations.windows(2) {
+        let Some(p) = w[0].probes.iter().find(|p| p.chosen) else {
+            continue;
+        };
+        assert_eq!(
+            s2c_design::report::TargetsUsed::of(&p.targets),
+            w[1].targets,
+            "iteration {}: chose {:?}",
+            w[1].iteration,
+            p.label
+        );
+        let (a, b) = (p.gamma.unwrap(), w[1].gamma_certified.unwrap());
+        assert!((a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+        checked += 1;
+    }
+    assert!(checked >= 2, "only {checked} search steps");
+}
