@@ -10,6 +10,9 @@
 //!   clamped   to [old (1 − ℓ), old (1 + ℓ)]               (Rule::ChangeLimit)
 //! ```
 //!
+//! An advisor that solves and measures every step before proposing it may declare its own
+//! ℓ ([`apply_within`]); that limit is symmetric on a log scale, `[old (1 − ℓ), old / (1 − ℓ)]`.
+//!
 //! γ_min is special, because the gamma floor wins over any proposal:
 //!
 //! ```text
@@ -171,6 +174,34 @@ fn within(old: f64, v: f64, limit: f64) -> bool {
     (v - old).abs() <= limit * old * (1.0 + CHANGE_TOLERANCE)
 }
 
+/// The change limit a knob update is held to: the band's `[old (1 − ℓ), old (1 + ℓ)]`,
+/// or, for a limit an advisor declared, `[old (1 − ℓ), old / (1 − ℓ)]`, the same factor
+/// both ways on a log scale (ℓ = 0.8: from 0.2× to 5×).
+#[derive(Debug, Clone, Copy)]
+struct Limit {
+    l: f64,
+    declared: bool,
+}
+
+impl Limit {
+    fn lower(self, old: f64) -> f64 {
+        old * (1.0 - self.l)
+    }
+
+    fn upper(self, old: f64) -> f64 {
+        if self.declared {
+            old / (1.0 - self.l)
+        } else {
+            old * (1.0 + self.l)
+        }
+    }
+
+    fn admits(self, old: f64, v: f64) -> bool {
+        let tol = 1.0 + CHANGE_TOLERANCE;
+        v >= self.lower(old) / tol && v <= self.upper(old) * tol
+    }
+}
+
 /// Applies a proposal under the guardrails of the module docs.
 ///
 /// ```
@@ -207,7 +238,10 @@ pub fn apply(
 /// [`apply`] with the change limit of the design targets set to `target_limit` instead of
 /// the band's ℓ (requirement relaxations keep the band's limit). An advisor whose every
 /// step has been solved and measured before it is proposed may declare a wider limit
-/// (`s2c_agent::DesignAdvisor::change_limit`); every other rule still applies.
+/// (`s2c_agent::DesignAdvisor::change_limit`); every other rule still applies. A declared
+/// limit is symmetric on a log scale: a knob moves within `[old (1 − ℓ), old / (1 − ℓ)]`
+/// (ℓ = 0.8: 0.2× to 5×), where the band's limit is `[old (1 − ℓ), old (1 + ℓ)]`; γ_min
+/// keeps its additive step `ℓ γ_target`.
 ///
 /// # Errors
 /// [`crate::AdaptError::InvalidIteration`] for `iteration = 0`,
@@ -230,7 +264,10 @@ pub fn apply_within(
             });
         }
     }
-    let target_limit = target_limit.unwrap_or(limit);
+    let target_limit = Limit {
+        l: target_limit.unwrap_or(limit),
+        declared: target_limit.is_some(),
+    };
     let mut out = Applied {
         targets: targets.clone(),
         relaxations: Vec::new(),
@@ -326,7 +363,7 @@ fn reject_target(out: &mut Applied, u: &TargetUpdate, rule: Rule, detail: String
     });
 }
 
-fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: f64, iteration: u32) {
+fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: Limit, iteration: u32) {
     let field = u.field;
     let v = u.value;
     if !v.is_finite() {
@@ -365,7 +402,7 @@ fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: f64, iteration: u32)
                     format!("gamma_min = {v} is below the guarded floor {cur}; only the cap may lower it"),
                 );
             }
-            let step_max = cur + limit * gt;
+            let step_max = cur + limit.l * gt;
             let cap = GAMMA_CAP_FRACTION * gt;
             let mut new = v;
             let mut rule = None;
@@ -418,12 +455,12 @@ fn apply_target(out: &mut Applied, u: &TargetUpdate, limit: f64, iteration: u32)
                     format!("{field} is inactive: {why}"),
                 );
             };
-            if within(old, v, limit) {
+            if limit.admits(old, v) {
                 (v, None)
             } else if v > old {
-                (old * (1.0 + limit), Some(Rule::ChangeLimit))
+                (limit.upper(old), Some(Rule::ChangeLimit))
             } else {
-                (old * (1.0 - limit), Some(Rule::ChangeLimit))
+                (limit.lower(old), Some(Rule::ChangeLimit))
             }
         }
     };

@@ -563,6 +563,22 @@ fn a_declared_change_limit_widens_targets_only() {
             .count(),
         2
     );
+    // Upward, a declared limit is the same factor on a log scale: 1 / (1 − 0.8) = 5×
+    // (the band's rule would stop at 1.8×).
+    let up = prop(vec![upd(TargetField::GammaTarget, 1000.0)], vec![]);
+    let b = apply_within(&t, &up, &req, 1, Some(0.8)).unwrap();
+    assert_relative_eq!(
+        b.targets.gamma_target().unwrap(),
+        20.0 * 5.0,
+        max_relative = 1e-12
+    );
+    assert_eq!(b.clamped[0].rule, Rule::ChangeLimit);
+    let c = apply(&t, &up, &req, 1).unwrap();
+    assert_relative_eq!(
+        c.targets.gamma_target().unwrap(),
+        20.0 * 1.1,
+        max_relative = 1e-12
+    );
     // The relaxation keeps the band's 10 %: 0.1 → 0.11, whatever the declared limit.
     assert_eq!(a.relaxations.len(), 1);
     assert_relative_eq!(a.relaxations[0].new, 0.11, max_relative = 1e-12);
