@@ -41,7 +41,7 @@ pub struct DesignArgs {
     #[arg(long, value_name = "NAME", default_value = "auto")]
     advisor: String,
     /// The most trial designs the search advisor solves per iteration (1..=1000).
-    #[arg(long = "search-budget", value_name = "N", default_value_t = 28)]
+    #[arg(long = "search-budget", value_name = "N", default_value_t = 36)]
     search_budget: usize,
     /// N_max, the number of syntheses at most.
     #[arg(long = "max-iter", value_name = "N", default_value_t = 10)]

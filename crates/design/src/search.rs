@@ -11,32 +11,53 @@
 //!   x_min ← x_min · f  f ∈ {1.8, 0.5, 0.2}
 //!   (κ, γ_target) ← (f κ, g γ), (f, g) ∈ {(0.8, 1.1), (0.6, 1.25), (0.5, 1.5), (0.25, 1.8)}
 //!                                                      conditioning for H∞ room
+//!   (α, γ_target) ← (f α, γ / (1 − ℓ))  f ∈ {1.05, 1.1, 1.2, 1.35, 1.6}: faster decay, H∞ room
 //!   (α, x_min) ← (0.2 α, 0.2 x_min)                    a looser region, at once
 //!   (α, κ) = (c ln 50 / T_ok, 50^(2(c − 1)))          c ∈ {1.15, 1.4, 1.8, 2.5}
 //!   the rule-based advisor's target updates             (its relaxations are not taken)
 //! ```
 //!
-//! The last line are the envelope pairs: with α and cond(X) ≤ κ the synthesis certificate
-//! bounds the settling time by (ln 50 + ½ ln κ)/α = T_ok = T_req + slack, so each pair
-//! *certifies* the settling requirement if it is feasible. Then one joint probe combines
-//! the best improving single step of every knob. Each probe's targets are exactly those
-//! the guardrails and the gamma floor produce from its proposal
-//! (`s2c_adapt::apply_with_floor_within`), and each is synthesised and verified as the loop
-//! would (same options), so the advisor proposes a step whose result it has seen. The score
-//! is the delivery order of docs/method.md §5,
+//! The envelope pairs: with α and cond(X) ≤ κ the synthesis certificate bounds the
+//! settling time by (ln 50 + ½ ln κ)/α = T_ok = T_req + slack, so each pair *certifies*
+//! the settling requirement if it is feasible. The H∞-room steps exist because with a
+//! decay region one X certifies both the region and the bounded-real inequality: γ_c grows
+//! with α much faster than the gain's own ‖T_zw‖∞, on which the requirement is judged
+//! (certified by the analysis level γ_a). On AC4 at α = 15, γ_c = 23.4 where ‖T_zw‖∞ =
+//! 0.935. The LMI's γ bound is a design target, not the requirement.
+//!
+//! Then one joint probe combines the best improving single step of every knob, and a
+//! **bisection on α** (up to 4 geometric midpoints) runs between the current α and the α
+//! of the probe that comes closest to meeting the nearest violation but breaks another
+//! requirement (on AC17, faster decay meets the settling time until ‖T_zw‖∞ passes its
+//! bound). Each probe's targets are exactly those the guardrails and the gamma floor
+//! produce from its proposal (`s2c_adapt::apply_with_floor_within`), and each is
+//! synthesised and verified as the loop would (same options), so the advisor proposes a
+//! step whose result it has seen and the next iteration solves exactly that step.
+//!
+//! **Choice.** Scores follow the delivery order of docs/method.md §5,
 //!
 //! ```text
 //!   (no design or unstable?, number of violations, Σ r, γ_c)       lexicographically,
 //! ```
 //!
-//! and the proposal is the best probe when it beats the current design; otherwise the
-//! advisor stops with [`StopReason::NoImprovement`] and the loop delivers its best design.
-//! Every probe is returned in [`Advice::probes`] (and so in the iteration's record), with
-//! its LMI solves.
+//! and the step is, in this order:
+//! 1. the best probe, if it has fewer violations than the current design (or is stable
+//!    where it is not);
+//! 2. else the probe that most reduces the excess r of the violated requirement *nearest
+//!    to being met*, among probes that violate nothing the current design meets;
+//! 3. else the best probe, if its Σ r is smaller by more than 0.1 %;
+//! 4. else stop with [`StopReason::NoImprovement`].
+//!
+//! Step 2 is why the search is not plain descent on Σ r: a requirement that state
+//! feedback cannot reach (an overshoot r in the hundreds) would dominate Σ r and steer
+//! every step, while meeting the nearer one lowers the violation count, the first key.
+//! The loop delivers its best design in memory whatever path it took. Every probe is
+//! returned in [`Advice::probes`] (and so in the iteration's record), with its LMI solves.
 //!
 //! **Guardrails.** The search claims a change limit ℓ = [`SearchOptions::change_limit`]
 //! (0.8) instead of the band's 10–40 % ([`DesignAdvisor::change_limit`]), because each step
-//! it proposes has been solved and measured first. Everything else the guardrails do still
+//! it proposes has been solved and measured first; a declared limit is symmetric on a log
+//! scale, so a knob may move from 0.2× to 5× per iteration. Everything else the guardrails do still
 //! applies to it: the gamma floor and its cap, positivity and finiteness, and requirement
 //! relaxations, which it never proposes.
 //!
@@ -62,7 +83,7 @@ pub struct SearchOptions {
     /// How each probe is synthesised and measured; must be the loop's own options so that
     /// a probe predicts the next iteration exactly.
     pub designer: DesignerOptions,
-    /// The most probes one call may solve (28; at least 1).
+    /// The most probes one call may solve (36; at least 1).
     pub max_probes: usize,
     /// The relative change limit ℓ the search claims for its target updates (0.8: a knob
     /// may move to between 0.2× and 1.8× per iteration). Wider than the band of the
@@ -75,7 +96,7 @@ impl Default for SearchOptions {
     fn default() -> Self {
         Self {
             designer: DesignerOptions::default(),
-            max_probes: 28,
+            max_probes: 36,
             change_limit: 0.8,
         }
     }
@@ -139,7 +160,58 @@ impl Score {
     fn better_than(&self, o: &Self) -> bool {
         self.cmp(o) == std::cmp::Ordering::Less
     }
+
+    /// Better in a way that moves the requirements: stable where `o` is not, fewer
+    /// violations, or a Σ r smaller by more than [`MIN_GAIN`] (relative). A step that only
+    /// lowers γ, or Σ r in its fourth digit, is not worth a loop iteration.
+    fn clearly_better_than(&self, o: &Self) -> bool {
+        let (a, b) = (&self.0, &o.0);
+        if !self.better_than(o) {
+            return false;
+        }
+        if a.measurements.is_unstable() != b.measurements.is_unstable()
+            || a.violations.len() != b.violations.len()
+        {
+            return true;
+        }
+        let (ea, eb) = (a.excess_sum(), b.excess_sum());
+        eb.is_infinite() && ea.is_finite() || ea < eb - MIN_GAIN * eb.abs()
+    }
+
+    /// The violated requirement nearest to being met (smallest relative excess r), with
+    /// its r; `None` without a requirement violation.
+    fn nearest_violation(&self) -> Option<(s2c_adapt::Metric, f64)> {
+        self.0
+            .violations
+            .iter()
+            .filter(|v| v.metric.requirement().is_some())
+            .map(|v| (v.metric, v.ordering_excess()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// The relative excess of `metric` in this design (0 when it is met).
+    fn excess_of(&self, metric: s2c_adapt::Metric) -> f64 {
+        self.0
+            .violations
+            .iter()
+            .find(|v| v.metric == metric)
+            .map_or(0.0, |v| v.ordering_excess())
+    }
+
+    /// True when every metric violated here is violated in `o` too.
+    fn no_new_violation_over(&self, o: &Self) -> bool {
+        self.0
+            .violations
+            .iter()
+            .all(|v| o.0.violations.iter().any(|w| w.metric == v.metric))
+    }
 }
+
+/// The relative decrease of Σ r below which a probe does not count as an improvement.
+const MIN_GAIN: f64 = 1e-3;
+
+/// The most midpoints of one α bisection.
+const BISECTION_STEPS: usize = 4;
 
 struct Tried {
     probe: Probe,
@@ -217,6 +289,98 @@ impl SearchAdvisor {
         (score, probe)
     }
 
+    /// Bisection on α (module docs): between the current α, whose design violates only
+    /// what it violates, and the α of the probe that comes closest to meeting the nearest
+    /// violation but breaks something else, up to [`BISECTION_STEPS`] geometric midpoints,
+    /// each with that probe's other updates. Each midpoint is one more probe.
+    fn bisect_alpha(
+        &self,
+        r: &AdviceRequest<'_>,
+        c: &Score,
+        tried: &mut Vec<Tried>,
+        seen: &mut Vec<DesignTargets>,
+    ) {
+        let Some((metric, from)) = c.nearest_violation() else {
+            return;
+        };
+        let alpha_of = |t: &Tried| {
+            t.proposal
+                .target_updates
+                .iter()
+                .find(|u| u.field == TargetField::Alpha)
+                .map(|u| u.value)
+        };
+        // The overshooting end: the α probe with the smallest excess on `metric` among
+        // those that improve it but add a violation.
+        let Some(hi) = tried
+            .iter()
+            .filter(|t| t.score.0.has_design() && !t.score.0.measurements.is_unstable())
+            .filter(|t| !t.score.no_new_violation_over(c))
+            .filter(|t| t.score.excess_of(metric) < from)
+            .filter(|t| alpha_of(t).is_some())
+            .min_by(|a, b| {
+                a.score
+                    .excess_of(metric)
+                    .total_cmp(&b.score.excess_of(metric))
+            })
+        else {
+            return;
+        };
+        let (Some(mut a_hi), others) = (
+            alpha_of(hi),
+            hi.proposal
+                .target_updates
+                .iter()
+                .filter(|u| u.field != TargetField::Alpha)
+                .cloned()
+                .collect::<Vec<_>>(),
+        ) else {
+            return;
+        };
+        let mut a_lo = r.targets.alpha();
+        if !(a_lo > 0.0 && a_hi > 0.0) {
+            return;
+        }
+        for _ in 0..BISECTION_STEPS {
+            if tried.len() >= self.options.max_probes {
+                return;
+            }
+            let mid = (a_lo * a_hi).sqrt();
+            let label = format!("α bisection: α = {mid:.6}");
+            let mut updates = others.clone();
+            updates.push(TargetUpdate {
+                field: TargetField::Alpha,
+                value: mid,
+                reason: format!("search: {label}"),
+            });
+            let proposal = proposal_of(updates, format!("search: {label}"));
+            let Ok(next) = self.next_targets(r, &proposal) else {
+                return;
+            };
+            if seen.contains(&next) {
+                return;
+            }
+            seen.push(next.clone());
+            let (score, mut probe) = self.evaluate(r, &next);
+            probe.label = label;
+            let keeps = score.0.has_design()
+                && !score.0.measurements.is_unstable()
+                && score.no_new_violation_over(c);
+            tried.push(Tried {
+                probe,
+                proposal,
+                score,
+                field: None,
+                update: None,
+            });
+            if keeps {
+                a_lo = mid;
+            } else {
+                a_hi = mid;
+            }
+        }
+    }
+
     /// The steps to try: single-knob steps, then (α, κ) pairs whose envelope certifies
     /// the settling requirement (module docs).
     fn candidates(&self, r: &AdviceRequest<'_>) -> Vec<Candidate> {
@@ -266,6 +430,23 @@ impl SearchAdvisor {
                         (TargetField::GammaTarget, g * fg),
                     ],
                     label: format!("κ × {fk}, γ_target × {fg}"),
+                });
+            }
+        }
+        // Faster decay with room for γ: with a decay region one X certifies both the
+        // region and the bounded-real inequality, so γ_c grows quickly with α while the
+        // gain's own ‖T_zw‖∞ (what the requirement is judged on, certified by γ_a) may
+        // not. AC4 at α = 15: γ_c = 23.4, ‖T_zw‖∞ = 0.935. The γ bound is a design target,
+        // not the requirement.
+        if let Some(g) = t.gamma_target() {
+            let room = 1.0 / (1.0 - self.options.change_limit);
+            for fa in [1.05, 1.1, 1.2, 1.35, 1.6] {
+                out.push(Candidate {
+                    updates: vec![
+                        (TargetField::Alpha, t.alpha() * fa),
+                        (TargetField::GammaTarget, g * room),
+                    ],
+                    label: format!("α × {fa}, γ_target × {room:.3}"),
                 });
             }
         }
@@ -332,6 +513,73 @@ fn proposal_of(updates: Vec<TargetUpdate>, rationale: String) -> Proposal {
         target_updates: updates,
         rationale,
         ..Proposal::default()
+    }
+}
+
+/// The step the search takes (module docs, "Choice").
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    /// The best probe by the delivery order, which has fewer violations than the current
+    /// design (or is stable where it is not).
+    Fewer(usize),
+    /// The probe that brings the violated requirement nearest to being met closest to it,
+    /// without violating anything the current design meets.
+    Toward {
+        index: usize,
+        metric: s2c_adapt::Metric,
+        from: f64,
+        to: f64,
+    },
+    /// The best probe by the delivery order, clearly better on Σ r.
+    Smaller(usize),
+    /// Nothing improves.
+    Stop,
+}
+
+/// Chooses among the probes' scores (module docs, "Choice").
+fn choose(scores: &[&Score], current: Option<&Score>) -> Step {
+    let best = scores
+        .iter()
+        .enumerate()
+        .min_by(|(_, a), (_, b)| a.cmp(b))
+        .map(|(i, s)| (i, *s));
+    let Some((i, b)) = best else {
+        return Step::Stop;
+    };
+    let Some(c) = current else {
+        return Step::Fewer(i);
+    };
+    let fewer = |s: &Score| {
+        (!s.0.measurements.is_unstable() && c.0.measurements.is_unstable())
+            || s.0.measurements.is_unstable() == c.0.measurements.is_unstable()
+                && s.0.violations.len() < c.0.violations.len()
+    };
+    if b.better_than(c) && fewer(b) {
+        return Step::Fewer(i);
+    }
+    if let Some((metric, from)) = c.nearest_violation() {
+        let toward = scores
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.0.has_design() && !s.0.measurements.is_unstable())
+            .filter(|(_, s)| s.0.violations.len() <= c.0.violations.len())
+            .filter(|(_, s)| s.no_new_violation_over(c))
+            .map(|(j, s)| (j, s.excess_of(metric)))
+            .filter(|(_, e)| *e < from - MIN_GAIN * from.abs().max(1e-9))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((index, to)) = toward {
+            return Step::Toward {
+                index,
+                metric,
+                from,
+                to,
+            };
+        }
+    }
+    if b.clearly_better_than(c) {
+        Step::Smaller(i)
+    } else {
+        Step::Stop
     }
 }
 
@@ -407,18 +655,27 @@ impl DesignAdvisor for SearchAdvisor {
                 }
             }
         }
-        let best = tried
-            .iter()
-            .enumerate()
-            .min_by(|(_, a), (_, b)| a.score.cmp(&b.score))
-            .map(|(i, t)| (i, t.score.clone()));
-        let improves = match (&best, &current) {
-            (Some((_, b)), Some(c)) => b.better_than(c),
-            (Some(_), None) => true,
-            (None, _) => false,
+        if let Some(c) = current.as_ref() {
+            self.bisect_alpha(r, c, &mut tried, &mut seen);
+        }
+        let scores: Vec<&Score> = tried.iter().map(|t| &t.score).collect();
+        let step = choose(&scores, current.as_ref());
+        let chosen = match step {
+            Step::Fewer(i) | Step::Toward { index: i, .. } | Step::Smaller(i) => Some(i),
+            Step::Stop => None,
         };
-        let (proposal, chosen) = match best {
-            Some((i, _)) if improves => {
+        let proposal = match (step, chosen) {
+            (Step::Toward { metric, from, to, .. }, Some(i)) => {
+                let mut p = tried[i].proposal.clone();
+                p.rationale = format!(
+                    "{} (no probe of {} lowers the violation count; toward {}, the violation nearest to being met: r {from:.4} → {to:.4})",
+                    p.rationale,
+                    tried.len(),
+                    metric.as_str(),
+                );
+                p
+            }
+            (_, Some(i)) => {
                 let mut p = tried[i].proposal.clone();
                 p.rationale = format!(
                     "{} (best of {} probes: {} violation(s), Σr = {:.4})",
@@ -427,20 +684,17 @@ impl DesignAdvisor for SearchAdvisor {
                     tried[i].score.0.violations.len(),
                     tried[i].score.0.excess_sum()
                 );
-                (p, Some(i))
+                p
             }
-            _ => (
-                Proposal {
-                    stop: Some(StopReason::NoImprovement),
-                    rationale: format!(
-                        "search: none of {} probes (change limit ±{:.0} %) improves on the current design",
-                        tried.len(),
-                        self.options.change_limit * 100.0
-                    ),
-                    ..Proposal::default()
-                },
-                None,
-            ),
+            _ => Proposal {
+                stop: Some(StopReason::NoImprovement),
+                rationale: format!(
+                    "search: none of {} probes (change limit ±{:.0} %) improves on the current design",
+                    tried.len(),
+                    self.options.change_limit * 100.0
+                ),
+                ..Proposal::default()
+            },
         };
         let probes = tried
             .into_iter()

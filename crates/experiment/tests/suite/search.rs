@@ -200,3 +200,60 @@ fn single_shot_methods_are_judged_on_t_zw_with_their_own_certificate() {
         );
     }
 }
+
+#[test]
+fn s2c_search_meets_every_requirement_but_overshoot_on_ac4_and_ac17() {
+    // The two problems the loop missed before it searched faster decay with room for the
+    // LMI's γ bound (γ_c grows with α much faster than the gain's own ‖T_zw‖∞). Checked
+    // here by a path independent of the loop: a dense σ_max sweep of the delivered loop
+    // for H∞ (a lower bound of ‖T_zw‖∞, so it must also sit below the certified bound).
+    for problem in ["AC4", "AC17"] {
+        let (r, report) = search_result(problem);
+        assert!(
+            r.converged_certified_without_overshoot,
+            "{problem}: {:?}",
+            report.requirements_met
+        );
+        let row = frozen_row(problem, TimeReading::AsStated).unwrap().unwrap();
+        let k = &report.controller.as_ref().unwrap().k;
+        let k = faer::Mat::from_fn(k.len(), k[0].len(), |i, j| k[i][j]);
+        let plant = experiment_plant(problem, TimeReading::AsStated).unwrap();
+        let cl = plant.closed_loop(k.as_ref()).unwrap();
+        let w: Vec<f64> = (0..=6000)
+            .map(|i| 10f64.powf(-3.0 + 8.0 * f64::from(i) / 6000.0))
+            .collect();
+        let peak = s2c_verify::sigma_max_response(&cl, &w)
+            .unwrap()
+            .into_iter()
+            .fold(0.0, f64::max);
+        let h = report
+            .requirements_met
+            .iter()
+            .find(|j| j.requirement == RequirementKind::HInfinityNorm)
+            .unwrap();
+        assert_eq!(h.verdict, Verdict::MetCertified, "{problem}");
+        // Tolerance: the sweep may miss the peak between grid points (1e-3 relative at
+        // this density for these lightly damped loops), never exceed it.
+        assert!(
+            peak <= 1.1 * row.gamma_req,
+            "{problem}: swept {peak} > {}",
+            1.1 * row.gamma_req
+        );
+        assert!(
+            peak <= h.certified_bound.unwrap() * (1.0 + 1e-9),
+            "{problem}: swept {peak} > γ_a {:?}",
+            h.certified_bound
+        );
+        assert!(
+            peak >= h.measured * (1.0 - 1e-3),
+            "{problem}: {peak} vs {}",
+            h.measured
+        );
+        // The delivered loop meets the settling time and decay requirements as measured.
+        for j in &report.requirements_met {
+            if j.requirement != RequirementKind::Overshoot {
+                assert_ne!(j.verdict, Verdict::NotMet, "{problem}: {j:?}");
+            }
+        }
+    }
+}
