@@ -37,7 +37,8 @@ use clap::{Args, ValueEnum};
 use faer::MatRef;
 use s2c::{verify_design, VerificationReport, VerifyOptions};
 use s2c_lmi::{
-    check_certificate, hinf_state_feedback, Certificate, HinfConstraints, HinfOptions, KktSolver,
+    check_certificate, hinf_state_feedback, Certificate, DiscreteMethod, HinfConstraints,
+    HinfOptions, KktSolver,
     SolveInfo, StateFeedbackDesign, Synthesis,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
@@ -91,6 +92,11 @@ pub struct SynthArgs {
     /// Threads for the supernodal factorisation (default 1, reproducible; 0: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<u32>,
+    /// How a discrete plant is synthesised: native (the discrete bounded-real lemma, the
+    /// default; the discrete loop is certified) or tustin (the paper's method, on the
+    /// exact Tustin image; the image is certified). Ignored for a continuous plant.
+    #[arg(long, value_enum, value_name = "METHOD", default_value = "native")]
+    discrete_method: DiscreteMethodArg,
     /// Also run s2c-verify's verification report of the design (stability, recomputed
     /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
     /// values as the string "inf").
@@ -132,8 +138,27 @@ impl SynthArgs {
         if let Some(t) = self.threads {
             o.settings.solver.threads = t;
         }
+        o.settings.discrete_method = self.discrete_method.into();
         o.validate()?;
         Ok(o)
+    }
+}
+
+/// `--discrete-method` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum DiscreteMethodArg {
+    /// The discrete bounded-real lemma (docs/method.md §5b).
+    Native,
+    /// The exact Tustin image (docs/method.md §3), as the paper.
+    Tustin,
+}
+
+impl From<DiscreteMethodArg> for DiscreteMethod {
+    fn from(a: DiscreteMethodArg) -> Self {
+        match a {
+            DiscreteMethodArg::Native => DiscreteMethod::Native,
+            DiscreteMethodArg::Tustin => DiscreteMethod::Tustin,
+        }
     }
 }
 
@@ -170,7 +195,7 @@ fn report(plant: &Plant, d: &StateFeedbackDesign) -> Result<Report, CliError> {
     let mut cert = check_certificate(d)?;
     // A norm routine that fails leaves the design uncertified rather than discarding it.
     cert = match hinf_norm(&loop_c, &HinfNormOptions::default()) {
-        Ok(h) => cert.with_hinf_norm(h.value, is_discrete),
+        Ok(h) => cert.with_hinf_norm(h.value, is_discrete && !d.is_native_discrete()),
         Err(e) => {
             let prior = cert.reason.take().unwrap_or_default();
             cert.reason = Some(format!("{prior}: the recomputation failed: {e}"));
@@ -179,6 +204,8 @@ fn report(plant: &Plant, d: &StateFeedbackDesign) -> Result<Report, CliError> {
     };
     let poles = loop_c.poles()?;
     let discrete = match &d.discrete {
+        // Native: K is the discrete gain, and the loop above is the discrete loop.
+        Some(_) if d.is_native_discrete() => None,
         Some(g) => {
             let loop_d = plant.closed_loop(g.k_d.as_ref())?;
             Some(DiscreteReport {
@@ -393,14 +420,21 @@ fn verification_text(s: &mut String, r: &VerificationReport) {
     };
     let _ = writeln!(s, "  ‖T_zw‖₂ = {h2}");
     monte_carlo_text(s, "  ", &r.monte_carlo);
+    // A native design certifies the discrete loop itself: the image notes do not apply.
+    let tustin = r.discrete.is_some() && !(r.certified && r.certified_image);
     if let Some(d) = &r.discrete {
         let _ = writeln!(
             s,
-            "  discrete loop (T = {} s): ρ = {:.6}, stable: {}, ‖T_zw‖∞ = {} (verified, not LMI-certified), decay rate {:.6}",
+            "  discrete loop (T = {} s): ρ = {:.6}, stable: {}, ‖T_zw‖∞ = {} ({}), decay rate {:.6}",
             d.ts,
             d.spectral_radius,
             yes_no(d.stable),
             number(d.hinf_tzw),
+            if tustin {
+                "verified, not LMI-certified"
+            } else {
+                "LMI-certified"
+            },
             d.decay_rate
         );
         monte_carlo_text(s, "    ", &d.monte_carlo);
@@ -409,7 +443,7 @@ fn verification_text(s: &mut String, r: &VerificationReport) {
         s,
         "  certified: {}{}",
         yes_no(r.certified),
-        if r.discrete.is_some() {
+        if tustin {
             format!(" (on the Tustin image: {})", yes_no(r.certified_image))
         } else {
             String::new()
@@ -451,13 +485,31 @@ fn text(
     let mut s = String::new();
     let time = match plant.time() {
         TimeDomain::Continuous => "continuous".to_string(),
-        TimeDomain::Discrete { ts } => {
-            format!("discrete, T = {ts} s; synthesised on its Tustin image")
-        }
+        TimeDomain::Discrete { ts } => match opts.settings.discrete_method {
+            DiscreteMethod::Native => format!(
+                "discrete, T = {ts} s; synthesised natively by the discrete bounded-real lemma"
+            ),
+            DiscreteMethod::Tustin => {
+                format!("discrete, T = {ts} s; synthesised on its Tustin image")
+            }
+        },
     };
+    let native = plant.time().sample_time().is_some()
+        && opts.settings.discrete_method == DiscreteMethod::Native;
     let _ = writeln!(s, "H∞ state feedback for {} ({time})", plant.name());
     if let Some(alpha) = opts.constraints.decay_rate {
-        let _ = writeln!(s, "  decay rate α = {alpha:.6} (Re λ ≤ −α)");
+        match plant.time().sample_time() {
+            Some(ts) if native => {
+                let _ = writeln!(
+                    s,
+                    "  decay rate α = {alpha:.6} (|λ| ≤ e^(−α T) = {:.6})",
+                    s2c_lmi::synthesis::disk_radius(alpha, ts)
+                );
+            }
+            _ => {
+                let _ = writeln!(s, "  decay rate α = {alpha:.6} (Re λ ≤ −α)");
+            }
+        }
     }
     let _ = writeln!(
         s,
@@ -490,7 +542,7 @@ fn text(
         let _ = writeln!(s, "  ‖T_zw‖∞ recomputed = {h:.10}");
     }
     let _ = writeln!(s, "  certified: {}", yes_no(c.certified));
-    if plant.time().sample_time().is_some() {
+    if plant.time().sample_time().is_some() && !native {
         let _ = writeln!(
             s,
             "  certified on the Tustin image: {}",
@@ -519,7 +571,12 @@ fn text(
             l.im.abs()
         );
     }
-    let _ = writeln!(s, "  max Re λ: {:+.6}", max_re(&r.poles));
+    if native {
+        let rho = r.poles.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let _ = writeln!(s, "  ρ(A + B K): {rho:.6}");
+    } else {
+        let _ = writeln!(s, "  max Re λ: {:+.6}", max_re(&r.poles));
+    }
     if let Some(g) = &r.discrete {
         write_rows(&mut s, "K_d (discrete gain)", &g.k_d);
         let _ = writeln!(s, "  ρ(A_d + B_d K_d) = {:.6}", g.spectral_radius);

@@ -383,7 +383,9 @@ impl Designer {
         let t_run = Instant::now();
         let plant = &self.plant;
         if !plant.time().is_continuous() {
-            s2c_lmi::synthesis::synthesis_plant(plant).map_err(|source| {
+            // Only the Tustin path needs the image; a native design has none to fail.
+            let method = self.options.synthesis.discrete_method;
+            s2c_lmi::synthesis::synthesis_plant_for(plant, method).map_err(|source| {
                 DesignError::Discretisation {
                     plant: plant.name().to_string(),
                     source,

@@ -239,14 +239,15 @@ pub fn certify_gain(
 /// The settling bound is rounded up to the Monte Carlo grid dt, because the measured
 /// settling time is a sample time (docs/method.md §4): every sample at or after the
 /// bound is inside the 2 % band, so no trial can measure more. A discrete plant designed
-/// through Tustin has none of these for its own loop (the certificate covers the image).
+/// through Tustin (`tustin_image`) has none of these for its own loop (the certificate
+/// covers the image); one synthesised natively has all of them, with t = k T.
 pub fn certified_bounds(
     certificate: &Certificate,
     certified_decay_rate: Option<f64>,
-    discrete_plant: bool,
+    tustin_image: bool,
     dt: f64,
 ) -> CertifiedBounds {
-    if discrete_plant || !certificate.certified {
+    if tustin_image || !certificate.certified {
         return CertifiedBounds::default();
     }
     let kappa = (certificate.lmi_checks_passed && certificate.x_min_eig > 0.0)
@@ -279,7 +280,14 @@ pub fn verify_design(
     let sp = &design.synthesis_plant;
     let k = design.k.as_ref();
     let cl = sp.closed_loop(k)?;
-    let max_re_eig = cl.spectral_abscissa()?;
+    let native = design.is_native_discrete();
+    // A native discrete loop is measured in its own time domain; its "max Re λ" is the
+    // continuous equivalent ln ρ / T, so that stability and decay read as for the rest.
+    let max_re_eig = if native {
+        -cl.decay_rate()?
+    } else {
+        cl.spectral_abscissa()?
+    };
     let hinf = hinf_norm(&cl, &opts.hinf)?;
     let dist = hinf_norm(&sp.disturbance_channel(k)?, &opts.hinf)?;
     let h2 = h2_norm(&cl)?;
@@ -289,9 +297,20 @@ pub fn verify_design(
     };
     let monte_carlo_report = monte_carlo(&cl, &mc_opts)?;
     let discrete_plant = matches!(plant.time(), TimeDomain::Discrete { .. });
-    let certificate = check_certificate(design)?.with_hinf_norm(hinf.value, discrete_plant);
+    // Only the Tustin path certifies an image instead of the loop itself.
+    let tustin_image = discrete_plant && !native;
+    let certificate = check_certificate(design)?.with_hinf_norm(hinf.value, tustin_image);
 
     let discrete = match (plant.time(), &design.discrete) {
+        (TimeDomain::Discrete { ts }, Some(_)) if native => Some(DiscreteLoopReport {
+            ts,
+            spectral_radius: cl.spectral_radius()?,
+            stable: max_re_eig < 0.0,
+            hinf_tzw: hinf.value,
+            hinf_disturbance: dist.value,
+            decay_rate: -max_re_eig,
+            monte_carlo: monte_carlo_report.clone(),
+        }),
         (TimeDomain::Discrete { ts }, Some(dg)) => {
             let dcl = plant.closed_loop(dg.k_d.as_ref())?;
             let rho = dcl.spectral_radius()?;
@@ -318,7 +337,7 @@ pub fn verify_design(
     let bounds = certified_bounds(
         &certificate,
         certified_decay_rate,
-        discrete_plant,
+        tustin_image,
         monte_carlo_report.dt,
     );
     Ok(VerificationReport {

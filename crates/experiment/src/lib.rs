@@ -416,8 +416,19 @@ impl ExperimentOptions {
             gamma_floor: method != ExperimentMethod::S2cNoFloor,
             monte_carlo: self.monte_carlo,
             hinf: self.hinf,
+            synthesis: paper_synthesis(),
             ..DesignerOptions::default()
         }
+    }
+}
+
+/// The synthesis settings of the paper-faithful methods: the defaults, with a discrete
+/// plant synthesised on its Tustin image as the paper does (docs/experiment.md), not
+/// natively.
+pub fn paper_synthesis() -> s2c_lmi::SynthesisSettings {
+    s2c_lmi::SynthesisSettings {
+        discrete_method: s2c_lmi::DiscreteMethod::Tustin,
+        ..s2c_lmi::SynthesisSettings::default()
     }
 }
 
@@ -872,11 +883,15 @@ fn run_inner(
     let run = |res: &mut MethodResult| -> Result<()> {
         match method {
             ExperimentMethod::Brl | ExperimentMethod::BrlAlpha => {
-                let o = HinfOptions::from(HinfConstraints {
-                    gamma_max: Some(row.gamma_req),
-                    decay_rate: (method == ExperimentMethod::BrlAlpha).then_some(row.alpha_req),
-                    ..HinfConstraints::default()
-                });
+                let o = HinfOptions {
+                    constraints: HinfConstraints {
+                        gamma_max: Some(row.gamma_req),
+                        decay_rate: (method == ExperimentMethod::BrlAlpha)
+                            .then_some(row.alpha_req),
+                        ..HinfConstraints::default()
+                    },
+                    settings: paper_synthesis(),
+                };
                 match hinf_state_feedback(&plant, &o) {
                     Err(e) => res.note = Some(format!("synthesis error: {e}")),
                     Ok(Synthesis::NoDesign(info)) => {

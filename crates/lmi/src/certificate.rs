@@ -22,7 +22,11 @@
 //! The verification crate calls it with its Hamiltonian norm.
 //!
 //! A design made on the Tustin image of a discrete plant certifies the image only
-//! (docs/method.md §3): `certified_image` may be true, `certified` stays false.
+//! (docs/method.md §3): `certified_image` may be true, `certified` stays false. A design
+//! synthesised natively on the discrete plant (docs/method.md §5b) is checked with the
+//! discrete bounded-real matrix (X ≻ 0 in both state blocks) and the disk region
+//! `[−rX, AX + BY; (AX + BY)ᵀ, −rX] ≺ 0`, and its recomputed norm is the discrete-time
+//! ‖T_zw‖∞ of the loop K closes, so it can be `certified`.
 //!
 //! # References
 //! - docs/method.md §3–§4 of this project.
@@ -66,7 +70,8 @@ pub struct Certificate {
     /// V = xᵀX⁻¹x never increases, so ‖x(t)‖ ≤ √(λ_max/λ_min) ‖x(0)‖.
     #[serde(with = "s2c_json::float")]
     pub x_max_eig: f64,
-    /// λ_max(He(A X + B Y) + 2 α X), when α is set.
+    /// λ_max(He(A X + B Y) + 2 α X), when α is set (native discrete: λ_max of the disk
+    /// matrix `[−rX, AX + BY; (AX + BY)ᵀ, −rX]`).
     #[serde(with = "s2c_json::float_opt")]
     pub decay_max_eig: Option<f64>,
     /// ‖K‖₂ (largest singular value), checked against the design's `gain_max` if set.
@@ -204,7 +209,64 @@ fn psi_unchecked(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, gamma: f64) 
     psi
 }
 
-/// Checks the LMI certificate of `design` at its returned (X, Y) (module docs).
+/// The discrete bounded-real matrix of docs/method.md §5b at a point, rows (x⁺, x, w, z).
+fn psi_discrete_unchecked(
+    p: &Plant,
+    x: MatRef<'_, f64>,
+    y: MatRef<'_, f64>,
+    gamma: f64,
+) -> Mat<f64> {
+    let (a, b1, b, c1, d11, d12) = (p.a(), p.b1(), p.b(), p.c1(), p.d11(), p.d12());
+    let (nx, nw, nz) = (a.nrows(), b1.ncols(), c1.nrows());
+    let axby = a * x + b * y;
+    let cz = c1 * x + d12 * y;
+    let m = 2 * nx + nw + nz;
+    let (ox, ow, oz) = (nx, 2 * nx, 2 * nx + nw);
+    let mut psi = Mat::<f64>::zeros(m, m);
+    for j in 0..nx {
+        for i in 0..nx {
+            psi[(i, j)] = -x[(i, j)];
+            psi[(ox + i, ox + j)] = -x[(i, j)];
+            psi[(i, ox + j)] = axby[(i, j)];
+            psi[(ox + j, i)] = axby[(i, j)];
+        }
+    }
+    for j in 0..nw {
+        for i in 0..nx {
+            psi[(i, ow + j)] = b1[(i, j)];
+            psi[(ow + j, i)] = b1[(i, j)];
+        }
+        psi[(ow + j, ow + j)] = -gamma;
+    }
+    for i in 0..nz {
+        for j in 0..nx {
+            psi[(oz + i, ox + j)] = cz[(i, j)];
+            psi[(ox + j, oz + i)] = cz[(i, j)];
+        }
+        for j in 0..nw {
+            psi[(oz + i, ow + j)] = d11[(i, j)];
+            psi[(ow + j, oz + i)] = d11[(i, j)];
+        }
+        psi[(oz + i, oz + i)] = -gamma;
+    }
+    psi
+}
+
+/// The disk-region matrix `[−r X, A X + B Y; (A X + B Y)ᵀ, −r X]` at a point.
+fn disk_unchecked(p: &Plant, x: MatRef<'_, f64>, y: MatRef<'_, f64>, r: f64) -> Mat<f64> {
+    let axby = p.a() * x + p.b() * y;
+    let n = x.nrows();
+    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => -r * x[(i, j)],
+        (false, false) => -r * x[(i - n, j - n)],
+        (true, false) => axby[(i, j - n)],
+        (false, true) => axby[(j, i - n)],
+    })
+}
+
+/// Checks the LMI certificate of `design` at its returned (X, Y) (module docs). A design
+/// synthesised natively on a discrete plant is checked with the discrete bounded-real
+/// matrix and the disk region of docs/method.md §5b.
 ///
 /// `certified` stays `false` until [`Certificate::with_hinf_norm`] supplies the
 /// recomputed norm.
@@ -218,19 +280,28 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         p.b().ncols(),
         p.a().nrows(),
     )?;
-    let psi_at = |g: f64| psi_unchecked(p, x, y, g);
+    let disk_ts = match p.time() {
+        s2c_lti::TimeDomain::Discrete { ts } => Some(ts),
+        s2c_lti::TimeDomain::Continuous => None,
+    };
+    let psi_at = |g: f64| match disk_ts {
+        Some(_) => psi_discrete_unchecked(p, x, y, g),
+        None => psi_unchecked(p, x, y, g),
+    };
 
     let (x_min_eig, x_max_eig) = sym_min_max(x);
     let (_, psi_max_eig) = sym_min_max(psi_at(gamma).as_ref());
     let x_pd = is_pd_above(x, rounding_floor(x.nrows(), frobenius(x)));
     // The size of the products in Ψ: He(AX + BY), C1 X + D12 Y, and the constant blocks.
+    // Discrete: A X + B Y and C1 X + D12 Y each appear twice, and −X twice.
+    let (copies, x_blocks) = if disk_ts.is_some() { (2.0, 2) } else { (1.0, 1) };
     let products = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
-        + frobenius(p.c1()) * frobenius(x)
-        + frobenius(p.d12()) * frobenius(y)
+        + copies * (frobenius(p.c1()) * frobenius(x) + frobenius(p.d12()) * frobenius(y))
+        + (copies - 1.0) * 2.0 * frobenius(x)
         + frobenius(p.b1())
         + frobenius(p.d11());
     let gamma_blocks = (p.b1().ncols() + p.c1().nrows()) as f64;
-    let psi_order = x.nrows() + p.b1().ncols() + p.c1().nrows();
+    let psi_order = x_blocks * x.nrows() + p.b1().ncols() + p.c1().nrows();
     // The −γ I blocks enter by their trace: Cholesky's backward error scales with tr(−Ψ).
     let psi_floor = |g: f64| rounding_floor(psi_order, products + gamma_blocks * g.abs());
     let neg_pd = |g: f64| is_pd_above((-psi_at(g)).as_ref(), psi_floor(g));
@@ -272,8 +343,24 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         }
     };
 
-    let decay_max_eig = match design.decay_rate {
-        Some(alpha) => {
+    let decay_max_eig = match (design.decay_rate, disk_ts) {
+        (Some(alpha), Some(ts)) => {
+            let r = crate::synthesis::disk_radius(alpha, ts);
+            let m = disk_unchecked(p, x, y, r);
+            let (_, max) = sym_min_max(m.as_ref());
+            let scale = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
+                + 2.0 * r * frobenius(x);
+            let decay_floor = rounding_floor(m.nrows(), scale);
+            floor = floor.max(decay_floor);
+            if !is_pd_above((-&m).as_ref(), decay_floor) {
+                reasons.push(format!(
+                    "the disk region [−rX, AX + BY; (AX + BY)ᵀ, −rX] ≺ 0 with r = e^(−αT) = \
+                     {r:.6} fails (λ_max = {max:.3e}, rounding floor {decay_floor:.3e})"
+                ));
+            }
+            Some(max)
+        }
+        (Some(alpha), None) => {
             let axby = p.a() * x + p.b() * y;
             let n = x.nrows();
             let m = Mat::from_fn(n, n, |i, j| {
@@ -292,7 +379,7 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
             }
             Some(max)
         }
-        None => None,
+        (None, _) => None,
     };
 
     let gain_norm = match design.k.singular_values() {

@@ -16,10 +16,26 @@
 //! ≤ −α, and `‖T_zw‖∞ < γ` for `T_zw = (A + BK, B1, C1 + D12 K, D11)`. The margin on Ψ
 //! grows with γ because an absolute ε fails at large γ (HF2D12 has γ ≈ 1e6).
 //!
-//! A discrete plant is synthesised on its exact Tustin image (docs/method.md §3); the design
-//! then also carries the discrete gain `K_d = ½ (I − ½ K B_d)⁻¹ K (I + A_d)`, which places
-//! the discrete poles at the Tustin images of the continuous ones. Its γ bounds the image
-//! only, which [`crate::certificate`] reports.
+//! A discrete plant is synthesised natively by default ([`DiscreteMethod::Native`],
+//! docs/method.md §5b): the same variables and bounds with the discrete bounded-real matrix
+//!
+//! ```text
+//! [ −X           A X + B Y     B1      0               ]
+//! [ (A X + B Y)ᵀ  −X           0       (C1 X + D12 Y)ᵀ ]  ⪯ −ε (1 + γ) I
+//! [ B1ᵀ           0            −γ I    D11ᵀ            ]
+//! [ 0             C1 X + D12 Y D11     −γ I            ]
+//!
+//! [ −r X          A X + B Y ]
+//! [ (A X + B Y)ᵀ  −r X      ]  ⪯ −ε I,   r = e^(−α T)     (disk region, when α is set)
+//! ```
+//!
+//! so that `K` is the gain of the discrete loop, `ρ(A + BK) ≤ r` and its discrete
+//! `‖T_zw‖∞ < γ`. Re-centring uses the same congruence with `T = diag(R⁻ᵀ, R⁻ᵀ, I, I)`.
+//! With [`DiscreteMethod::Tustin`] the plant is synthesised on its exact Tustin image
+//! (docs/method.md §3); the design then also carries the discrete gain
+//! `K_d = ½ (I − ½ K B_d)⁻¹ K (I + A_d)`, which places the discrete poles at the Tustin
+//! images of the continuous ones. Its γ bounds the image only, which
+//! [`crate::certificate`] reports.
 //!
 //! # Where the optimum is not attained
 //!
@@ -139,6 +155,11 @@ pub struct SynthesisSettings {
     /// what an f64 re-check can decide. A round that gains less than 1e-3 in γ_c is kept
     /// but ends the search. `0` gives the plain single solve.
     pub recentrings: u32,
+    /// How a discrete plant is synthesised: natively by the discrete bounded-real lemma
+    /// (the default; the certificate covers the loop K closes) or on its Tustin image
+    /// (the paper's method; the certificate covers the image only). Ignored for a
+    /// continuous plant.
+    pub discrete_method: DiscreteMethod,
     /// Conic solver settings.
     pub solver: SolverSettings,
 }
@@ -150,7 +171,30 @@ impl Default for SynthesisSettings {
             margin_scaling: MarginScaling::WithGamma,
             refinements: 6,
             recentrings: 3,
+            discrete_method: DiscreteMethod::Native,
             solver: SolverSettings::default(),
+        }
+    }
+}
+
+/// How a discrete plant is synthesised ([`SynthesisSettings::discrete_method`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiscreteMethod {
+    /// The discrete bounded-real lemma with the disk region |λ| ≤ e^(−α T)
+    /// (docs/method.md §5b): K is the gain of the discrete loop, and it is certified.
+    #[default]
+    Native,
+    /// The exact Tustin image, then `K_d` (docs/method.md §3), as the paper does.
+    Tustin,
+}
+
+impl DiscreteMethod {
+    /// The lowercase name (`native`, `tustin`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DiscreteMethod::Native => "native",
+            DiscreteMethod::Tustin => "tustin",
         }
     }
 }
@@ -291,7 +335,8 @@ pub struct DiscreteGain {
 /// A state-feedback design returned by [`hinf_state_feedback`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateFeedbackDesign {
-    /// The gain `K = Y X⁻¹` (for a discrete plant: the gain of its continuous image).
+    /// The gain `K = Y X⁻¹` (for a discrete plant synthesised natively: the discrete gain;
+    /// on the Tustin path: the gain of its continuous image).
     pub k: Mat<f64>,
     /// The level of the returned point: γ as the solver returned it, or, when the
     /// solver's point only holds slightly above it (≤ γ·(1 + 1e-3)), that certified level.
@@ -309,8 +354,8 @@ pub struct StateFeedbackDesign {
     pub gain_max: Option<f64>,
     /// Whether Ψ included D11.
     pub include_d11: bool,
-    /// The continuous plant the LMI was solved on: the plant itself, or the Tustin image
-    /// of a discrete plant.
+    /// The plant the LMI was solved on: the plant itself (continuous, or discrete
+    /// synthesised natively), or the Tustin image of a discrete plant.
     pub synthesis_plant: Plant,
     /// For a discrete plant: the discrete gain.
     pub discrete: Option<DiscreteGain>,
@@ -324,6 +369,15 @@ pub struct StateFeedbackDesign {
     /// Re-centrings that improved the point (see [`SynthesisSettings::recentrings`]); the
     /// design's X and Y are in the plant's coordinates either way.
     pub recentrings: u32,
+}
+
+impl StateFeedbackDesign {
+    /// True when the LMI was solved on a discrete plant itself (docs/method.md §5b): then
+    /// `k` is the discrete gain (`discrete.k_d` equals it) and the certificate covers the
+    /// discrete loop.
+    pub fn is_native_discrete(&self) -> bool {
+        !self.synthesis_plant.time().is_continuous()
+    }
 }
 
 /// The outcome of [`hinf_state_feedback`]: a design, or the solver's reason for none.
@@ -360,12 +414,21 @@ impl Synthesis {
     }
 }
 
-/// The continuous plant on which a plant is synthesised: itself, or the exact Tustin
-/// image of a discrete plant (docs/method.md §3).
+/// The continuous plant on which the Tustin path synthesises a plant: itself, or the
+/// exact Tustin image of a discrete plant (docs/method.md §3).
 pub fn synthesis_plant(plant: &Plant) -> Result<Plant> {
     match plant.time() {
         TimeDomain::Continuous => Ok(plant.clone()),
         TimeDomain::Discrete { .. } => Ok(plant.d2c(s2c_lti::Method::Tustin { prewarp: None })?),
+    }
+}
+
+/// The plant the LMI is solved on under `method`: the plant itself when it is continuous
+/// or synthesised natively, else its Tustin image ([`synthesis_plant`]).
+pub fn synthesis_plant_for(plant: &Plant, method: DiscreteMethod) -> Result<Plant> {
+    match (plant.time(), method) {
+        (TimeDomain::Discrete { .. }, DiscreteMethod::Native) => Ok(plant.clone()),
+        _ => synthesis_plant(plant),
     }
 }
 
@@ -464,6 +527,51 @@ fn psi_expr(c: &Coeffs, x: &MatExpr, y: &MatExpr, gamma: &crate::Scalar) -> Resu
     ])
 }
 
+/// The discrete bounded-real matrix of docs/method.md §5b as an affine expression in
+/// (X, Y, γ): rows (x⁺, x, w, z),
+///
+/// ```text
+/// [ −X           A X + B Y     B1      0               ]
+/// [ (A X + B Y)ᵀ  −X           0       (C1 X + D12 Y)ᵀ ]
+/// [ B1ᵀ           0            −γ I    D11ᵀ            ]
+/// [ 0             C1 X + D12 Y D11     −γ I            ]
+/// ```
+fn psi_discrete_expr(
+    c: &Coeffs,
+    x: &MatExpr,
+    y: &MatExpr,
+    gamma: &crate::Scalar,
+) -> Result<MatExpr> {
+    let (nw, nz) = (c.b1.ncols(), c.c1.nrows());
+    let ax_by = x.left_mul(c.a.as_ref())?.add(&y.left_mul(c.b.as_ref())?)?;
+    let cz = x
+        .left_mul(c.c1.as_ref())?
+        .add(&y.left_mul(c.d12.as_ref())?)?;
+    let mx = x.scale(-1.0);
+    let b1t = MatExpr::constant(c.b1.transpose());
+    let gw = gamma.times_identity(nw).scale(-1.0);
+    let gz = gamma.times_identity(nz).scale(-1.0);
+    let d11 = MatExpr::constant(c.d11.as_ref());
+    MatExpr::sym_block(&[
+        vec![Some(&mx)],
+        vec![Some(&ax_by.transpose()), Some(&mx)],
+        vec![Some(&b1t), None, Some(&gw)],
+        vec![None, Some(&cz), Some(&d11), Some(&gz)],
+    ])
+}
+
+/// The disk region |λ(A + BK)| ≤ r as `[−r X, A X + B Y; (A X + B Y)ᵀ, −r X]` (≺ 0).
+fn disk_expr(c: &Coeffs, x: &MatExpr, y: &MatExpr, r: f64) -> Result<MatExpr> {
+    let ax_by = x.left_mul(c.a.as_ref())?.add(&y.left_mul(c.b.as_ref())?)?;
+    let rx = x.scale(-r);
+    MatExpr::sym_block(&[vec![Some(&rx)], vec![Some(&ax_by.transpose()), Some(&rx)]])
+}
+
+/// The disk radius e^(−α T) of a decay rate α at sample time T.
+pub fn disk_radius(alpha: f64, ts: f64) -> f64 {
+    (-alpha * ts).exp()
+}
+
 /// Synthesises `u = K x` minimising the certified H∞ level γ (module docs).
 ///
 /// An infeasible LMI (for example `gamma_max` below what the plant allows) is
@@ -478,7 +586,7 @@ fn psi_expr(c: &Coeffs, x: &MatExpr, y: &MatExpr, gamma: &crate::Scalar) -> Resu
 /// ```
 pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
     opts.validate()?;
-    let sp = synthesis_plant(plant)?;
+    let sp = synthesis_plant_for(plant, opts.settings.discrete_method)?;
     let mut best = match attempt(&sp, opts, None)? {
         Ok(a) => a,
         // A numerical failure is not a verdict on feasibility: where the optimum is not
@@ -711,7 +819,17 @@ impl BrlProblem {
         };
         let gamma = prob.scalar();
 
-        let psi = psi_expr(&c, &x, &y, &gamma)?;
+        // A discrete plant here is synthesised natively (docs/method.md §5b): the discrete
+        // bounded-real matrix, whose two state blocks both carry X, and the disk region.
+        let disk = match sp.time() {
+            TimeDomain::Discrete { ts } => Some(ts),
+            TimeDomain::Continuous => None,
+        };
+        let psi = match disk {
+            Some(_) => psi_discrete_expr(&c, &x, &y, &gamma)?,
+            None => psi_expr(&c, &x, &y, &gamma)?,
+        };
+        let state_blocks = if disk.is_some() { 2 } else { 1 };
         let m = psi.shape().0;
         let with_gamma = opts.settings.margin_scaling == MarginScaling::WithGamma;
         // The plant-coordinate branch is the frame branch with R = I, written out so that
@@ -728,17 +846,25 @@ impl BrlProblem {
                 if let Some(hi) = opts.constraints.x_max_eig {
                     prob.nsd("X <= x_max I", &x.add(&MatExpr::identity(d.nx, -hi))?, 0.0)?;
                 }
-                if let Some(alpha) = opts.constraints.decay_rate {
-                    let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
-                    let decay = he.add(&x.scale(2.0 * alpha))?;
-                    prob.nsd("decay region", &decay, eps)?;
+                match (opts.constraints.decay_rate, disk) {
+                    (Some(alpha), None) => {
+                        let he = x.left_mul(sp.a())?.add(&y.left_mul(sp.b())?)?.he()?;
+                        let decay = he.add(&x.scale(2.0 * alpha))?;
+                        prob.nsd("decay region", &decay, eps)?;
+                    }
+                    (Some(alpha), Some(ts)) => {
+                        let region = disk_expr(&c, &x, &y, disk_radius(alpha, ts))?;
+                        prob.nsd("decay region (disk)", &region, eps)?;
+                    }
+                    (None, _) => {}
                 }
             }
             Some(f) => {
                 // The congruence of each constraint (see `Frame`).
-                let w = Mat::from_fn(m, m, |i, j| match (i < d.nx, j < d.nx) {
-                    (true, true) => f.metric[(i, j)],
-                    _ if i == j => 1.0,
+                let sx = state_blocks * d.nx;
+                let w = Mat::from_fn(m, m, |i, j| match (i < sx, j < sx) {
+                    (true, true) if i / d.nx == j / d.nx => f.metric[(i % d.nx, j % d.nx)],
+                    _ if i == j && i >= sx => 1.0,
                     _ => 0.0,
                 });
                 let mut lhs = psi
@@ -761,14 +887,30 @@ impl BrlProblem {
                     &x.add(&MatExpr::identity(d.nx, -RECENTRE_STEP))?,
                     0.0,
                 )?;
-                if let Some(alpha) = opts.constraints.decay_rate {
-                    let he = x
-                        .left_mul(c.a.as_ref())?
-                        .add(&y.left_mul(c.b.as_ref())?)?
-                        .he()?;
-                    let margin = MatExpr::constant((&f.metric * eps).as_ref());
-                    let decay = he.add(&x.scale(2.0 * alpha))?.add(&margin)?;
-                    prob.nsd("decay region", &decay, 0.0)?;
+                match (opts.constraints.decay_rate, disk) {
+                    (Some(alpha), None) => {
+                        let he = x
+                            .left_mul(c.a.as_ref())?
+                            .add(&y.left_mul(c.b.as_ref())?)?
+                            .he()?;
+                        let margin = MatExpr::constant((&f.metric * eps).as_ref());
+                        let decay = he.add(&x.scale(2.0 * alpha))?.add(&margin)?;
+                        prob.nsd("decay region", &decay, 0.0)?;
+                    }
+                    (Some(alpha), Some(ts)) => {
+                        let n2 = 2 * d.nx;
+                        let mm = Mat::from_fn(n2, n2, |i, j| {
+                            if i / d.nx == j / d.nx {
+                                eps * f.metric[(i % d.nx, j % d.nx)]
+                            } else {
+                                0.0
+                            }
+                        });
+                        let region = disk_expr(&c, &x, &y, disk_radius(alpha, ts))?
+                            .add(&MatExpr::constant(mm.as_ref()))?;
+                        prob.nsd("decay region (disk)", &region, 0.0)?;
+                    }
+                    (None, _) => {}
                 }
             }
         }
@@ -806,10 +948,12 @@ fn finish(plant: &Plant, mut design: StateFeedbackDesign) -> Result<Synthesis> {
         }
     }
     if let TimeDomain::Discrete { ts } = plant.time() {
-        design.discrete = Some(DiscreteGain {
-            ts,
-            k_d: s2c_lti::discrete_gain(design.k.as_ref(), plant.b(), plant.a())?,
-        });
+        let k_d = if design.is_native_discrete() {
+            design.k.clone()
+        } else {
+            s2c_lti::discrete_gain(design.k.as_ref(), plant.b(), plant.a())?
+        };
+        design.discrete = Some(DiscreteGain { ts, k_d });
     }
     Ok(Synthesis::Design(design))
 }
