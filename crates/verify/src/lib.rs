@@ -28,6 +28,7 @@ pub mod lyapunov;
 pub mod montecarlo;
 mod schur;
 pub mod sim;
+pub mod trajectories;
 
 pub use error::{Result, VerifyError};
 pub use freq::{sigma_max_at, sigma_max_response};
@@ -42,3 +43,4 @@ pub use sim::{
     initial_response, step_metrics, step_response, Discretised, Response, SimulationOptions,
     StepMetrics, MAX_STEPS,
 };
+pub use trajectories::{monte_carlo_trajectories, MonteCarloTrajectories};
