@@ -2,12 +2,17 @@
 //!
 //! ```text
 //! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
-//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
+//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--emit rust|python|c --out DIR]
+//!            [--report REPORT.md|REPORT.html] [--plots DIR] [--json]
 //! ```
+//!
+//! `--report` writes Markdown, or with the extension `.html` (`.htm`) the self-contained
+//! HTML certification report with its plots; `--plots DIR` writes the same plots as
+//! standalone SVG files. Both paths are checked before the loop runs.
 //!
 //! Exit codes: 0 requirements met (and certified), 3 best effort, 1 failed, 2 bad input.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use s2c::agent::DesignAdvisor;
@@ -55,15 +60,27 @@ pub struct DesignArgs {
     /// Directory for the emitted files.
     #[arg(long, value_name = "DIR", requires = "emit")]
     out: Option<PathBuf>,
-    /// Write the Markdown report to this file.
-    #[arg(long, value_name = "REPORT.md")]
+    /// Write the report to this file: Markdown, or HTML with plots when the name ends in
+    /// .html (or .htm).
+    #[arg(long, value_name = "REPORT.md|REPORT.html")]
     report: Option<PathBuf>,
+    /// Write the report's plots as standalone SVG files into this directory (created if
+    /// missing).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
     /// Print the whole DesignReport as JSON.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(args: DesignArgs) -> Result<(), CliError> {
+    // Output paths first: a design is never computed only to be lost at the end.
+    if let Some(path) = &args.report {
+        check_report_path(path)?;
+    }
+    if let Some(dir) = &args.plots {
+        check_plots_dir(dir)?;
+    }
     let plant = args.plant.load(args.ts)?;
     let language = match &args.emit {
         Some(l) => Some(
@@ -101,7 +118,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         }
     };
     let designer = Designer::builder()
-        .plant(plant)
+        .plant(plant.clone())
         .requirements_text(args.spec.clone())
         .interpreter(interpreter)
         .boxed_advisor(advisor)
@@ -111,9 +128,12 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         .build()
         .map_err(CliError::Design)?;
     let report = designer.run().map_err(CliError::Design)?;
-    if let Some(path) = &args.report {
-        output::file(path, &report.to_markdown())?;
-    }
+    write_report(
+        &report,
+        &plant,
+        args.report.as_deref(),
+        args.plots.as_deref(),
+    )?;
     if report.controller.is_none() && language.is_some() {
         eprintln!("no controller to emit: {}", report.outcome_reason);
     } else if let (Some(lang), Some(dir)) = (language, &args.out) {
@@ -134,6 +154,97 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.to_string())),
         _ => Err(CliError::DesignFailed(report.outcome_reason.to_string())),
     }
+}
+
+/// Whether the report path asks for HTML (`.html`, `.htm`, any case).
+fn is_html(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
+}
+
+/// `--report` must name a file in an existing directory, not a directory.
+fn check_report_path(path: &Path) -> Result<(), CliError> {
+    let refuse = |reason: String| CliError::OutputPath {
+        flag: "--report",
+        path: path.display().to_string(),
+        reason,
+    };
+    if path.is_dir() {
+        return Err(refuse(
+            "is a directory; give a file name such as report.html or report.md".into(),
+        ));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(refuse(format!(
+            "the directory {} does not exist",
+            parent.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `--plots` must be a directory or a path whose nearest existing ancestor is one.
+fn check_plots_dir(dir: &Path) -> Result<(), CliError> {
+    let refuse = |reason: String| CliError::OutputPath {
+        flag: "--plots",
+        path: dir.display().to_string(),
+        reason,
+    };
+    if dir.exists() {
+        return if dir.is_dir() {
+            Ok(())
+        } else {
+            Err(refuse("exists and is not a directory".into()))
+        };
+    }
+    match dir
+        .ancestors()
+        .skip(1)
+        .find(|a| !a.as_os_str().is_empty() && a.exists())
+    {
+        Some(a) if !a.is_dir() => Err(refuse(format!("{} is not a directory", a.display()))),
+        _ => Ok(()),
+    }
+}
+
+/// Writes the report (Markdown or HTML by extension) and the plots.
+fn write_report(
+    report: &DesignReport,
+    plant: &s2c::lti::Plant,
+    path: Option<&Path>,
+    plots: Option<&Path>,
+) -> Result<(), CliError> {
+    let html = path.is_some_and(is_html);
+    let figures = if html || plots.is_some() {
+        s2c::design::plots::figures(report, plant).map_err(CliError::Design)?
+    } else {
+        Vec::new()
+    };
+    if let Some(path) = path {
+        let text = if html {
+            report.to_html_with(&figures)
+        } else {
+            report.to_markdown()
+        };
+        output::file(path, &text)?;
+    }
+    if let Some(dir) = plots {
+        std::fs::create_dir_all(dir).map_err(|source| CliError::WriteFile {
+            path: dir.display().to_string(),
+            source,
+        })?;
+        for f in &figures {
+            let file = dir.join(format!("{}.svg", f.name));
+            output::file(&file, &f.svg)?;
+            eprintln!("wrote {}", file.display());
+        }
+    }
+    Ok(())
 }
 
 fn progress_line(it: &s2c::IterationRecord) -> String {

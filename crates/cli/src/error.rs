@@ -48,6 +48,17 @@ pub enum CliError {
     /// Arguments that parse but do not make sense together.
     #[error("{0}")]
     Usage(String),
+    /// An output path that cannot be written, refused before any work is done (the
+    /// message names the flag).
+    #[error("{flag} {path}: {reason}")]
+    OutputPath {
+        /// The flag that gave the path (`--report`, `--plots`).
+        flag: &'static str,
+        /// The path.
+        path: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// Writing an output file failed.
     #[error("cannot write {path}: {source}")]
     WriteFile {
@@ -90,6 +101,7 @@ impl CliError {
             | CliError::Design(_)
             | CliError::Experiment(_)
             | CliError::Agent(_)
+            | CliError::OutputPath { .. }
             | CliError::WriteFile { .. } => 2,
             CliError::BestEffort(_) => 3,
             CliError::DesignFailed(_) => 1,

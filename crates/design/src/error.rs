@@ -55,6 +55,26 @@ pub enum DesignError {
     /// Code generation failed.
     #[error(transparent)]
     Codegen(#[from] s2c_codegen::CodegenError),
+    /// A plot of the report could not be drawn.
+    #[error("plot {plot}: {message}")]
+    Plot {
+        /// The plot (`poles`, `transients`, `sigma`, `history`, `frontier`).
+        plot: &'static str,
+        /// What failed.
+        message: String,
+    },
+    /// The plant given to draw a report's plots is not the plant of the report.
+    #[error("the plant {given} (hash {given_hash}) is not the report's plant {report} (hash {report_hash})")]
+    PlantMismatch {
+        /// Name of the plant given.
+        given: String,
+        /// SHA-256 of its JSON text.
+        given_hash: String,
+        /// Name of the report's plant.
+        report: String,
+        /// The hash the report holds.
+        report_hash: String,
+    },
     /// The report names no controller (the loop found no design at all).
     #[error("the report has no controller: {0}")]
     NoController(String),

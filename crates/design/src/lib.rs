@@ -35,7 +35,9 @@ pub mod artifact;
 pub mod designer;
 pub mod diagnosis;
 pub mod error;
+mod html;
 mod markdown;
+pub mod plots;
 pub mod report;
 pub mod search;
 pub mod verification;
@@ -44,6 +46,7 @@ pub use artifact::{artifact_from_design, controller_artifact};
 pub use designer::{Designer, DesignerBuilder, DesignerOptions, Observer};
 pub use diagnosis::{diagnose, ConflictDiagnosis, Frontier, FrontierPoint};
 pub use error::{DesignError, Result};
+pub use plots::Figure;
 pub use report::{DesignReport, IterationRecord, Outcome};
 pub use search::{SearchAdvisor, SearchOptions};
 pub use verification::{

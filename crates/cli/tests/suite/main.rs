@@ -5,4 +5,5 @@ mod cli;
 mod common;
 mod design;
 mod norm;
+mod report;
 mod synth;

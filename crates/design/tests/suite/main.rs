@@ -5,5 +5,6 @@ mod certification;
 mod certified_requirements;
 mod codegen;
 mod designer;
+mod html_report;
 mod overshoot_bound;
 mod serde_roundtrip;
