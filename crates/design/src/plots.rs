@@ -830,12 +830,11 @@ fn draw_transients(report: &DesignReport, t: &Transients) -> Result<String> {
                 chart.draw_series(LineSeries::new(s, faint))?;
                 if first {
                     legend.push((
-                        (format!(
+                        format!(
                             "{} trials (seed {})",
                             t.trajectories.norms.len(),
                             report_seed(report)
-                        ))
-                        .into(),
+                        ),
                         Swatch::Line(RGBColor(150, 185, 215), 1),
                     ));
                     first = false;
@@ -848,13 +847,12 @@ fn draw_transients(report: &DesignReport, t: &Transients) -> Result<String> {
                 chart.draw_series(LineSeries::new(s, ORANGE_C.stroke_width(2)))?;
                 if first {
                     legend.push((
-                        (format!(
+                        format!(
                             "slowest trial (T_s = {} s)",
                             t.trajectories.metrics[ws]
                                 .settling_time
                                 .map_or("—".into(), sig4)
-                        ))
-                        .into(),
+                        ),
                         Swatch::Line(ORANGE_C, 2),
                     ));
                     first = false;
@@ -869,12 +867,11 @@ fn draw_transients(report: &DesignReport, t: &Transients) -> Result<String> {
             chart.draw_series(LineSeries::new(s, BLUE_C.stroke_width(3)))?;
             if first {
                 legend.push((
-                    (format!(
+                    format!(
                         "worst trial (overshoot {} %, T_s = {} s)",
                         sig4(100.0 * wm.overshoot),
                         wm.settling_time.map_or("not settled".into(), sig4)
-                    ))
-                    .into(),
+                    ),
                     Swatch::Line(BLUE_C, 3),
                 ));
                 first = false;
@@ -1327,7 +1324,7 @@ pub fn history_svg(report: &DesignReport) -> Result<String> {
                         format!("{} = {}", p.req_label, sig4(target)),
                         Swatch::Line(RED_C, 2),
                     ));
-                    if bound != target {
+                    if (bound - target).abs() > 0.0 {
                         entries.push((
                             format!("{} with slack = {}", p.req_label, sig4(bound)),
                             Swatch::Dashed(RED_C, 1),
@@ -1622,7 +1619,7 @@ pub fn frontier_svg(report: &DesignReport) -> Result<Option<String>> {
                     RED_C.stroke_width(2),
                 ))?;
                 legend.push((
-                    (format!(
+                    format!(
                         "{} {} {}",
                         f.x_requirement.name(),
                         if f.x_requirement.is_lower_bound() {
@@ -1631,15 +1628,14 @@ pub fn frontier_svg(report: &DesignReport) -> Result<Option<String>> {
                             "≤"
                         },
                         sig4(b)
-                    ))
-                    .into(),
+                    ),
                     Swatch::Dashed(RED_C, 2),
                 ));
             }
             if let Some((_, b)) = yb {
                 chart.draw_series(LineSeries::new([(x0, b), (x1, b)], RED_C.stroke_width(2)))?;
                 legend.push((
-                    (format!(
+                    format!(
                         "{} {} {}",
                         f.y_requirement.name(),
                         if f.y_requirement.is_lower_bound() {
@@ -1648,8 +1644,7 @@ pub fn frontier_svg(report: &DesignReport) -> Result<Option<String>> {
                             "≤"
                         },
                         sig4(b)
-                    ))
-                    .into(),
+                    ),
                     Swatch::Line(RED_C, 2),
                 ));
             }
@@ -1723,7 +1718,7 @@ fn axis_name(kind: RequirementKind, x: bool) -> &'static str {
 pub fn figures(report: &DesignReport, plant: &Plant) -> Result<Vec<Figure>> {
     let mut out = Vec::new();
     let v = report.verification.as_ref();
-    let bounds = v.map(|v| v.bounds.clone()).unwrap_or_default();
+    let bounds = v.map(|v| v.bounds).unwrap_or_default();
     let alpha_req = requirement_bound(report, RequirementKind::DecayRate);
     let rate = v.map(|v| v.discrete.as_ref().map_or(v.decay_rate, |d| d.decay_rate));
     out.push(Figure {

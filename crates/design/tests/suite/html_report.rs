@@ -53,8 +53,8 @@ fn the_worst_resimulated_trial_is_the_one_the_report_states() {
         let worst = &t.trajectories.metrics[t.worst_overshoot];
         // Same seeded initial states, same loop, same samples: equal, not merely close.
         assert_eq!(
-            worst.overshoot,
-            measured(report, RequirementKind::Overshoot),
+            worst.overshoot.to_bits(),
+            measured(report, RequirementKind::Overshoot).to_bits(),
             "{name}"
         );
         let chosen = &report.iterations[report.chosen_iteration.unwrap() as usize];
@@ -68,7 +68,11 @@ fn the_worst_resimulated_trial_is_the_one_the_report_states() {
         // The plotted norms are those the metrics were computed from.
         let norms = &t.trajectories.norms[t.worst_overshoot];
         let peak = norms.iter().copied().fold(0.0, f64::max);
-        assert_eq!(peak / norms[0] - 1.0, worst.overshoot, "{name}");
+        assert_eq!(
+            (peak / norms[0] - 1.0).to_bits(),
+            worst.overshoot.to_bits(),
+            "{name}"
+        );
         // The certified envelope bounds every sample of every trial.
         assert!(!t.envelopes.is_empty(), "{name}: no certified envelope");
         let time = t.trajectories.time();
