@@ -5,7 +5,9 @@
 //! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = max(2, nx/4), nw = 2,
 //! z = [x; u]). Two inputs for 32 states make a plant so nearly uncontrollable that the
 //! solver fails (NumericalError; at nx = 16 it already needs γ ≈ 1.6e4), hence nu grows
-//! with nx (see docs/benchmarks.md).
+//! with nx (see docs/benchmarks.md). `native_discrete`: the discrete bounded-real LMI
+//! (docs/method.md §5b) on DIS5 (with its α_req disk) and on the random plants read as
+//! discrete (T = 0.1 s, A scaled to spectral radius 1.2) with nx = 4, 8, 16.
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -16,10 +18,14 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use s2c::lmi::{hinf_state_feedback, HinfOptions};
+use s2c::lmi::{hinf_state_feedback, HinfConstraints, HinfOptions};
 use s2c::lti::{compleib, Plant, PlantMatrices, TimeDomain};
 
 fn random_plant(nx: usize, seed: u64) -> Plant {
+    random_plant_in(nx, seed, TimeDomain::Continuous)
+}
+
+fn random_plant_in(nx: usize, seed: u64, time: TimeDomain) -> Plant {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (nu, nw) = ((nx / 4).max(2), 2);
     let mut r =
@@ -44,9 +50,35 @@ fn random_plant(nx: usize, seed: u64) -> Plant {
             d21: Mat::zeros(1, nw),
             d22: Mat::zeros(1, nu),
         },
-        TimeDomain::Continuous,
+        time,
     )
     .expect("random plant is well formed")
+}
+
+fn bench_native_discrete(c: &mut Criterion) {
+    let mut g = c.benchmark_group("native_discrete");
+    g.sample_size(10);
+    let dis5 = compleib::plant("DIS5").unwrap();
+    let alpha = HinfOptions::from(HinfConstraints {
+        decay_rate: Some(0.08478),
+        ..HinfConstraints::default()
+    });
+    g.bench_with_input(BenchmarkId::from_parameter("DIS5"), &dis5, |bch, p| {
+        bch.iter(|| hinf_state_feedback(black_box(p), black_box(&alpha)).unwrap())
+    });
+    let opts = HinfOptions::default();
+    for nx in [4, 8, 16] {
+        let p = random_plant_in(nx, 7, TimeDomain::discrete(0.1).unwrap());
+        // An unstable open loop of moderate size: ρ(A) = 1.2.
+        let rho = s2c::lti::spectral_radius(p.a()).unwrap();
+        let mut m = p.matrices();
+        m.a = &m.a * (1.2 / rho);
+        let plant = Plant::new(p.name(), m, p.time()).unwrap();
+        g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
+            bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
+        });
+    }
+    g.finish();
 }
 
 fn bench_compleib(c: &mut Criterion) {
@@ -79,5 +111,5 @@ fn bench_random(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_compleib, bench_random);
+criterion_group!(benches, bench_compleib, bench_random, bench_native_discrete);
 criterion_main!(benches);

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
-//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--emit rust|python|c --out DIR]
+//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--discrete-method native|tustin] [--emit rust|python|c --out DIR]
 //!            [--report REPORT.md|REPORT.html] [--plots DIR] [--json]
 //! ```
 //!
@@ -54,6 +54,11 @@ pub struct DesignArgs {
     /// Disable the gamma floor (docs/method.md §5).
     #[arg(long)]
     no_floor: bool,
+    /// How a discrete plant is synthesised: native (the discrete bounded-real lemma, the
+    /// default; the discrete loop is certified) or tustin (the paper's method on the exact
+    /// Tustin image). Ignored for a continuous plant.
+    #[arg(long, value_enum, value_name = "METHOD", default_value = "native")]
+    discrete_method: crate::synth::DiscreteMethodArg,
     /// Emit the controller in this language (needs --out).
     #[arg(long, value_name = "LANG", requires = "out")]
     emit: Option<String>,
@@ -93,6 +98,10 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
     let llm = s2c::agent::advisor_from_spec(&args.llm)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
+    let synthesis = s2c::lmi::SynthesisSettings {
+        discrete_method: args.discrete_method.into(),
+        ..s2c::lmi::SynthesisSettings::default()
+    };
     let advisor: Box<dyn DesignAdvisor> = match args.advisor.as_str() {
         "auto" if args.llm != "none" => llm,
         "llm" => llm,
@@ -100,6 +109,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
             let options = SearchOptions {
                 designer: DesignerOptions {
                     gamma_floor: !args.no_floor,
+                    synthesis: synthesis.clone(),
                     ..DesignerOptions::default()
                 },
                 max_probes: args.search_budget,
@@ -124,6 +134,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         .boxed_advisor(advisor)
         .max_iterations(args.max_iter)
         .gamma_floor(!args.no_floor)
+        .synthesis(synthesis)
         .observer(|it| eprintln!("{}", progress_line(it)))
         .build()
         .map_err(CliError::Design)?;
@@ -336,7 +347,9 @@ fn summary(r: &DesignReport) -> String {
             v.gamma_certified.map_or("—".into(), |g| format!("{g:.6}")),
             v.hinf_tzw,
             r.certified,
-            if r.plant.sample_time.is_some() {
+            if r.plant.sample_time.is_some() && r.certified {
+                " (the discrete loop itself: native discrete synthesis)".to_string()
+            } else if r.plant.sample_time.is_some() {
                 format!(
                     " (Tustin image certified: {}; discrete loop verified, not certified)",
                     r.certified_image

@@ -38,8 +38,7 @@ use faer::MatRef;
 use s2c::{verify_design, VerificationReport, VerifyOptions};
 use s2c_lmi::{
     check_certificate, hinf_state_feedback, Certificate, DiscreteMethod, HinfConstraints,
-    HinfOptions, KktSolver,
-    SolveInfo, StateFeedbackDesign, Synthesis,
+    HinfOptions, KktSolver, SolveInfo, StateFeedbackDesign, Synthesis,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
 use s2c_verify::{hinf_norm, HinfNormOptions, MonteCarloReport};

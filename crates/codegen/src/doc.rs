@@ -114,7 +114,7 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
         Some(ts) => para(
             &mut l,
             &format!(
-                "Discrete time: K is the discrete gain K_d (docs/method.md section 3). Apply u[k] = K_d x[k] once every sample time Ts = {} s.",
+                "Discrete time: K is the discrete gain K_d (docs/method.md section 3; a native discrete design, section 5b, synthesises it directly). Apply u[k] = K_d x[k] once every sample time Ts = {} s.",
                 doc_number(ts)
             ),
         ),
@@ -130,7 +130,9 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
     l.push(format!("Date: {}", clean_name(&a.date)));
     l.push(String::new());
 
-    let image = if discrete.is_some() {
+    // A certified discrete design was synthesised natively: its certificate is the
+    // discrete loop's own (docs/method.md section 5b).
+    let image = if discrete.is_some() && !c.certified {
         " of the continuous Tustin image"
     } else {
         ""
@@ -144,11 +146,15 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
             doc_number(c.gamma_certified)
         ),
         (None, false, _) => "NOT CERTIFIED".to_string(),
-        (Some(_), _, true) => format!(
+        (Some(_), true, _) => format!(
+            "CERTIFIED: the discrete loop u[k] = K x[k] itself (native discrete synthesis): ||T_zw||_inf <= gamma_c = {}",
+            doc_number(c.gamma_certified)
+        ),
+        (Some(_), false, true) => format!(
             "image LMI-certified (gamma_c = {}); discrete loop NOT CERTIFIED",
             doc_number(c.gamma_certified)
         ),
-        (Some(_), _, false) => {
+        (Some(_), false, false) => {
             "NOT CERTIFIED (neither the image nor the discrete loop)".to_string()
         }
     };

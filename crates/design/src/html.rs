@@ -348,7 +348,9 @@ impl DesignReport {
                 sig4(tzw),
                 sig4(hcl),
                 if self.certified { "yes" } else { "no" },
-                if p.sample_time.is_some() {
+                if p.sample_time.is_some() && self.certified {
+                    " (the discrete loop itself: native discrete synthesis)".to_string()
+                } else if p.sample_time.is_some() {
                     format!(
                         " (Tustin image certified: {}; the discrete loop is verified)",
                         if self.certified_image { "yes" } else { "no" }

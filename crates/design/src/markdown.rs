@@ -288,7 +288,9 @@ impl DesignReport {
                 s,
                 "- certified: {}{}{}",
                 if self.certified { "yes" } else { "no" },
-                if self.plant.sample_time.is_some() {
+                if self.plant.sample_time.is_some() && self.certified {
+                    " (the discrete loop itself: native discrete synthesis)".to_string()
+                } else if self.plant.sample_time.is_some() {
                     format!(
                         " (Tustin image certified: {})",
                         if self.certified_image { "yes" } else { "no" }

@@ -886,8 +886,7 @@ fn run_inner(
                 let o = HinfOptions {
                     constraints: HinfConstraints {
                         gamma_max: Some(row.gamma_req),
-                        decay_rate: (method == ExperimentMethod::BrlAlpha)
-                            .then_some(row.alpha_req),
+                        decay_rate: (method == ExperimentMethod::BrlAlpha).then_some(row.alpha_req),
                         ..HinfConstraints::default()
                     },
                     settings: paper_synthesis(),
@@ -1010,7 +1009,20 @@ pub fn run_loop(
     method: ExperimentMethod,
     opts: &ExperimentOptions,
 ) -> Result<DesignReport> {
-    let o = opts.designer_options(method);
+    run_loop_with(plant, requirements, method, opts, paper_synthesis())
+}
+
+/// [`run_loop`] with the given synthesis settings (the native-discrete section uses the
+/// default, native synthesis).
+fn run_loop_with(
+    plant: &Plant,
+    requirements: &Requirements,
+    method: ExperimentMethod,
+    opts: &ExperimentOptions,
+    synthesis: s2c_lmi::SynthesisSettings,
+) -> Result<DesignReport> {
+    let mut o = opts.designer_options(method);
+    o.synthesis = synthesis;
     let mut b = Designer::builder()
         .plant(plant.clone())
         .requirements(requirements.clone())
@@ -1131,6 +1143,8 @@ pub struct SuiteResults {
     pub threads: usize,
     /// The convergence budget the counts use ([`ExperimentOptions::convergence_iterations`]).
     pub convergence_iterations: u32,
+    /// The discrete plants designed natively and through Tustin (docs/method.md §5b).
+    pub native_discrete: Vec<NativeDiscreteRow>,
 }
 
 /// The five medians of one method (docs/experiment.md "Metrics").
@@ -1161,6 +1175,172 @@ pub struct MethodSummary {
     pub decay_sat: f64,
     /// Fraction certified (certified image for discrete plants).
     pub certified: f64,
+}
+
+/// One discrete plant of the suite designed both ways (docs/method.md §5b): the
+/// single-shot LMI at the decay rate α_req, natively and on the Tustin image, and the
+/// S2C loop with the search advisor and native synthesis ("S2C (native discrete)").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NativeDiscreteRow {
+    /// Problem name.
+    pub problem: String,
+    /// Time reading.
+    pub reading: TimeReading,
+    /// The decay rate of the single-shot designs (α_req), disk radius e^(−α_req T).
+    pub alpha_req: f64,
+    /// Native: certified γ_c (`None`: no design or a failed re-check).
+    pub native_gamma_c: Option<f64>,
+    /// Native: the recomputed discrete ‖T_zw‖∞ of the loop K closes.
+    pub native_hinf: Option<f64>,
+    /// Native: certified (the LMI re-check and the recomputed norm).
+    pub native_certified: bool,
+    /// Tustin path: γ_c of the continuous image.
+    pub tustin_gamma_c: Option<f64>,
+    /// Tustin path: the discrete ‖T_zw‖∞ of the loop K_d closes (verified, not certified).
+    pub tustin_hinf: Option<f64>,
+    /// Why the Tustin path has no design, if it has none.
+    pub tustin_note: Option<String>,
+    /// S2C (native discrete): the loop's outcome.
+    pub loop_outcome: String,
+    /// S2C (native discrete): certified.
+    pub loop_certified: bool,
+    /// S2C (native discrete): reading (b) without overshoot, within the budget.
+    pub loop_converged_without_overshoot: bool,
+    /// S2C (native discrete): reading (b), every requirement, within the budget.
+    pub loop_converged: bool,
+    /// S2C (native discrete): loop iterations.
+    pub loop_iterations: u32,
+}
+
+/// The [`NativeDiscreteRow`]s of the discrete plants of a spec, in job order.
+///
+/// # Errors
+/// [`ExperimentError`] for bad data or options; a failed synthesis is part of the row.
+pub fn native_discrete_rows(spec: &SuiteSpec) -> Result<Vec<NativeDiscreteRow>> {
+    let mut out = Vec::new();
+    for &reading in &spec.readings {
+        for problem in &spec.problems {
+            let plant = experiment_plant(problem, reading)?;
+            if plant.time().is_continuous() {
+                continue;
+            }
+            let Some(row) = frozen_row(problem, reading)?.or(if problem == "NN8" {
+                // NN8 has no paper-reading row (its Tustin map is singular): the
+                // as-stated requirements stand in.
+                frozen_row(problem, TimeReading::AsStated)?
+            } else {
+                None
+            }) else {
+                continue;
+            };
+            out.push(native_discrete_row(&plant, &row, reading, &spec.options)?);
+        }
+    }
+    Ok(out)
+}
+
+fn native_discrete_row(
+    plant: &Plant,
+    row: &FrozenRow,
+    reading: TimeReading,
+    opts: &ExperimentOptions,
+) -> Result<NativeDiscreteRow> {
+    let verify = VerifyOptions {
+        hinf: opts.hinf,
+        monte_carlo: opts.monte_carlo,
+        settling_requirement: Some(row.t_req),
+    };
+    let single = |method: s2c_lmi::DiscreteMethod| {
+        let o = HinfOptions {
+            constraints: HinfConstraints {
+                decay_rate: Some(row.alpha_req),
+                ..HinfConstraints::default()
+            },
+            settings: s2c_lmi::SynthesisSettings {
+                discrete_method: method,
+                ..s2c_lmi::SynthesisSettings::default()
+            },
+        };
+        hinf_state_feedback(plant, &o)
+    };
+    let native = match single(s2c_lmi::DiscreteMethod::Native)? {
+        Synthesis::Design(d) => Some(verify_design(plant, &d, &verify)?),
+        Synthesis::NoDesign(_) => None,
+    };
+    let (tustin_gamma_c, tustin_hinf, tustin_note) = match single(s2c_lmi::DiscreteMethod::Tustin) {
+        Err(e) => (None, None, Some(format!("{e}"))),
+        Ok(Synthesis::NoDesign(info)) => {
+            (None, None, Some(format!("no design: {:?}", info.status)))
+        }
+        Ok(Synthesis::Design(d)) => {
+            let v = verify_design(plant, &d, &verify)?;
+            (
+                v.gamma_certified,
+                v.discrete.as_ref().map(|d| d.hinf_tzw),
+                None,
+            )
+        }
+    };
+    let summary = plant_summary(plant)?;
+    let requirements = parsed_requirements(row, &summary)?;
+    let report = run_loop_with(
+        plant,
+        &requirements,
+        ExperimentMethod::S2cSearch,
+        opts,
+        s2c_lmi::SynthesisSettings::default(),
+    )?;
+    let records: Vec<Measurements> = report.iterations.iter().map(record_measurements).collect();
+    let [_, _, b, b_no_os] = convergence(&requirements, &records, &report.requirements_met);
+    let within = |n: Option<u32>| n.is_some_and(|n| n <= opts.convergence_iterations);
+    Ok(NativeDiscreteRow {
+        problem: plant.name().to_string(),
+        reading,
+        alpha_req: row.alpha_req,
+        native_gamma_c: native.as_ref().and_then(|v| v.gamma_certified),
+        native_hinf: native.as_ref().map(|v| v.hinf_tzw),
+        native_certified: native.as_ref().is_some_and(|v| v.certified),
+        tustin_gamma_c,
+        tustin_hinf,
+        tustin_note,
+        loop_outcome: report.outcome_reason.to_string(),
+        loop_certified: report.certified,
+        loop_converged_without_overshoot: within(b_no_os),
+        loop_converged: within(b),
+        loop_iterations: report.iterations.len() as u32,
+    })
+}
+
+fn native_discrete_table(s: &mut String, rows: &[NativeDiscreteRow]) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        s,
+        "| problem | reading | α_req | native γ_c | native discrete ‖T_zw‖∞ | certified | Tustin γ_c (image) | Tustin K_d: discrete ‖T_zw‖∞ | S2C (native discrete): it | certified | (b) no OS | (b) all |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.problem,
+            r.reading.as_str(),
+            g4(r.alpha_req),
+            opt4(r.native_gamma_c),
+            opt4(r.native_hinf),
+            yes(r.native_certified),
+            opt4(r.tustin_gamma_c),
+            match (&r.tustin_hinf, &r.tustin_note) {
+                (Some(h), _) => g4(*h),
+                (None, Some(n)) => n.clone(),
+                (None, None) => "—".into(),
+            },
+            r.loop_iterations,
+            yes(r.loop_certified),
+            yes(r.loop_converged_without_overshoot),
+            yes(r.loop_converged),
+        );
+    }
 }
 
 /// The jobs of a spec, in output order.
@@ -1203,10 +1383,12 @@ pub fn run_suite(
     normalise_to_brl(&mut results);
     let summaries = summarise(&results, &PAPER_PROBLEMS);
     let hf2d_summaries = summarise(&results, &HF2D_PROBLEMS);
+    let native_discrete = native_discrete_rows(spec)?;
     Ok(SuiteResults {
         results,
         summaries,
         hf2d_summaries,
+        native_discrete,
         wall_seconds: t.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         convergence_iterations: spec.options.convergence_iterations,
@@ -1593,6 +1775,20 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
         summary_table(&mut s, &res.hf2d_summaries, TimeReading::AsStated, false);
         let _ = writeln!(s);
         problem_table(&mut s, &res.results, TimeReading::AsStated, &HF2D_PROBLEMS);
+    }
+    if !res.native_discrete.is_empty() {
+        let _ = writeln!(s, "\n## Native discrete synthesis (docs/method.md §5b)\n");
+        let _ = writeln!(
+            s,
+            "The discrete plants of the run, designed two ways at the decay rate α_req (disk |λ| ≤ e^(−α_req T); γ minimised, no γ bound): \
+             natively by the discrete bounded-real LMI, whose γ_c certifies the discrete loop K closes, and on the exact Tustin image, \
+             whose γ_c certifies the image while the loop K_d closes is only verified (its recomputed discrete ‖T_zw‖∞ beside it). \
+             \"S2C (native discrete)\" is the S2C loop with the search advisor and native synthesis, judged as S2C (search) (reading (b), \
+             within {} iterations). NN8 has no paper-reading row (Tustin cannot map it), so its as-stated requirements stand in. \
+             The paper-faithful methods above keep the Tustin path.\n",
+            res.convergence_iterations
+        );
+        native_discrete_table(&mut s, &res.native_discrete);
     }
     s
 }

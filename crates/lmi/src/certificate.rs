@@ -294,7 +294,11 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
     let x_pd = is_pd_above(x, rounding_floor(x.nrows(), frobenius(x)));
     // The size of the products in Ψ: He(AX + BY), C1 X + D12 Y, and the constant blocks.
     // Discrete: A X + B Y and C1 X + D12 Y each appear twice, and −X twice.
-    let (copies, x_blocks) = if disk_ts.is_some() { (2.0, 2) } else { (1.0, 1) };
+    let (copies, x_blocks) = if disk_ts.is_some() {
+        (2.0, 2)
+    } else {
+        (1.0, 1)
+    };
     let products = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
         + copies * (frobenius(p.c1()) * frobenius(x) + frobenius(p.d12()) * frobenius(y))
         + (copies - 1.0) * 2.0 * frobenius(x)

@@ -54,6 +54,6 @@ pub use analysis::{
 };
 pub use certificate::{check_certificate, Certificate};
 pub use synthesis::{
-    hinf_state_feedback, DiscreteGain, DiscreteMethod, HinfConstraints, HinfOptions,
-    MarginScaling, StateFeedbackDesign, Synthesis, SynthesisSettings,
+    hinf_state_feedback, DiscreteGain, DiscreteMethod, HinfConstraints, HinfOptions, MarginScaling,
+    StateFeedbackDesign, Synthesis, SynthesisSettings,
 };

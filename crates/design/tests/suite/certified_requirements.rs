@@ -236,3 +236,39 @@ fn each_search_iteration_is_the_probe_the_search_chose() {
     }
     assert!(checked >= 2, "only {checked} search steps");
 }
+
+#[test]
+fn a_discrete_plant_is_designed_natively_unless_tustin_is_asked_for() {
+    // NN8 read as discrete (T = 1 s) has an eigenvalue at −1: no Tustin image, but a
+    // native design of the discrete loop itself, certified (docs/method.md §5b).
+    let plant = s2c_lti::compleib::plant("NN8")
+        .unwrap()
+        .with_time(s2c_lti::TimeDomain::discrete(1.0).unwrap())
+        .unwrap();
+    let text = "Good disturbance rejection (H-infinity norm less than 3.6); Ensure adequate stability margins with decay rate α ≥ 0.05.";
+    let r = Designer::builder()
+        .plant(plant.clone())
+        .requirements_text(text)
+        .max_iterations(2)
+        .build()
+        .unwrap()
+        .run()
+        .unwrap();
+    assert!(r.certified, "{}", r.outcome_reason);
+    assert_eq!(r.outcome, Outcome::Met, "{}", r.outcome_reason);
+    let c = r.controller.as_ref().unwrap();
+    assert_eq!(c.k_d.as_ref(), Some(&c.k), "native: K is the discrete gain");
+    let tustin = s2c_lmi::SynthesisSettings {
+        discrete_method: s2c_lmi::DiscreteMethod::Tustin,
+        ..s2c_lmi::SynthesisSettings::default()
+    };
+    let e = Designer::builder()
+        .plant(plant)
+        .requirements_text(text)
+        .synthesis(tustin)
+        .build()
+        .unwrap()
+        .run()
+        .unwrap_err();
+    assert!(e.to_string().contains("Tustin"), "{e}");
+}

@@ -9,4 +9,5 @@ mod infeasible;
 mod kkt_solver;
 mod lowering;
 mod misuse;
+mod native_discrete;
 mod recentring;
