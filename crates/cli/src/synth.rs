@@ -203,8 +203,6 @@ fn report(plant: &Plant, d: &StateFeedbackDesign) -> Result<Report, CliError> {
     };
     let poles = loop_c.poles()?;
     let discrete = match &d.discrete {
-        // Native: K is the discrete gain, and the loop above is the discrete loop.
-        Some(_) if d.is_native_discrete() => None,
         Some(g) => {
             let loop_d = plant.closed_loop(g.k_d.as_ref())?;
             Some(DiscreteReport {
@@ -576,7 +574,8 @@ fn text(
     } else {
         let _ = writeln!(s, "  max Re λ: {:+.6}", max_re(&r.poles));
     }
-    if let Some(g) = &r.discrete {
+    // Native: K is the discrete gain and its loop is the certified one printed above.
+    if let Some(g) = r.discrete.as_ref().filter(|_| !native) {
         write_rows(&mut s, "K_d (discrete gain)", &g.k_d);
         let _ = writeln!(s, "  ρ(A_d + B_d K_d) = {:.6}", g.spectral_radius);
         if let Some(h) = g.hinf {

@@ -470,12 +470,17 @@ impl ControllerArtifact {
                         format!("{hd} is not a norm"),
                     ));
                 }
+                // `certified` for a discrete plant means native synthesis (docs/method.md
+                // section 5b): the LMI and the recomputed norm are the discrete loop's own.
                 if c.certified {
-                    return Err(inconsistent(
-                        "a discrete-time design through the Tustin image cannot be certified: only the image is (docs/method.md section 3)",
-                    ));
-                }
-                if c.certified_image {
+                    check_claim(c, "certification of the discrete loop (native synthesis)")?;
+                    if hd > c.gamma_certified * (1.0 + HINF_SLACK) {
+                        return Err(inconsistent(format!(
+                            "the discrete loop is claimed certified but its H-infinity norm {hd} exceeds gamma_certified {}",
+                            c.gamma_certified
+                        )));
+                    }
+                } else if c.certified_image {
                     check_claim(c, "certification of the Tustin image")?;
                 }
             }

@@ -20,7 +20,10 @@ const WIDTH: usize = 88;
 /// The exact statement docs/method.md §3 requires for a discrete design whose image is certified.
 pub const DISCRETE_STATEMENT: &str = "The Tustin image is LMI-certified, while the discrete loop's spectral radius and H-infinity norm are verified, not certified.";
 
-/// The statement for a discrete design whose image failed its certificate check.
+/// The statement of a discrete design synthesised natively (docs/method.md section 5b).
+pub const DISCRETE_STATEMENT_NATIVE: &str = "Synthesised natively by the discrete bounded-real LMI: the discrete loop u[k] = K x[k] itself is LMI-certified (docs/method.md section 5b).";
+
+/// The statement of a discrete design whose Tustin image failed its certificate check.
 pub const DISCRETE_STATEMENT_UNCERTIFIED: &str = "The Tustin image is NOT LMI-certified (its certificate check failed), and the discrete loop's spectral radius and H-infinity norm are verified, not certified.";
 
 /// First line of the documentation of an uncertified design.
@@ -209,20 +212,28 @@ pub(crate) fn certificate_lines(a: &ControllerArtifact) -> Vec<String> {
     if let Some(ts) = discrete {
         l.push(String::new());
         l.push("Discrete loop (docs/method.md section 3):".to_string());
-        if c.certified_image {
+        let native = c.certified;
+        if native {
+            l.push(DISCRETE_STATEMENT_NATIVE.to_string());
+        } else if c.certified_image {
             l.push(DISCRETE_STATEMENT.to_string());
         } else {
             l.push(DISCRETE_STATEMENT_UNCERTIFIED.to_string());
         }
         let rho = c.discrete_spectral_radius.unwrap_or(f64::NAN);
         let hd = c.discrete_hinf.unwrap_or(f64::NAN);
+        let how = if native {
+            "certified"
+        } else {
+            "verified, not certified"
+        };
         l.push(format!(
-            "  spectral radius rho(A_d + B_d K_d): {} (verified, not certified; stable: {})",
+            "  spectral radius rho(A_d + B_d K_d): {} ({how}; stable: {})",
             doc_number(rho),
             yes_no(rho < 1.0)
         ));
         l.push(format!(
-            "  discrete-time H-infinity norm of the loop: {} (verified, not certified)",
+            "  discrete-time H-infinity norm of the loop: {} ({how})",
             doc_number(hd)
         ));
         if rho > 0.0 && rho < 1.0 {

@@ -54,7 +54,8 @@ pub mod text;
 
 pub use artifact::{CertificateSummary, ControllerArtifact, Pole, RequirementLine, SampleTime};
 pub use doc::{
-    certificate_text, DISCRETE_STATEMENT, DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER,
+    certificate_text, DISCRETE_STATEMENT, DISCRETE_STATEMENT_NATIVE,
+    DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER,
 };
 pub use emit::{emit, write_files, GeneratedFile, Language};
 pub use error::CodegenError;

@@ -276,7 +276,14 @@ fn synth_json_is_accepted_as_gain_file() {
 
     // Discrete: synth's report has K (Tustin image) and K_discrete; on the discrete plant
     // the latter is used, and the discrete-time norm is synth's discrete_hinf_norm.
-    let o = s2c(&["synth", "--compleib", "DIS5", "--json"]);
+    let o = s2c(&[
+        "synth",
+        "--compleib",
+        "DIS5",
+        "--discrete-method",
+        "tustin",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let synth: Value = serde_json::from_slice(&o.stdout).unwrap();
     let file = dir.join("dis5-synth.json");

@@ -117,8 +117,39 @@ fn nn1_settling_time_meets_the_decay_rate() {
 }
 
 #[test]
-fn dis5_is_certified_on_its_tustin_image_only() {
+fn dis5_is_certified_natively_by_default() {
+    // docs/method.md §5b: the discrete loop u[k] = K x[k] itself is certified.
     let m = ok_json(&["synth", "--compleib", "DIS5", "--json"]);
+    assert_status_has_design(&m);
+    let cert = &m["certificate"];
+    assert_eq!(cert["certified"], true, "{cert}");
+    let k = matrix(&m["K"]);
+    assert_eq!(matrix(&m["K_discrete"]), k);
+    let loop_d = compleib::plant("DIS5")
+        .unwrap()
+        .closed_loop(k.as_ref())
+        .unwrap();
+    let h = hinf_norm(&loop_d, &HinfNormOptions::default())
+        .unwrap()
+        .value;
+    assert!(h <= f(&cert["gamma_certified"]) * (1.0 + 1e-8));
+    assert!((h - f(&m["discrete_hinf_norm"])).abs() <= 1e-12 * h);
+    // A method that is none of the two is refused by the parser (exit 2), naming it.
+    let o = s2c(&["synth", "--compleib", "DIS5", "--discrete-method", "zoh"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--discrete-method"), "{}", stderr(&o));
+}
+
+#[test]
+fn dis5_is_certified_on_its_tustin_image_only() {
+    let m = ok_json(&[
+        "synth",
+        "--compleib",
+        "DIS5",
+        "--discrete-method",
+        "tustin",
+        "--json",
+    ]);
     assert_status_has_design(&m);
     let cert = &m["certificate"];
     assert_eq!(cert["certified"], false);
@@ -407,7 +438,15 @@ fn verify_uses_the_settling_requirement_and_writes_inf() {
     assert_eq!(m["verification"]["h2"], "inf", "{}", m["verification"]);
     assert_eq!(m["verification"]["certified"], true);
     // A discrete plant: the report carries its own loop, verified but not LMI-certified.
-    let m = ok_json(&["synth", "--compleib", "DIS5", "--verify", "--json"]);
+    let m = ok_json(&[
+        "synth",
+        "--compleib",
+        "DIS5",
+        "--discrete-method",
+        "tustin",
+        "--verify",
+        "--json",
+    ]);
     let v = &m["verification"];
     assert_eq!(v["certified"], false);
     assert_eq!(v["certified_image"], true);

@@ -282,7 +282,8 @@ fn certificates_that_claim_too_much_are_refused() {
         },
         c,
     );
-    // A discrete design through Tustin is never certified (docs/method.md section 3).
+    // A discrete design claimed certified (native synthesis, docs/method.md section 5b)
+    // needs its discrete loop's norm within γ_c: 3.25 > 1.5015 is refused.
     inconsistent(
         CertificateSummary {
             certified: true,
@@ -303,6 +304,14 @@ fn certificates_that_claim_too_much_are_refused() {
         ..cert_continuous()
     };
     assert!(new_cert(c, edge).is_ok());
+    // A native discrete design whose loop norm is within γ_c is accepted as certified.
+    let native = CertificateSummary {
+        certified: true,
+        discrete_hinf: Some(1.49),
+        hinf_recomputed: 1.49,
+        ..cert_discrete()
+    };
+    assert!(new_cert(d, native).is_ok());
     // An uncertified design may carry any numbers.
     let failed = CertificateSummary {
         certified: false,

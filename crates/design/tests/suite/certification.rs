@@ -1,6 +1,6 @@
 //! `verify_design` on the BRL design of every bundled problem: the certificate re-check
-//! plus the independent H∞ norm must certify each continuous design, and DIS5 (discrete,
-//! designed on its Tustin image) must be certified on the image only. A design whose gain
+//! plus the independent H∞ norm must certify each design, DIS5 (discrete) natively, and
+//! DIS5 designed on its Tustin image must be certified on the image only. A design whose gain
 //! is corrupted after synthesis must be refused.
 
 use s2c_design::{verify_design, VerifyOptions};
@@ -28,10 +28,28 @@ fn every_bundled_brl_design_is_certified() {
         // it is a different quantity, checked here only for being finite.
         assert!(r.hinf_disturbance.is_finite(), "{name}");
         if *name == "DIS5" {
-            assert!(!r.certified);
-            let reason = r.certificate.reason.as_deref().unwrap_or("");
-            assert!(reason.contains("Tustin"), "{reason}");
+            // Native by default (docs/method.md §5b): the discrete loop is certified.
+            assert!(r.certified, "{:?}", r.certificate.reason);
             let dl = r.discrete.as_ref().expect("discrete loop report");
+            assert!(dl.stable && dl.spectral_radius < 1.0);
+            assert!(dl.hinf_tzw <= gc * (1.0 + 1e-8));
+            // On the Tustin path the certificate covers the image only.
+            let tustin = HinfOptions {
+                settings: s2c_lmi::SynthesisSettings {
+                    discrete_method: s2c_lmi::DiscreteMethod::Tustin,
+                    ..s2c_lmi::SynthesisSettings::default()
+                },
+                ..HinfOptions::default()
+            };
+            let dt = hinf_state_feedback(&plant, &tustin)
+                .unwrap()
+                .into_design()
+                .unwrap();
+            let rt = verify_design(&plant, &dt, &VerifyOptions::default()).unwrap();
+            assert!(!rt.certified && rt.certified_image);
+            let reason = rt.certificate.reason.as_deref().unwrap_or("");
+            assert!(reason.contains("Tustin"), "{reason}");
+            let dl = rt.discrete.as_ref().expect("discrete loop report");
             assert!(dl.stable && dl.spectral_radius < 1.0);
             assert!(dl.hinf_tzw.is_finite());
         } else {

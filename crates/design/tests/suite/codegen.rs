@@ -158,6 +158,11 @@ fn dis5_design_emits_k_d_with_the_discrete_statement() {
     // The discrete plant's gain is K_d, not the image's K.
     assert_eq!(&a.k, r.controller.as_ref().unwrap().k_d.as_ref().unwrap());
     let files = emit(&a, Language::Rust).unwrap();
-    assert!(files[0].contents.contains("verified, not certified"));
+    // Native synthesis: the comments say the discrete loop itself is certified.
+    assert!(
+        files[0].contents.contains("itself is LMI-certified"),
+        "{}",
+        files[0].contents
+    );
     check_c("dis5", &r);
 }

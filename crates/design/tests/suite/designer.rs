@@ -121,12 +121,9 @@ fn every_bundled_problem_runs_and_never_overclaims() {
             assert_certificate_holds(&report);
         }
         if *name == "DIS5" {
-            // docs/method.md §3: a Tustin design is never `certified`, only its image.
-            assert!(!report.certified);
-            assert!(
-                report.iterations.iter().all(|it| !it.certified),
-                "a row of DIS5 claims certified"
-            );
+            // docs/method.md §5b: by default a discrete plant is synthesised natively, so
+            // the discrete loop itself is certified.
+            assert!(report.certified, "{}", report.outcome_reason);
             let d = report
                 .verification
                 .as_ref()
@@ -200,6 +197,10 @@ fn bad_input_is_a_typed_error() {
     let e = Designer::builder()
         .plant(nn8)
         .requirements_text("H-infinity norm below 4")
+        .synthesis(s2c_lmi::SynthesisSettings {
+            discrete_method: s2c_lmi::DiscreteMethod::Tustin,
+            ..s2c_lmi::SynthesisSettings::default()
+        })
         .build()
         .unwrap()
         .run()

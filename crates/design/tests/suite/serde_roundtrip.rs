@@ -39,7 +39,8 @@ fn met_best_effort_and_discrete_reports_round_trip() {
 
     let dis5 = run("DIS5", "H-infinity norm below 20; settling time under 40 s");
     assert!(dis5.verification.as_ref().unwrap().discrete.is_some());
-    assert!(!dis5.certified);
+    // Native discrete synthesis (docs/method.md §5b): the discrete loop is certified.
+    assert!(dis5.certified, "{}", dis5.outcome_reason);
     round_trip(&dis5);
 }
 

@@ -24,7 +24,15 @@ use s2c_lmi::{
 };
 use serde_json::Value;
 
-fn reference_options(mut o: HinfOptions) -> HinfOptions {
+/// The references solved DIS5 on its Tustin image (CVXPY, as the paper), so the
+/// comparison does too (native synthesis has its own tests, `native_discrete`).
+fn tustin(mut o: HinfOptions) -> HinfOptions {
+    o.settings.discrete_method = s2c_lmi::DiscreteMethod::Tustin;
+    o
+}
+
+fn reference_options(o: HinfOptions) -> HinfOptions {
+    let mut o = tustin(o);
     o.settings.margin_scaling = MarginScaling::Absolute;
     o
 }
@@ -133,7 +141,7 @@ fn plain_brl_matches_reference_on_all_problems() {
         let plant = s2c_lti::compleib::plant(name).unwrap();
         let want = prob["gamma_clarabel"].as_f64().unwrap();
         let mode = prob["compare"].as_str().unwrap();
-        let out = hinf_state_feedback(&plant, &HinfOptions::default()).unwrap();
+        let out = hinf_state_feedback(&plant, &tustin(HinfOptions::default())).unwrap();
         let d = out.design().unwrap_or_else(|| panic!("{name}: no design"));
         check_design(name, d, None);
         failures.extend(default_margin_is_conservative(name, mode, d.gamma, want));
