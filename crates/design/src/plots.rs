@@ -588,6 +588,42 @@ pub fn pole_map_svg(report: &DesignReport, plant: &Plant) -> Result<String> {
     })
 }
 
+/// The axes and mesh of a pole map (s- or z-plane) with the given axis names.
+fn plane_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    title: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    (x_desc, y_desc): (&str, &str),
+) -> std::result::Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    Box<dyn std::error::Error>,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(58)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .light_line_style(RGBColor(238, 238, 238))
+        .draw()?;
+    Ok(chart)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn s_plane(
     area: &Area<'_>,
@@ -600,24 +636,7 @@ fn s_plane(
     alpha_cert: Option<f64>,
     legend: &mut Vec<(String, Swatch)>,
 ) -> DrawResult {
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(58)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("Re s (1/s)")
-        .y_desc("Im s (rad/s)")
-        .x_labels(7)
-        .y_labels(7)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 14))
-        .light_line_style(RGBColor(238, 238, 238))
-        .draw()?;
+    let mut chart = plane_chart(area, title, x, y, ("Re s (1/s)", "Im s (rad/s)"))?;
     if let Some(a) = alpha_cert {
         if -a > x.0 {
             chart.draw_series(std::iter::once(Rectangle::new(
@@ -686,24 +705,7 @@ fn z_plane(
     r_cert: Option<f64>,
     legend: &mut Vec<(String, Swatch)>,
 ) -> DrawResult {
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(58)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("Re z")
-        .y_desc("Im z")
-        .x_labels(7)
-        .y_labels(7)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 14))
-        .light_line_style(RGBColor(238, 238, 238))
-        .draw()?;
+    let mut chart = plane_chart(area, title, x, y, ("Re z", "Im z"))?;
     let clip = |pts: Vec<(f64, f64)>| -> Vec<Vec<(f64, f64)>> {
         segments(
             pts.into_iter().map(|p| {

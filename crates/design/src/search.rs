@@ -289,6 +289,25 @@ impl SearchAdvisor {
         (score, probe)
     }
 
+    /// Solves the targets `proposal` leads to, unless the guardrails refuse it or those
+    /// targets were solved already in this call (`seen`).
+    fn probe(
+        &self,
+        r: &AdviceRequest<'_>,
+        proposal: &Proposal,
+        label: String,
+        seen: &mut Vec<DesignTargets>,
+    ) -> Option<(Score, Probe)> {
+        let next = self.next_targets(r, proposal).ok()?;
+        if seen.contains(&next) {
+            return None;
+        }
+        seen.push(next.clone());
+        let (score, mut probe) = self.evaluate(r, &next);
+        probe.label = label;
+        Some((score, probe))
+    }
+
     /// Bisection on α (module docs): between the current α, whose design violates only
     /// what it violates, and the α of the probe that comes closest to meeting the nearest
     /// violation but breaks something else, up to [`BISECTION_STEPS`] geometric midpoints,
@@ -354,15 +373,9 @@ impl SearchAdvisor {
                 reason: format!("search: {label}"),
             });
             let proposal = proposal_of(updates, format!("search: {label}"));
-            let Ok(next) = self.next_targets(r, &proposal) else {
+            let Some((score, probe)) = self.probe(r, &proposal, label, seen) else {
                 return;
             };
-            if seen.contains(&next) {
-                return;
-            }
-            seen.push(next.clone());
-            let (score, mut probe) = self.evaluate(r, &next);
-            probe.label = label;
             let keeps = score.0.has_design()
                 && !score.0.measurements.is_unstable()
                 && score.no_new_violation_over(c);
@@ -603,15 +616,9 @@ impl DesignAdvisor for SearchAdvisor {
                 .collect();
             let single = (updates.len() == 1).then(|| updates[0].clone());
             let proposal = proposal_of(updates, format!("search: {label}"));
-            let Ok(next) = self.next_targets(r, &proposal) else {
+            let Some((score, probe)) = self.probe(r, &proposal, label, &mut seen) else {
                 continue;
             };
-            if seen.contains(&next) {
-                continue;
-            }
-            seen.push(next.clone());
-            let (score, mut probe) = self.evaluate(r, &next);
-            probe.label = label;
             tried.push(Tried {
                 probe,
                 proposal,
@@ -640,18 +647,16 @@ impl DesignAdvisor for SearchAdvisor {
                     .collect::<Vec<_>>()
                     .join(", ");
                 let proposal = proposal_of(updates, format!("search: joint {label}"));
-                if let Ok(next) = self.next_targets(r, &proposal) {
-                    if !seen.contains(&next) {
-                        let (score, mut probe) = self.evaluate(r, &next);
-                        probe.label = format!("joint: {label}");
-                        tried.push(Tried {
-                            probe,
-                            proposal,
-                            score,
-                            field: None,
-                            update: None,
-                        });
-                    }
+                if let Some((score, probe)) =
+                    self.probe(r, &proposal, format!("joint: {label}"), &mut seen)
+                {
+                    tried.push(Tried {
+                        probe,
+                        proposal,
+                        score,
+                        field: None,
+                        update: None,
+                    });
                 }
             }
         }
