@@ -135,7 +135,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         .max_iterations(args.max_iter)
         .gamma_floor(!args.no_floor)
         .synthesis(synthesis)
-        .observer(|it| eprintln!("{}", progress_line(it)))
+        .observer(|it| output::stderr_line(&progress_line(it)))
         .build()
         .map_err(CliError::Design)?;
     let report = designer.run().map_err(CliError::Design)?;
@@ -146,13 +146,13 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         args.plots.as_deref(),
     )?;
     if report.controller.is_none() && language.is_some() {
-        eprintln!("no controller to emit: {}", report.outcome_reason);
+        output::stderr_line(&format!("no controller to emit: {}", report.outcome_reason));
     } else if let (Some(lang), Some(dir)) = (language, &args.out) {
         let artifact = controller_artifact(&report, &today()).map_err(CliError::Design)?;
         let files = s2c::codegen::emit(&artifact, lang).map_err(|e| CliError::Design(e.into()))?;
         s2c::codegen::write_files(&files, dir).map_err(|e| CliError::Design(e.into()))?;
         for f in &files {
-            eprintln!("wrote {}", dir.join(&f.name).display());
+            output::stderr_line(&format!("wrote {}", dir.join(&f.name).display()));
         }
     }
     if args.json {
@@ -252,7 +252,7 @@ fn write_report(
         for f in &figures {
             let file = dir.join(format!("{}.svg", f.name));
             output::file(&file, &f.svg)?;
-            eprintln!("wrote {}", file.display());
+            output::stderr_line(&format!("wrote {}", file.display()));
         }
     }
     Ok(())

@@ -144,14 +144,14 @@ fn print_one_line(message: &str) {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join(" ");
-    eprintln!("error: {line}");
+    crate::output::stderr_line(&format!("error: {line}"));
 }
 
 /// Prints the error and exits with its code.
 pub fn exit_with(e: &CliError) -> ! {
     // A best-effort design is a result, not an error: the report says what is missed.
     if let CliError::BestEffort(reason) = e {
-        eprintln!("note: best effort (exit code 3): {reason}");
+        crate::output::stderr_line(&format!("note: best effort (exit code 3): {reason}"));
     } else {
         print_one_line(&e.to_string());
     }

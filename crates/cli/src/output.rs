@@ -13,6 +13,15 @@ pub fn stdout(text: &str) -> Result<(), CliError> {
         .map_err(CliError::Stdout)
 }
 
+/// Writes one line to stderr (progress, notes, errors). A stderr that cannot be written
+/// (closed pipe, full disk, closed descriptor) is ignored: these lines are commentary,
+/// and losing them must neither panic, as `eprintln!` does, nor lose the result on
+/// stdout.
+pub fn stderr_line(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{line}").and_then(|_| err.flush());
+}
+
 /// Writes one JSON value (an object) to stdout, pretty, with a final newline.
 pub fn json(value: &impl serde::Serialize) -> Result<(), CliError> {
     let mut s = serde_json::to_string_pretty(value)

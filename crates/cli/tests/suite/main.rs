@@ -4,6 +4,7 @@
 mod cli;
 mod common;
 mod design;
+mod io;
 mod norm;
 mod report;
 mod synth;
