@@ -667,6 +667,8 @@ impl Designer {
             version: env!("CARGO_PKG_VERSION").to_string(),
             plant: plant_info(plant, summary),
             gamma_floor: self.options.gamma_floor,
+            discrete_method: (!plant.time().is_continuous())
+                .then_some(self.options.synthesis.discrete_method),
             final_targets: TargetsUsed::of(&targets),
             iterations: rows,
             outcome: outcome_reason.outcome(),

@@ -262,7 +262,7 @@ impl DesignReport {
             p.nw,
             p.nz,
             match p.sample_time {
-                Some(ts) => format!("discrete, T = {ts} s (designed on its Tustin image)"),
+                Some(ts) => format!("discrete, T = {ts} s ({})", self.discrete_method_text()),
                 None => "continuous".into(),
             },
             if p.sample_time.is_some() { "ln ρ / T" } else { "max Re λ" },

@@ -55,7 +55,7 @@ impl DesignReport {
             p.nw,
             p.nz,
             match p.sample_time {
-                Some(ts) => format!("discrete, T = {ts} s (designed on its Tustin image)"),
+                Some(ts) => format!("discrete, T = {ts} s ({})", self.discrete_method_text()),
                 None => "continuous".into(),
             },
             &p.hash[..p.hash.len().min(16)]

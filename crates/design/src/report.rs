@@ -251,6 +251,10 @@ pub struct DesignReport {
     pub requirements: RequirementsInfo,
     /// The gamma floor was enabled.
     pub gamma_floor: bool,
+    /// How a discrete plant was synthesised (`None` for a continuous plant): natively,
+    /// so that the discrete loop itself is certified, or on its Tustin image.
+    #[serde(default)]
+    pub discrete_method: Option<s2c_lmi::DiscreteMethod>,
     /// The design targets at the end of the loop.
     pub final_targets: TargetsUsed,
     /// One row per iteration.
@@ -280,7 +284,8 @@ pub struct DesignReport {
     /// The independent verification of the delivered design (certificate included).
     pub verification: Option<VerificationReport>,
     /// The delivered design is certified for the user's plant (always false for a
-    /// discrete plant designed through Tustin; see `certified_image`).
+    /// discrete plant designed through Tustin, see `certified_image`; a native discrete
+    /// design certifies the discrete loop itself).
     pub certified: bool,
     /// The certificate holds for the synthesis plant (the Tustin image when discrete).
     pub certified_image: bool,
@@ -513,4 +518,20 @@ pub(crate) fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
+}
+
+impl DesignReport {
+    /// How the discrete plant was synthesised, in words (empty for a continuous plant).
+    pub fn discrete_method_text(&self) -> &'static str {
+        match (self.discrete_method, self.plant.sample_time) {
+            (Some(s2c_lmi::DiscreteMethod::Native), _) => {
+                "synthesised natively by the discrete bounded-real LMI"
+            }
+            // A report of an older version predates native synthesis.
+            (Some(s2c_lmi::DiscreteMethod::Tustin), _) | (None, Some(_)) => {
+                "designed on its Tustin image"
+            }
+            (None, None) => "",
+        }
+    }
 }

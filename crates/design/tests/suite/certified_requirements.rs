@@ -258,6 +258,8 @@ fn a_discrete_plant_is_designed_natively_unless_tustin_is_asked_for() {
     assert_eq!(r.outcome, Outcome::Met, "{}", r.outcome_reason);
     let c = r.controller.as_ref().unwrap();
     assert_eq!(c.k_d.as_ref(), Some(&c.k), "native: K is the discrete gain");
+    assert_eq!(r.discrete_method, Some(s2c_lmi::DiscreteMethod::Native));
+    assert!(r.to_markdown().contains("synthesised natively"));
     let tustin = s2c_lmi::SynthesisSettings {
         discrete_method: s2c_lmi::DiscreteMethod::Tustin,
         ..s2c_lmi::SynthesisSettings::default()
