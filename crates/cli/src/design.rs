@@ -31,7 +31,7 @@ pub struct DesignArgs {
     #[command(flatten)]
     plant: PlantSource,
     /// Sample time for a discrete plant file without one.
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     ts: Option<f64>,
     /// The requirements in plain language.
     #[arg(long, value_name = "TEXT")]

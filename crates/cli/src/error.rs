@@ -136,7 +136,12 @@ fn lmi_message(e: &LmiError) -> String {
     }
 }
 
-/// Prints `error: <message>` as one line on stderr.
+/// The most characters of one error line: messages that quote the input (a requirement
+/// clause, a JSON excerpt) are cut there, so a 120 KB input cannot make a 300 KB line.
+pub const MAX_ERROR_CHARS: usize = 400;
+
+/// Prints `error: <message>` as one line on stderr, at most [`MAX_ERROR_CHARS`] characters
+/// of it, with the number of characters left out.
 fn print_one_line(message: &str) {
     let line: String = message
         .lines()
@@ -144,6 +149,13 @@ fn print_one_line(message: &str) {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join(" ");
+    let n = line.chars().count();
+    let line = if n > MAX_ERROR_CHARS {
+        let head: String = line.chars().take(MAX_ERROR_CHARS).collect();
+        format!("{head}… ({} more characters)", n - MAX_ERROR_CHARS)
+    } else {
+        line
+    };
     crate::output::stderr_line(&format!("error: {line}"));
 }
 

@@ -22,6 +22,11 @@ impl PlantSource {
     /// Loads the plant; `ts` is the sample time for a discrete file with
     /// `sample_time: null` (it must agree with the file's when both are given).
     pub fn load(&self, ts: Option<f64>) -> Result<Plant, CliError> {
+        if let Some(t) = ts.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(CliError::Usage(format!(
+                "--ts: the sample time must be a positive, finite number of seconds, got {t}"
+            )));
+        }
         let options = PlantReadOptions { sample_time: ts };
         match (&self.file, &self.compleib) {
             (Some(path), None) => Ok(Plant::from_json_path_with(path, &options)?),

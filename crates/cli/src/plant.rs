@@ -33,7 +33,7 @@ struct ShowArgs {
     #[command(flatten)]
     source: PlantSource,
     /// Sample time (s) for a discrete plant file with `sample_time: null`.
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     ts: Option<f64>,
     /// Print one JSON object instead of text.
     #[arg(long)]
@@ -64,7 +64,7 @@ struct ConvertArgs {
     method: MethodArg,
     /// Sample time (s): required with `--to discrete`, and for reading a discrete file
     /// with `sample_time: null`.
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     ts: Option<f64>,
     /// Tustin prewarp frequency (rad/s), below π/T.
     #[arg(long, value_name = "W")]

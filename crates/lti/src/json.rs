@@ -116,6 +116,9 @@ impl Plant {
 
     /// Reads a plant from JSON text, with a sample time for discrete plants that lack one.
     pub fn from_json_str_with(text: &str, options: &PlantReadOptions) -> Result<Self> {
+        // A UTF-8 byte-order mark (as some Windows editors write) is not JSON, but it is
+        // not an error of the plant either.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let raw: RawPlant = serde_json::from_str(text).map_err(|e| json_error(text, &e))?;
         from_raw(raw, options)
     }

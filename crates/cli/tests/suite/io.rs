@@ -61,3 +61,64 @@ fn a_full_stdout_is_a_clear_error_not_a_panic() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("cannot write to stdout"), "{err}");
 }
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_s2c"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_negative_sample_time_is_a_value_refused_by_the_library_not_an_unknown_flag() {
+    // Before: clap read "-1" as a flag ("unexpected argument '-1'").
+    for cmd in [
+        vec!["design", "--compleib", "NN1", "--spec", SPEC, "--ts", "-1"],
+        vec!["plant", "show", "--compleib", "NN1", "--ts", "-1"],
+    ] {
+        let o = run(&cmd);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {o:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("unexpected argument"), "{cmd:?}: {err}");
+    }
+}
+
+#[test]
+fn a_plant_file_with_a_utf8_byte_order_mark_reads() {
+    // Before: "expected value (line 1, column 1)".
+    let dir = std::env::temp_dir().join(format!("s2c-bom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("nn1-bom.json");
+    let text = s2c_lti::compleib::json_text("NN1").unwrap();
+    std::fs::write(&file, format!("\u{feff}{text}")).unwrap();
+    let o = run(&["plant", "show", file.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["name"], "NN1");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_error_that_quotes_a_huge_input_stays_one_short_line() {
+    // Before: a 120 KB value came back whole in the error line (here --advisor, whose
+    // message quotes it; SpecInt already shortens the clauses it quotes).
+    let huge = "zq".repeat(60_000);
+    let o = run(&[
+        "design",
+        "--compleib",
+        "NN1",
+        "--spec",
+        SPEC,
+        "--advisor",
+        &huge,
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{:?}", o.status);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{}", &err[..err.len().min(300)]);
+    assert!(
+        err.chars().count() < 600,
+        "{} characters",
+        err.chars().count()
+    );
+    assert!(err.contains("more characters)"), "{err}");
+}
