@@ -48,6 +48,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, VerifyError};
 use crate::sim::{argmax, check_band, check_horizon, norm2, Discretised, StepMetrics};
 
+/// The most steps of `dt` that [`MonteCarloOptions::extended_for_settling`] lets a
+/// settling requirement ask for (50 times the default 2000).
+pub const SETTLING_STEP_BUDGET: usize = 100_000;
+
 /// Settings of [`monte_carlo`] (docs/method.md §4 defaults).
 ///
 /// Serde: every field is optional in JSON and takes its default when missing.
@@ -84,7 +88,17 @@ impl Default for MonteCarloOptions {
 
 impl MonteCarloOptions {
     /// The same options with the horizon extended to `max(horizon, 2.5·t_req)`, so that a
-    /// settling requirement `t_req` (seconds) can be checked (docs/method.md §4).
+    /// settling requirement `t_req` (seconds) can be checked (docs/method.md §4). Where
+    /// that horizon would take more than [`SETTLING_STEP_BUDGET`] steps of `dt`, the step
+    /// of a continuous loop grows to `horizon / SETTLING_STEP_BUDGET` instead, so that a
+    /// loose target ("below 41000 s") is measured, on a coarser grid, rather than refused
+    /// (a discrete loop is sampled at its own period whatever `dt` is).
+    ///
+    /// ```
+    /// let o = s2c_verify::MonteCarloOptions::default().extended_for_settling(41_000.0).unwrap();
+    /// assert_eq!(o.horizon, 102_500.0);
+    /// assert!(o.horizon / o.dt <= s2c_verify::montecarlo::SETTLING_STEP_BUDGET as f64 + 1e-6);
+    /// ```
     pub fn extended_for_settling(mut self, t_req: f64) -> Result<Self> {
         if !(t_req.is_finite() && t_req > 0.0) {
             return Err(VerifyError::InvalidOption {
@@ -94,6 +108,10 @@ impl MonteCarloOptions {
             });
         }
         self.horizon = self.horizon.max(2.5 * t_req);
+        let budget = SETTLING_STEP_BUDGET as f64;
+        if self.dt.is_finite() && self.dt > 0.0 && self.horizon / self.dt > budget {
+            self.dt = self.horizon / budget;
+        }
         Ok(self)
     }
 

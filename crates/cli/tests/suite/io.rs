@@ -122,3 +122,32 @@ fn an_error_that_quotes_a_huge_input_stays_one_short_line() {
     );
     assert!(err.contains("more characters)"), "{err}");
 }
+
+#[test]
+fn a_very_loose_settling_target_is_measured_not_refused() {
+    // Before: "settling time below 41000 s" asked the Monte Carlo for 1.025e7 steps of
+    // 0.01 s, verification refused its own horizon, and the outcome was "no synthesis
+    // produced a design" although every synthesis succeeded.
+    let o = run(&[
+        "design",
+        "--compleib",
+        "NN4",
+        "--spec",
+        "H-infinity norm below 2.5; settling time below 41000 s",
+        "--max-iter",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["outcome"], "met");
+    let mc = &v["verification"]["monte_carlo"];
+    assert_eq!(mc["horizon"], 102_500.0, "{mc}");
+    let steps = mc["horizon"].as_f64().unwrap() / mc["dt"].as_f64().unwrap();
+    assert!(steps <= 100_000.0 * (1.0 + 1e-9), "{steps} steps");
+}
