@@ -17,7 +17,8 @@
 //!   `2 to 3 s`, `between 2 and 3 s` mean target 2 with slack 1 (anything in the range is
 //!   accepted); `16 ± 2 s`, "with 2 s tolerance", "tolerance of 2 s", "2 s slack" set the
 //!   slack.
-//! - **Units**: time in `s`, `ms`, `min` (→ seconds; a bare number is seconds); overshoot
+//! - **Units**: time in `ns`, `µs`/`us`, `ms`, `s`, `min`, `h`/`hour(s)`, `day(s)` (→ seconds;
+//!   a bare number is seconds; weeks, years, masses, lengths and the like are refused); overshoot
 //!   in `%`, `percent` or `points` (→ a fraction; a bare number below 1 is a fraction,
 //!   a bare number of 1 or more is refused as ambiguous); an overshoot tolerance in `%` or
 //!   points is absolute (5 % → 0.05), other tolerances in `%` are relative to the target;
@@ -957,6 +958,12 @@ fn unit_at(l: &[&Tok], i: usize) -> (Unit, usize) {
         Some("s" | "sec" | "secs" | "second" | "seconds") => (Unit::Time(1.0), i + 1),
         Some("ms" | "msec" | "msecs" | "millisecond" | "milliseconds") => (Unit::Time(1e-3), i + 1),
         Some("min" | "mins" | "minute" | "minutes") => (Unit::Time(60.0), i + 1),
+        Some("ns" | "nsec" | "nanosecond" | "nanoseconds") => (Unit::Time(1e-9), i + 1),
+        Some("us" | "µs" | "μs" | "usec" | "µsec" | "microsecond" | "microseconds") => {
+            (Unit::Time(1e-6), i + 1)
+        }
+        Some("h" | "hr" | "hrs" | "hour" | "hours") => (Unit::Time(3600.0), i + 1),
+        Some("day" | "days") => (Unit::Time(86_400.0), i + 1),
         Some("percent" | "pct") => (Unit::Percent, i + 1),
         Some("per") if w(i + 1) == Some("cent") => (Unit::Percent, i + 2),
         Some("per") if matches!(w(i + 1), Some("second" | "sec" | "s")) => (Unit::PerSecond, i + 2),
@@ -964,9 +971,13 @@ fn unit_at(l: &[&Tok], i: usize) -> (Unit, usize) {
         Some("points" | "point" | "pts" | "pp") => (Unit::Points, i + 1),
         Some("db" | "decibel" | "decibels") => (Unit::Db, i + 1),
         Some("per_s") => (Unit::PerSecond, i + 1),
-        Some("hz" | "khz" | "samples" | "sample" | "steps" | "cycles" | "rad" | "h" | "hours") => {
-            (Unit::Other, i + 1)
-        }
+        // Units s2c does not read where a time or a rate is expected: refused, quoted,
+        // rather than taken for seconds ("3 weeks", "2 years", "3 kg").
+        Some(
+            "hz" | "khz" | "samples" | "sample" | "steps" | "cycles" | "rad" | "week" | "weeks"
+            | "wk" | "month" | "months" | "year" | "years" | "yr" | "yrs" | "kg" | "km" | "cm"
+            | "mm" | "mv" | "ma" | "kw" | "nm" | "lb" | "lbs" | "ft" | "deg" | "degrees",
+        ) => (Unit::Other, i + 1),
         _ => (Unit::None, i),
     }
 }

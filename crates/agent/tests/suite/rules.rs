@@ -494,3 +494,34 @@ fn boxed_and_borrowed_advisors_forward_the_declared_change_limit() {
     assert_eq!(nested.change_limit(2), Some(0.8));
     assert_eq!(s2c_agent::HeuristicAdvisor::default().change_limit(1), None);
 }
+
+#[test]
+fn time_units_are_converted_and_other_units_refused() {
+    // Before: "1 hour", "1 day" were read as 1 s, "500 ns" and "50 µs" as 500 s and 50 s,
+    // and "3 weeks", "2 years", "3 kg" as seconds too (issue "hardening", SpecInt).
+    for (text, seconds) in [
+        ("settling time 1 hour", 3600.0),
+        ("settling time under 2 h", 7200.0),
+        ("settling time below 1.5 hours", 5400.0),
+        ("settling time 1 day", 86_400.0),
+        ("settling time 500 ns", 5e-7),
+        ("settling time 500 us", 5e-4),
+        ("settling time 50 µs", 5e-5),
+        ("settling time 250 ms", 0.25),
+        ("settling time 2 min", 120.0),
+        ("settling time below 16 s", 16.0),
+    ] {
+        let r = parse(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let (t, _, _) = get(&r, RequirementKind::SettlingTime);
+        assert_relative_eq!(t, seconds, max_relative = 1e-12);
+    }
+    for text in [
+        "settling time 3 weeks",
+        "settling time 2 years",
+        "settling time 3 kg",
+    ] {
+        let e = parse(text).unwrap_err().to_string();
+        assert!(e.contains("unknown unit"), "{text}: {e}");
+        assert!(e.contains(text), "the refusal quotes the clause: {e}");
+    }
+}
