@@ -347,7 +347,7 @@ fn summary(r: &DesignReport) -> String {
             v.gamma_certified.map_or("—".into(), |g| format!("{g:.6}")),
             v.hinf_tzw,
             r.certified,
-            if r.plant.sample_time.is_some() && r.certified {
+            if r.is_native_discrete() {
                 " (the discrete loop itself: native discrete synthesis)".to_string()
             } else if r.plant.sample_time.is_some() {
                 format!(

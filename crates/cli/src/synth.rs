@@ -189,12 +189,11 @@ struct DiscreteReport {
 
 /// Re-checks the certificate and computes the closed-loop facts of `d`.
 fn report(plant: &Plant, d: &StateFeedbackDesign) -> Result<Report, CliError> {
-    let is_discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
     let loop_c = d.synthesis_plant.closed_loop(d.k.as_ref())?;
     let mut cert = check_certificate(d)?;
     // A norm routine that fails leaves the design uncertified rather than discarding it.
     cert = match hinf_norm(&loop_c, &HinfNormOptions::default()) {
-        Ok(h) => cert.with_hinf_norm(h.value, is_discrete && !d.is_native_discrete()),
+        Ok(h) => cert.with_hinf_norm(h.value, d.is_tustin_image()),
         Err(e) => {
             let prior = cert.reason.take().unwrap_or_default();
             cert.reason = Some(format!("{prior}: the recomputation failed: {e}"));
@@ -342,7 +341,10 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         let mut s = text(&plant, &opts, info, design.as_ref());
         if a.verify {
             match &verified {
-                Some(Ok(r)) => verification_text(&mut s, r),
+                Some(Ok(r)) => {
+                    let tustin = design.as_ref().is_some_and(|(d, _)| d.is_tustin_image());
+                    verification_text(&mut s, r, tustin)
+                }
                 Some(Err(_)) => {} // the error line on stderr says it
                 None => s.push_str("verification: no design to verify\n"),
             }
@@ -385,7 +387,7 @@ fn monte_carlo_text(s: &mut String, indent: &str, mc: &MonteCarloReport) {
 }
 
 /// A short text summary of the verification report.
-fn verification_text(s: &mut String, r: &VerificationReport) {
+fn verification_text(s: &mut String, r: &VerificationReport, tustin: bool) {
     let _ = writeln!(s, "verification (s2c-verify):");
     let _ = writeln!(
         s,
@@ -418,7 +420,6 @@ fn verification_text(s: &mut String, r: &VerificationReport) {
     let _ = writeln!(s, "  ‖T_zw‖₂ = {h2}");
     monte_carlo_text(s, "  ", &r.monte_carlo);
     // A native design certifies the discrete loop itself: the image notes do not apply.
-    let tustin = r.discrete.is_some() && !(r.certified && r.certified_image);
     if let Some(d) = &r.discrete {
         let _ = writeln!(
             s,

@@ -348,7 +348,7 @@ impl DesignReport {
                 sig4(tzw),
                 sig4(hcl),
                 if self.certified { "yes" } else { "no" },
-                if p.sample_time.is_some() && self.certified {
+                if self.is_native_discrete() {
                     " (the discrete loop itself: native discrete synthesis)".to_string()
                 } else if p.sample_time.is_some() {
                     format!(

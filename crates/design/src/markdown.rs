@@ -288,7 +288,7 @@ impl DesignReport {
                 s,
                 "- certified: {}{}{}",
                 if self.certified { "yes" } else { "no" },
-                if self.plant.sample_time.is_some() && self.certified {
+                if self.is_native_discrete() {
                     " (the discrete loop itself: native discrete synthesis)".to_string()
                 } else if self.plant.sample_time.is_some() {
                     format!(

@@ -1263,28 +1263,13 @@ pub fn history_svg(report: &DesignReport) -> Result<String> {
                     } else {
                         (lo / 2.0, hi * 2.0)
                     };
-                    let mut chart = ChartBuilder::on(area)
-                        .caption(p.title, (FONT, 14))
-                        .margin(6)
-                        .x_label_area_size(if xlabel.is_empty() { 22 } else { 36 })
-                        .y_label_area_size(64)
-                        .build_cartesian_2d(xr.0..xr.1, (lo..hi).log_scale())?;
-                    chart
-                        .configure_mesh()
-                        .x_desc(xlabel)
-                        .x_labels(its.len().clamp(2, 12))
-                        .x_label_formatter(&|v| iteration_tick(*v))
-                        .y_labels(5)
-                        .y_label_formatter(&|v| tick(*v))
-                        .label_style((FONT, 12))
-                        .axis_desc_style((FONT, 13))
-                        .light_line_style(RGBColor(240, 240, 240))
-                        .draw()?;
-                    history_series(
-                        &mut chart,
-                        p.main.as_slice(),
-                        p.second.as_slice(),
-                        p.req,
+                    history_panel(
+                        area,
+                        p.title,
+                        xr,
+                        (lo..hi).log_scale(),
+                        (xlabel, its.len().clamp(2, 12)),
+                        (p.main.as_slice(), p.second.as_slice(), p.req),
                         &met,
                         chosen,
                         (lo, hi),
@@ -1293,28 +1278,13 @@ pub fn history_svg(report: &DesignReport) -> Result<String> {
                     let (lo, hi) = range.map_or((0.0, 1.0), |(a, b)| {
                         padded(a.min(0.0).max(a - (b - a)), b, 0.12)
                     });
-                    let mut chart = ChartBuilder::on(area)
-                        .caption(p.title, (FONT, 14))
-                        .margin(6)
-                        .x_label_area_size(if xlabel.is_empty() { 22 } else { 36 })
-                        .y_label_area_size(64)
-                        .build_cartesian_2d(xr.0..xr.1, lo..hi)?;
-                    chart
-                        .configure_mesh()
-                        .x_desc(xlabel)
-                        .x_labels(its.len().clamp(2, 12))
-                        .x_label_formatter(&|v| iteration_tick(*v))
-                        .y_labels(5)
-                        .y_label_formatter(&|v| tick(*v))
-                        .label_style((FONT, 12))
-                        .axis_desc_style((FONT, 13))
-                        .light_line_style(RGBColor(240, 240, 240))
-                        .draw()?;
-                    history_series(
-                        &mut chart,
-                        p.main.as_slice(),
-                        p.second.as_slice(),
-                        p.req,
+                    history_panel(
+                        area,
+                        p.title,
+                        xr,
+                        lo..hi,
+                        (xlabel, its.len().clamp(2, 12)),
+                        (p.main.as_slice(), p.second.as_slice(), p.req),
                         &met,
                         chosen,
                         (lo, hi),
@@ -1358,6 +1328,48 @@ fn iteration_tick(v: f64) -> String {
     } else {
         String::new()
     }
+}
+
+/// The series of one history panel: the main values, the second ones, and the
+/// requirement (target, target + slack).
+type HistorySeries<'s> = (&'s [Option<f64>], &'s [Option<f64>], Option<(f64, f64)>);
+
+/// One panel of the design history: the axes (linear or log y, as `y` says) and its
+/// series ([`history_series`]).
+#[allow(clippy::too_many_arguments)]
+fn history_panel<Y>(
+    area: &Area<'_>,
+    title: &str,
+    xr: (f64, f64),
+    y: Y,
+    (xlabel, x_labels): (&str, usize),
+    (main, second, req): HistorySeries<'_>,
+    met: &[bool],
+    chosen: Option<u32>,
+    lohi: (f64, f64),
+) -> DrawResult
+where
+    Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
+    Y::CoordDescType: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 14))
+        .margin(6)
+        .x_label_area_size(if xlabel.is_empty() { 22 } else { 36 })
+        .y_label_area_size(64)
+        .build_cartesian_2d(xr.0..xr.1, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .x_labels(x_labels)
+        .x_label_formatter(&|v| iteration_tick(*v))
+        .y_labels(5)
+        .y_label_formatter(&|v| tick(*v))
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 13))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()?;
+    history_series(&mut chart, main, second, req, met, chosen, lohi)
 }
 
 #[allow(clippy::too_many_arguments)]

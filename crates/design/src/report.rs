@@ -521,6 +521,12 @@ pub(crate) fn rows_of(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
 }
 
 impl DesignReport {
+    /// True when the plant is discrete and was synthesised natively, so that the
+    /// certificate (if it passed) is the discrete loop's own.
+    pub fn is_native_discrete(&self) -> bool {
+        self.discrete_method == Some(s2c_lmi::DiscreteMethod::Native)
+    }
+
     /// How the discrete plant was synthesised, in words (empty for a continuous plant).
     pub fn discrete_method_text(&self) -> &'static str {
         match (self.discrete_method, self.plant.sample_time) {

@@ -178,6 +178,11 @@ impl Score {
         eb.is_infinite() && ea.is_finite() || ea < eb - MIN_GAIN * eb.abs()
     }
 
+    /// A stable loop with a gain (a failed synthesis counts as unstable).
+    fn usable(&self) -> bool {
+        self.0.has_design() && !self.0.measurements.is_unstable()
+    }
+
     /// The violated requirement nearest to being met (smallest relative excess r), with
     /// its r; `None` without a requirement violation.
     fn nearest_violation(&self) -> Option<(s2c_adapt::Metric, f64)> {
@@ -333,7 +338,7 @@ impl SearchAdvisor {
         // those that improve it but add a violation.
         let Some(hi) = tried
             .iter()
-            .filter(|t| t.score.0.has_design() && !t.score.0.measurements.is_unstable())
+            .filter(|t| t.score.usable())
             .filter(|t| !t.score.no_new_violation_over(c))
             .filter(|t| t.score.excess_of(metric) < from)
             .filter(|t| alpha_of(t).is_some())
@@ -376,9 +381,7 @@ impl SearchAdvisor {
             let Some((score, probe)) = self.probe(r, &proposal, label, seen) else {
                 return;
             };
-            let keeps = score.0.has_design()
-                && !score.0.measurements.is_unstable()
-                && score.no_new_violation_over(c);
+            let keeps = score.usable() && score.no_new_violation_over(c);
             tried.push(Tried {
                 probe,
                 proposal,
@@ -574,7 +577,7 @@ fn choose(scores: &[&Score], current: Option<&Score>) -> Step {
         let toward = scores
             .iter()
             .enumerate()
-            .filter(|(_, s)| s.0.has_design() && !s.0.measurements.is_unstable())
+            .filter(|(_, s)| s.usable())
             .filter(|(_, s)| s.0.violations.len() <= c.0.violations.len())
             .filter(|(_, s)| s.no_new_violation_over(c))
             .map(|(j, s)| (j, s.excess_of(metric)))

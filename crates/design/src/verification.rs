@@ -296,9 +296,8 @@ pub fn verify_design(
         None => opts.monte_carlo,
     };
     let monte_carlo_report = monte_carlo(&cl, &mc_opts)?;
-    let discrete_plant = matches!(plant.time(), TimeDomain::Discrete { .. });
     // Only the Tustin path certifies an image instead of the loop itself.
-    let tustin_image = discrete_plant && !native;
+    let tustin_image = design.is_tustin_image();
     let certificate = check_certificate(design)?.with_hinf_norm(hinf.value, tustin_image);
 
     let discrete = match (plant.time(), &design.discrete) {

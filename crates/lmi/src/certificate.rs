@@ -347,44 +347,44 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         }
     };
 
-    let decay_max_eig = match (design.decay_rate, disk_ts) {
-        (Some(alpha), Some(ts)) => {
-            let r = crate::synthesis::disk_radius(alpha, ts);
-            let m = disk_unchecked(p, x, y, r);
-            let (_, max) = sym_min_max(m.as_ref());
-            let scale = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
-                + 2.0 * r * frobenius(x);
-            let decay_floor = rounding_floor(m.nrows(), scale);
-            floor = floor.max(decay_floor);
-            if !is_pd_above((-&m).as_ref(), decay_floor) {
-                reasons.push(format!(
-                    "the disk region [−rX, AX + BY; (AX + BY)ᵀ, −rX] ≺ 0 with r = e^(−αT) = \
-                     {r:.6} fails (λ_max = {max:.3e}, rounding floor {decay_floor:.3e})"
-                ));
+    // The decay region: the matrix that must be negative definite, the size of its
+    // products (for the rounding floor) and the name of the LMI in a refusal.
+    let region = design.decay_rate.map(|alpha| {
+        let products = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y));
+        match disk_ts {
+            Some(ts) => {
+                let r = crate::synthesis::disk_radius(alpha, ts);
+                (
+                    disk_unchecked(p, x, y, r),
+                    products + 2.0 * r * frobenius(x),
+                    format!("the disk region [−rX, AX + BY; (AX + BY)ᵀ, −rX] ≺ 0 with r = e^(−αT) = {r:.6}"),
+                )
             }
-            Some(max)
-        }
-        (Some(alpha), None) => {
-            let axby = p.a() * x + p.b() * y;
-            let n = x.nrows();
-            let m = Mat::from_fn(n, n, |i, j| {
-                axby[(i, j)] + axby[(j, i)] + 2.0 * alpha * x[(i, j)]
-            });
-            let (_, max) = sym_min_max(m.as_ref());
-            let scale = 2.0 * (frobenius(p.a()) * frobenius(x) + frobenius(p.b()) * frobenius(y))
-                + 2.0 * alpha * frobenius(x);
-            let decay_floor = rounding_floor(n, scale);
-            floor = floor.max(decay_floor);
-            if !is_pd_above((-&m).as_ref(), decay_floor) {
-                reasons.push(format!(
-                    "the decay-rate LMI He(AX + BY) + 2αX ≺ 0 fails (λ_max = {max:.3e}, \
-                     rounding floor {decay_floor:.3e})"
-                ));
+            None => {
+                let axby = p.a() * x + p.b() * y;
+                let n = x.nrows();
+                let m = Mat::from_fn(n, n, |i, j| {
+                    axby[(i, j)] + axby[(j, i)] + 2.0 * alpha * x[(i, j)]
+                });
+                (
+                    m,
+                    products + 2.0 * alpha * frobenius(x),
+                    "the decay-rate LMI He(AX + BY) + 2αX ≺ 0".to_string(),
+                )
             }
-            Some(max)
         }
-        (None, _) => None,
-    };
+    });
+    let decay_max_eig = region.map(|(m, scale, name)| {
+        let (_, max) = sym_min_max(m.as_ref());
+        let decay_floor = rounding_floor(m.nrows(), scale);
+        floor = floor.max(decay_floor);
+        if !is_pd_above((-&m).as_ref(), decay_floor) {
+            reasons.push(format!(
+                "{name} fails (λ_max = {max:.3e}, rounding floor {decay_floor:.3e})"
+            ));
+        }
+        max
+    });
 
     let gain_norm = match design.k.singular_values() {
         Ok(sv) => sv.iter().copied().fold(0.0, f64::max),

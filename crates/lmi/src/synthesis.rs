@@ -378,6 +378,12 @@ impl StateFeedbackDesign {
     pub fn is_native_discrete(&self) -> bool {
         !self.synthesis_plant.time().is_continuous()
     }
+
+    /// True when a discrete plant was designed on its Tustin image: then the LMI
+    /// certifies the image only (docs/method.md §3), whatever the recomputed norm.
+    pub fn is_tustin_image(&self) -> bool {
+        self.discrete.is_some() && !self.is_native_discrete()
+    }
 }
 
 /// The outcome of [`hinf_state_feedback`]: a design, or the solver's reason for none.
