@@ -873,6 +873,105 @@ fn brl_centre(sys: &StateSpace, gamma_t: f64, opts: &AnalysisOptions) -> Result<
     }))
 }
 
+/// The least level γ ≤ `hi` that the Lyapunov matrix `x` certifies for the fixed loop
+/// `sys` by the Cholesky re-check of `X ≻ 0` and `−Ψ_a(X, γ) ≻ 0` with room for rounding
+/// (bisection); `None` when `hi` itself fails or `x` has the wrong size.
+pub fn certified_level_at(sys: &StateSpace, x: &Mat<f64>, hi: f64) -> Option<f64> {
+    let n = sys.nx();
+    if x.nrows() != n || x.ncols() != n {
+        return None;
+    }
+    certified_level(sys, &symmetrised(x), hi)
+}
+
+/// [`hinf_certificate`], with a candidate Lyapunov matrix X of the caller's (for example
+/// the closed-loop matrix a synthesis LMI produced) tried as well: its level is found by
+/// the same Cholesky bisection of `X ≻ 0`, `−Ψ_a(X, γ) ≻ 0` with room for rounding, and
+/// the lower of the two certified levels is returned. A candidate of the wrong size, or
+/// one that certifies nothing below `hi`, changes nothing.
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::{StateSpace, TimeDomain};
+/// let sys = StateSpace::new(mat![[-2.0]], mat![[1.0]], mat![[1.0]], mat![[0.0]],
+///                           TimeDomain::Continuous).unwrap();
+/// // X = 1 satisfies −4X + (X² + 1)/γ ≤ 0 exactly for γ ≥ 1/2 = ‖T‖∞.
+/// let c = s2c_lmi::analysis::hinf_certificate_with(&sys, None, Some(&mat![[1.0]]), 1.0,
+///                                                  &Default::default()).unwrap();
+/// let g = c.gamma_a.unwrap();
+/// assert!(g >= 0.5 && g <= 0.5 * (1.0 + 1e-5), "{g}");
+/// ```
+pub fn hinf_certificate_with(
+    sys: &StateSpace,
+    hinf_norm: Option<f64>,
+    candidate: Option<&Mat<f64>>,
+    hi: f64,
+    opts: &AnalysisOptions,
+) -> Result<HinfCertificate> {
+    let mut cert = hinf_certificate(sys, hinf_norm, opts)?;
+    let Some(x) = candidate else {
+        return Ok(cert);
+    };
+    let n = sys.nx();
+    if x.nrows() != n || x.ncols() != n || loop_decay(sys.a(), sys.time())? <= 0.0 {
+        return Ok(cert);
+    }
+    let x = symmetrised(x);
+    let mut tried = vec![x.clone()];
+    // The analysis SDPs once more in the coordinates where the candidate is I
+    // (ξ = L⁻ᵀ ξ̂, X = L Lᵀ): the search then starts at its centre, and its X̂ is mapped
+    // back (X = L X̂ Lᵀ) and re-checked on the loop as given.
+    if let Ok(llt) = x.llt(Side::Lower) {
+        let l = llt.L().to_owned();
+        let lt = l.transpose().to_owned();
+        let r = {
+            use faer::linalg::solvers::DenseSolveCore;
+            lt.partial_piv_lu().inverse()
+        };
+        if r.norm_max().is_finite() {
+            let framed = StateSpace::new(
+                &lt * sys.a() * &r,
+                &lt * sys.b(),
+                sys.c() * &r,
+                sys.d().to_owned(),
+                sys.time(),
+            );
+            if let Ok(framed) = framed {
+                let inner = hinf_certificate(&framed, hinf_norm, opts)?;
+                if inner.gamma_a.is_some()
+                    && inner.x.len() == n
+                    && inner.x.iter().all(|r| r.len() == n)
+                {
+                    let xh = Mat::from_fn(n, n, |i, j| inner.x[i][j]);
+                    tried.push(symmetrised(&(&l * xh * l.transpose())));
+                }
+            }
+        }
+    }
+    for x in tried {
+        let Some(level) = certified_level(sys, &x, hi) else {
+            continue;
+        };
+        if cert.gamma_a.is_none_or(|g| level < g) {
+            let (fx, fpsi) = brl_floors(sys, &x, level);
+            let (x_min, x_max) = sym_min_max(x.as_ref());
+            let (_, lmi_max) = sym_min_max(psi_a(sys, &x, level).as_ref());
+            cert.gamma_a = Some(level);
+            cert.x_min_eig = x_min;
+            cert.x_max_eig = x_max;
+            cert.lmi_max_eig = lmi_max;
+            cert.rounding_floor = fx.max(fpsi);
+            cert.solve_status = None;
+            cert.x = mat_to_rows(&x);
+            cert.reason = Some(
+                "certified by the caller's Lyapunov matrix, or by the analysis SDP in its coordinates"
+                    .into(),
+            );
+        }
+    }
+    Ok(cert)
+}
+
 /// The analysis bounded-real-lemma certificate γ_a of a fixed closed loop
 /// `sys = (A_cl, B1, C_cl, D11)`, continuous or discrete (module docs, §1).
 ///

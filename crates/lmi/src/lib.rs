@@ -8,6 +8,9 @@
 //!   the typed solve status;
 //! - [`synthesis`]: the bounded-real-lemma synthesis of docs/method.md §2;
 //! - [`certificate`]: the independent re-check of a returned design;
+//! - [`output_feedback`]: full-order dynamic output-feedback H∞ synthesis by the change
+//!   of variables of Scherer, Gahinet & Chilali (docs/method.md §5c), certified on the
+//!   closed loop it builds;
 //! - [`analysis`]: certificates for a fixed gain (docs/method.md §5a): the analysis
 //!   bounded-real lemma's level γ_a, the state envelope (κ, α) with its overshoot and
 //!   settling bounds, and the decay rate.
@@ -46,6 +49,7 @@ pub use expr::{FullVar, MatExpr, Scalar, SymmetricVar};
 pub use problem::{KktSolver, LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
 pub mod analysis;
 pub mod certificate;
+pub mod output_feedback;
 pub mod synthesis;
 
 pub use analysis::{
@@ -53,6 +57,10 @@ pub use analysis::{
     AnalysisOptions, DecayCertificate, Envelope, HinfCertificate,
 };
 pub use certificate::{check_certificate, Certificate};
+pub use output_feedback::{
+    check_output_feedback, hinf_output_feedback, OutputFeedbackCertificate, OutputFeedbackDesign,
+    OutputFeedbackOptions, OutputFeedbackSynthesis,
+};
 pub use synthesis::{
     hinf_state_feedback, DiscreteGain, DiscreteMethod, HinfConstraints, HinfOptions, MarginScaling,
     StateFeedbackDesign, Synthesis, SynthesisSettings,

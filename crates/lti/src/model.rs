@@ -493,6 +493,103 @@ impl Plant {
         })
     }
 
+    /// The closed loop of the plant with a dynamic output-feedback controller
+    /// `K = (A_k, B_k, C_k, D_k)` from y to u (docs/method.md §5c), from w to z, in the
+    /// state `(x, x_k)`:
+    ///
+    /// ```text
+    /// u = E (C_k x_k + D_k C x + D_k D21 w),   E = (I − D_k D22)⁻¹
+    /// y = C x + D21 w + D22 u
+    /// ẋ = A x + B1 w + B u,   ẋ_k = A_k x_k + B_k y,   z = C1 x + D11 w + D12 u
+    /// ```
+    ///
+    /// With `D22 = 0` (all of COMPleib) `E = I`. The controller must live in the plant's
+    /// time domain (same sample time), take `ny` inputs and give `nu` outputs.
+    ///
+    /// Errors: wrong controller dimensions or time domain naming the matrix, an
+    /// ill-posed loop (`I − D_k D22` singular), an overflowing product.
+    ///
+    /// ```
+    /// use faer::mat;
+    /// use s2c_lti::{StateSpace, TimeDomain};
+    /// let nn2 = s2c_lti::compleib::plant("NN2").unwrap(); // nx 2, ny 1, nu 1
+    /// let k = StateSpace::new(mat![[-1.0]], mat![[1.0]], mat![[-0.5]], mat![[0.0]],
+    ///                         TimeDomain::Continuous).unwrap();
+    /// let cl = nn2.output_feedback_loop(&k).unwrap();
+    /// assert_eq!(cl.nx(), 3);
+    /// ```
+    pub fn output_feedback_loop(&self, k: &StateSpace) -> Result<StateSpace> {
+        let d = self.dims();
+        if k.time() != self.time {
+            return Err(LtiError::WrongTimeDomain {
+                operation: "closing the loop with an output-feedback controller (same time domain and sample time)",
+                expected: self.time.label(),
+                actual: k.time().label(),
+            });
+        }
+        let nk = k.nx();
+        check_shape("B_k (controller input matrix, nk × ny)", k.b(), nk, d.ny)?;
+        check_shape("C_k (controller output matrix, nu × nk)", k.c(), d.nu, nk)?;
+        let ikd = Mat::<f64>::identity(d.nu, d.nu) - k.d() * &self.d22;
+        let (e, rcond) = crate::linalg::inverse_rcond(ikd.as_ref(), "I - D_k D22")?;
+        if rcond.is_nan() || rcond < 1e-12 {
+            return Err(LtiError::Singular {
+                matrix: "I - D_k D22 (the loop is not well posed)",
+                rcond,
+            });
+        }
+        // u = Fx x + Fk x_k + Fw w.
+        let ed = &e * k.d();
+        let fx = &ed * &self.c;
+        let fk = &e * k.c();
+        let fw = &ed * &self.d21;
+        // y = Gx x + Gk x_k + Gw w.
+        let gx = &self.c + &self.d22 * &fx;
+        let gk = &self.d22 * &fk;
+        let gw = &self.d21 + &self.d22 * &fw;
+        let n = d.nx + nk;
+        let a11 = &self.a + &self.b * &fx;
+        let a12 = &self.b * &fk;
+        let a21 = k.b() * &gx;
+        let a22 = k.a() + k.b() * &gk;
+        let a = Mat::from_fn(n, n, |i, j| match (i < d.nx, j < d.nx) {
+            (true, true) => a11[(i, j)],
+            (true, false) => a12[(i, j - d.nx)],
+            (false, true) => a21[(i - d.nx, j)],
+            (false, false) => a22[(i - d.nx, j - d.nx)],
+        });
+        let b1 = &self.b1 + &self.b * &fw;
+        let b2 = k.b() * &gw;
+        let b = Mat::from_fn(n, d.nw, |i, j| {
+            if i < d.nx {
+                b1[(i, j)]
+            } else {
+                b2[(i - d.nx, j)]
+            }
+        });
+        let c1 = &self.c1 + &self.d12 * &fx;
+        let c2 = &self.d12 * &fk;
+        let c = Mat::from_fn(d.nz, n, |i, j| {
+            if j < d.nx {
+                c1[(i, j)]
+            } else {
+                c2[(i, j - d.nx)]
+            }
+        });
+        let dd = &self.d11 + &self.d12 * &fw;
+        check_finite("A_cl of the output-feedback loop", a.as_ref())?;
+        check_finite("B_cl of the output-feedback loop", b.as_ref())?;
+        check_finite("C_cl of the output-feedback loop", c.as_ref())?;
+        check_finite("D_cl of the output-feedback loop", dd.as_ref())?;
+        Ok(StateSpace {
+            a,
+            b,
+            c,
+            d: dd,
+            time: self.time,
+        })
+    }
+
     /// The paper's disturbance-rejection channel of the closed loop,
     /// `H_cl = (A + B K, B1, C1, 0)`; it leaves out the `D12 K` part of z, as the paper's
     /// equation (3) does (docs/method.md §1).

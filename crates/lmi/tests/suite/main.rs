@@ -10,4 +10,5 @@ mod kkt_solver;
 mod lowering;
 mod misuse;
 mod native_discrete;
+mod output_feedback;
 mod recentring;
