@@ -45,6 +45,7 @@ pub use s2c_design::{
     DesignerBuilder, DesignerOptions, IterationRecord, Observer, Outcome, Result, SearchAdvisor,
     SearchOptions, VerificationReport, VerifyOptions, NN1_REQUIREMENTS,
 };
+pub use s2c_design::{verify_output_feedback, ControllerMatrices, OutputFeedbackReport};
 
 pub use faer;
 pub use s2c_adapt as adapt;

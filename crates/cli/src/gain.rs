@@ -71,7 +71,7 @@ pub fn read(path: &Path, plant: &Plant) -> Result<Gain, CliError> {
 }
 
 /// Parses a row-major matrix of finite numbers; the message names `field` and the entry.
-fn matrix(field: &str, value: &Value) -> Result<Mat<f64>, String> {
+pub(crate) fn matrix(field: &str, value: &Value) -> Result<Mat<f64>, String> {
     let rows = match value {
         Value::Array(rows) => rows,
         Value::Null => {

@@ -25,6 +25,7 @@
 //! # References
 //! - docs/method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
+mod controller;
 mod design;
 mod error;
 mod gain;

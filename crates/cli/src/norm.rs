@@ -54,6 +54,11 @@ pub struct NormArgs {
     /// printed by `s2c synth --json` (for a discrete plant its "K_discrete" is used).
     #[arg(long, value_name = "K.json")]
     gain: Option<PathBuf>,
+    /// Close the loop with a dynamic output-feedback controller from this file:
+    /// {"A_k", "B_k", "C_k", "D_k"}, or the JSON of `s2c synth --output-feedback --json`.
+    /// The system is then the loop of plant and controller, state (x, x_k).
+    #[arg(long, value_name = "K.json", conflicts_with = "gain")]
+    controller: Option<PathBuf>,
     /// Only the H∞ norm.
     #[arg(long, conflicts_with = "h2")]
     hinf: bool,
@@ -100,9 +105,15 @@ pub fn run(a: NormArgs) -> Result<(), CliError> {
         .as_ref()
         .map(|path| gain::read(path, &plant))
         .transpose()?;
-    let sys = match &gain {
-        Some(g) => plant.closed_loop(g.k.as_ref())?,
-        None => plant.performance_channel(),
+    let controller = a
+        .controller
+        .as_ref()
+        .map(|path| crate::controller::read(path, &plant))
+        .transpose()?;
+    let sys = match (&gain, &controller) {
+        (Some(g), _) => plant.closed_loop(g.k.as_ref())?,
+        (None, Some(k)) => plant.output_feedback_loop(k)?,
+        (None, None) => plant.performance_channel(),
     };
     let stable = sys.is_stable()?;
     let method = match a.method.unwrap_or(MethodArg::TwoStep) {
@@ -125,10 +136,10 @@ pub fn run(a: NormArgs) -> Result<(), CliError> {
     if a.json {
         return output::json(&NormJson {
             plant: plant.name().to_string(),
-            system: if gain.is_some() {
-                "closed_loop"
-            } else {
-                "open_loop"
+            system: match (&gain, &controller) {
+                (Some(_), _) => "closed_loop",
+                (None, Some(_)) => "closed_loop_output_feedback",
+                (None, None) => "open_loop",
             },
             time: plant.time().label(),
             sample_time: plant.time().sample_time(),
@@ -146,10 +157,15 @@ pub fn run(a: NormArgs) -> Result<(), CliError> {
         TimeDomain::Continuous => "continuous".to_string(),
         TimeDomain::Discrete { ts } => format!("discrete, T = {ts} s"),
     };
-    let system = match (&gain, &a.gain) {
-        (Some(g), Some(path)) => {
+    let system = match (&gain, &a.gain, &controller, &a.controller) {
+        (Some(g), Some(path), _, _) => {
             format!("closed loop u = K x, {} from {}", g.field, path.display())
         }
+        (_, _, Some(k), Some(path)) => format!(
+            "closed loop with the output-feedback controller of order {} from {} (state (x, x_k))",
+            k.nx(),
+            path.display()
+        ),
         _ => "open loop w → z".to_string(),
     };
     let _ = writeln!(s, "{} ({time}): {system}", plant.name());

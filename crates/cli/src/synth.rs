@@ -96,6 +96,15 @@ pub struct SynthArgs {
     /// exact Tustin image; the image is certified). Ignored for a continuous plant.
     #[arg(long, value_enum, value_name = "METHOD", default_value = "native")]
     discrete_method: DiscreteMethodArg,
+    /// Synthesise a full-order dynamic output-feedback controller from the measured
+    /// outputs y instead of u = K x (docs/method.md §5c); certified on the closed loop of
+    /// order 2 nx. The JSON carries "controller" {A_k, B_k, C_k, D_k}, γ, γ_a and the
+    /// closed-loop poles.
+    #[arg(long, conflicts_with_all = ["x_min_eig", "gain_max", "recentrings"])]
+    output_feedback: bool,
+    /// With --output-feedback: D_k = 0 (no direct feedthrough from y to u).
+    #[arg(long, requires = "output_feedback")]
+    strictly_proper: bool,
     /// Also run s2c-verify's verification report of the design (stability, recomputed
     /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
     /// values as the string "inf").
@@ -280,6 +289,18 @@ struct SynthJson {
 pub fn run(a: SynthArgs) -> Result<(), CliError> {
     let opts = a.options()?;
     let plant = a.source.load(a.ts)?;
+    if a.output_feedback {
+        let mut o = s2c_lmi::OutputFeedbackOptions {
+            decay_rate: opts.constraints.decay_rate,
+            gamma_min: opts.constraints.gamma_min,
+            gamma_max: opts.constraints.gamma_max,
+            strictly_proper: a.strictly_proper,
+            ..Default::default()
+        };
+        o.solver = opts.settings.solver.clone();
+        o.validate()?;
+        return crate::controller::synth(&plant, &o, a.settling_time, a.json);
+    }
     let is_discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
     let synthesis = hinf_state_feedback(&plant, &opts)?;
     let info = synthesis.info();

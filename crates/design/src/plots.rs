@@ -168,6 +168,7 @@ fn delivered(report: &DesignReport, plant: &Plant) -> Result<Option<Delivered>> 
         horizon: mc.horizon,
         dt: mc.dt,
         band: mc.band,
+        measured_states: None,
     };
     Ok(Some(Delivered {
         tzw: plant.closed_loop(kmat.as_ref())?,

@@ -72,6 +72,11 @@ pub struct MonteCarloOptions {
     /// Settling band as a fraction of each trial's peak (default 0.02).
     #[serde(with = "s2c_json::float")]
     pub band: f64,
+    /// Only the first k states are drawn and measured (`None`: all). A loop closed by a
+    /// dynamic controller, state `(x, x_k)`, uses `Some(n_x)`: each trial starts the
+    /// plant at a random unit `x0` and the controller at `x_k = 0`, and settling and
+    /// overshoot are read from ‖x‖, the plant's state (docs/method.md §5c).
+    pub measured_states: Option<usize>,
 }
 
 impl Default for MonteCarloOptions {
@@ -82,6 +87,7 @@ impl Default for MonteCarloOptions {
             horizon: 20.0,
             dt: 0.01,
             band: 0.02,
+            measured_states: None,
         }
     }
 }
@@ -266,15 +272,36 @@ pub fn monte_carlo_trials(sys: &StateSpace, opts: &MonteCarloOptions) -> Result<
 
 fn trials_on(disc: &Discretised, opts: &MonteCarloOptions) -> Result<Vec<TrialMetrics>> {
     let steps = check_horizon(opts.horizon, disc.dt())?;
-    let n = disc.phi().nrows();
+    let (k, starts) = starts(disc.phi().nrows(), opts)?;
     let mut norms = Vec::with_capacity(steps + 1);
-    Ok(initial_conditions(n, opts.trials, opts.seed)
+    Ok(starts
         .iter()
         .map(|x0| {
-            disc.state_norms(x0, steps, &mut norms);
+            disc.state_norms(x0, k, steps, &mut norms);
             trial_metrics(&norms, disc.dt(), opts.band)
         })
         .collect())
+}
+
+/// The measured state count and the trials' initial states of a loop of `n` states
+/// ([`MonteCarloOptions::measured_states`]: drawn on the first k, zero on the rest).
+pub(crate) fn starts(n: usize, opts: &MonteCarloOptions) -> Result<(usize, Vec<Vec<f64>>)> {
+    let k = match opts.measured_states {
+        Some(k) if k == 0 || k > n => {
+            return Err(VerifyError::InvalidOption {
+                option: "measured_states",
+                value: k as f64,
+                expected: "between 1 and the loop's state count",
+            })
+        }
+        Some(k) => k,
+        None => n,
+    };
+    let mut x0s = initial_conditions(k, opts.trials, opts.seed);
+    for x0 in &mut x0s {
+        x0.resize(n, 0.0);
+    }
+    Ok((k, x0s))
 }
 
 /// Runs the Monte Carlo protocol of docs/method.md §4 on `sys` (a closed loop; only A enters

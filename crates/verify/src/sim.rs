@@ -227,16 +227,23 @@ impl Discretised {
 
     /// `‖x[k]‖₂` for `k = 0..=steps` from `x0`. Stops early, filling with +∞, if the state
     /// overflows.
-    pub(crate) fn state_norms(&self, x0: &[f64], steps: usize, out: &mut Vec<f64>) {
+    /// ‖x[k][..measured]‖ along the free response from `x0`.
+    pub(crate) fn state_norms(
+        &self,
+        x0: &[f64],
+        measured: usize,
+        steps: usize,
+        out: &mut Vec<f64>,
+    ) {
         // Callers pass a count from check_horizon, which enforces MAX_STEPS.
         out.clear();
         let mut x = x0.to_vec();
         let mut next = vec![0.0; self.n];
-        out.push(norm2(&x));
+        out.push(norm2(&x[..measured]));
         for _ in 0..steps {
             self.step(&x, None, &mut next);
             std::mem::swap(&mut x, &mut next);
-            let v = norm2(&x);
+            let v = norm2(&x[..measured]);
             if !v.is_finite() {
                 out.resize(steps + 1, f64::INFINITY);
                 return;

@@ -14,7 +14,7 @@ use s2c_lti::StateSpace;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::montecarlo::{initial_conditions, trial_metrics, MonteCarloOptions, TrialMetrics};
+use crate::montecarlo::{trial_metrics, MonteCarloOptions, TrialMetrics};
 use crate::sim::{check_horizon, Discretised};
 
 /// The sampled state norms of every Monte Carlo trial, with each trial's metrics.
@@ -62,12 +62,12 @@ pub fn monte_carlo_trajectories(
     opts.validate()?;
     let disc = Discretised::new(sys, opts.dt)?;
     let steps = check_horizon(opts.horizon, disc.dt())?;
-    let n = disc.phi().nrows();
+    let (k, x0s) = crate::montecarlo::starts(disc.phi().nrows(), opts)?;
     let mut norms = Vec::with_capacity(opts.trials);
     let mut metrics = Vec::with_capacity(opts.trials);
     let mut buf = Vec::with_capacity(steps + 1);
-    for x0 in initial_conditions(n, opts.trials, opts.seed) {
-        disc.state_norms(&x0, steps, &mut buf);
+    for x0 in x0s {
+        disc.state_norms(&x0, k, steps, &mut buf);
         metrics.push(trial_metrics(&buf, disc.dt(), opts.band));
         norms.push(buf.clone());
     }

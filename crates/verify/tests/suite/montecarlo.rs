@@ -2,7 +2,8 @@
 
 use crate::common::ss;
 use approx::assert_relative_eq;
-use s2c_lti::TimeDomain;
+use faer::mat;
+use s2c_lti::{StateSpace, TimeDomain};
 use s2c_verify::{
     initial_conditions, initial_response, monte_carlo, monte_carlo_trials, trial_metrics,
     MonteCarloOptions, SimulationOptions, VerifyError,
@@ -251,4 +252,41 @@ fn invalid_options_are_typed_errors() {
     }
     assert!(o.extended_for_settling(f64::NAN).is_err());
     assert!(o.extended_for_settling(-3.0).is_err());
+}
+
+/// `measured_states`: the first k states are drawn and measured, the rest start at 0. A
+/// loop (x, x_k) with ẋ = −x + 5 x_k, ẋ_k = −2 x_k and x_k(0) = 0 is ẋ = −x: ‖x(t)‖ = e^{−t}
+/// settles (2 %) at ln 50 without overshoot, although x_k would excite x if it were drawn.
+#[test]
+fn measured_states_start_the_rest_at_rest() {
+    let sys = StateSpace::new(
+        mat![[-1.0, 5.0], [0.0, -2.0]],
+        mat![[1.0], [0.0]],
+        mat![[1.0, 0.0]],
+        mat![[0.0]],
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    let o = MonteCarloOptions {
+        measured_states: Some(1),
+        ..MonteCarloOptions::default()
+    };
+    let r = monte_carlo(&sys, &o).unwrap();
+    assert!((r.settling_time.max.unwrap() - 50f64.ln()).abs() <= 0.01);
+    assert!(r.overshoot.max <= 1e-12, "{}", r.overshoot.max);
+    // Drawn on both states, x_k drives x up: overshoot.
+    let all = monte_carlo(&sys, &MonteCarloOptions::default()).unwrap();
+    assert!(all.overshoot.max > 0.1, "{}", all.overshoot.max);
+    for k in [0, 3] {
+        let e = monte_carlo(
+            &sys,
+            &MonteCarloOptions {
+                measured_states: Some(k),
+                ..MonteCarloOptions::default()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("measured_states"), "{e}");
+    }
 }

@@ -1,0 +1,122 @@
+//! `s2c synth --output-feedback` and `s2c norm --controller` (docs/method.md §5c).
+//!
+//! The controller the binary prints is read back and its closed loop recomputed by the
+//! library (s2c-lti's loop, s2c-verify's norm), never by the binary's own numbers alone;
+//! NN2's optimum is compared with the LMI peer of shared/reference/output_feedback.json
+//! (γ = 1.7648410, consistent).
+
+use std::path::PathBuf;
+
+use s2c_lti::{compleib, StateSpace, TimeDomain};
+use s2c_verify::{hinf_norm, HinfNormOptions};
+
+use crate::common::{f, matrix, ok_json, s2c, stderr};
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("s2c-of-test-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn synth_output_feedback_json_is_certified_and_reads_back() {
+    let args = ["synth", "--compleib", "NN2", "--output-feedback", "--json"];
+    let j = ok_json(&args);
+    assert_eq!(j["controller_kind"], "output_feedback");
+    assert_eq!(j["certified"], true);
+    let ga = f(&j["gamma_a"]);
+    let h = f(&j["hinf_tzw"]);
+    // The peer's consistent optimum, 1e-3 relative.
+    assert!(ga <= 1.7648410175375477 * (1.0 + 1e-3), "γ_a {ga}");
+    assert!(h <= ga * (1.0 + 1e-6));
+    let c = &j["controller"];
+    let k = StateSpace::new(
+        matrix(&c["A_k"]),
+        matrix(&c["B_k"]),
+        matrix(&c["C_k"]),
+        matrix(&c["D_k"]),
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    let plant = compleib::plant("NN2").unwrap();
+    let cl = plant.output_feedback_loop(&k).unwrap();
+    let lib = hinf_norm(&cl, &HinfNormOptions::default()).unwrap().value;
+    assert!(((lib - h) / h).abs() <= 1e-9, "{lib} vs {h}");
+    assert_eq!(j["closed_loop_eigenvalues"].as_array().unwrap().len(), 4);
+
+    // The same file through `s2c norm --controller`.
+    let dir = temp_dir("readback");
+    let path = dir.join("nn2-of.json");
+    std::fs::write(&path, serde_json::to_string(&j).unwrap()).unwrap();
+    let n = ok_json(&[
+        "norm",
+        "--compleib",
+        "NN2",
+        "--controller",
+        path.to_str().unwrap(),
+        "--hinf",
+        "--json",
+    ]);
+    assert_eq!(n["system"], "closed_loop_output_feedback");
+    let hn = f(&n["hinf"]);
+    assert!(((hn - lib) / lib).abs() <= 1e-9, "{hn} vs {lib}");
+}
+
+#[test]
+fn a_controller_file_of_the_wrong_shape_is_refused_naming_the_matrix() {
+    let dir = temp_dir("shape");
+    let path = dir.join("bad.json");
+    // NN2: ny = 1, nu = 1; B_k with two columns is wrong.
+    std::fs::write(
+        &path,
+        r#"{"A_k": [[-1.0]], "B_k": [[1.0, 2.0]], "C_k": [[1.0]], "D_k": [[0.0]]}"#,
+    )
+    .unwrap();
+    let o = s2c(&[
+        "norm",
+        "--compleib",
+        "NN2",
+        "--controller",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("B_k") && e.contains("1x2"), "{e}");
+    std::fs::write(
+        &path,
+        r#"{"A_k": [[-1.0]], "B_k": [[1.0]], "C_k": [[1.0]]}"#,
+    )
+    .unwrap();
+    let o = s2c(&[
+        "norm",
+        "--compleib",
+        "NN2",
+        "--controller",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("D_k"), "{}", stderr(&o));
+}
+
+#[test]
+fn strictly_proper_needs_output_feedback() {
+    let o = s2c(&["synth", "--compleib", "NN2", "--strictly-proper"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--output-feedback"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_infeasible_bound_gives_exit_1_and_a_null_controller() {
+    let o = s2c(&[
+        "synth",
+        "--compleib",
+        "NN2",
+        "--output-feedback",
+        "--gamma-max",
+        "1.0",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let j = crate::common::json_object(&o);
+    assert!(j["controller"].is_null());
+}

@@ -1,0 +1,210 @@
+//! Verification of a dynamic output-feedback design (docs/method.md §5c): the Tester's
+//! report on the closed loop of plant and controller.
+//!
+//! For a controller `K = (A_k, B_k, C_k, D_k)` from y to u the loop w → z has the state
+//! `(x, x_k)` of order 2 n_x ([`s2c_lti::Plant::output_feedback_loop`]). The design is
+//!
+//! ```text
+//! certified ⇔ stable ∧ γ_a exists ∧ ‖T_zw‖∞ ≤ γ_a (1 + 1e-6)
+//! ```
+//!
+//! where γ_a is the analysis bounded-real level of that fixed loop, re-checked by
+//! Cholesky ([`s2c_lmi::check_output_feedback`]: the synthesis's own closed-loop
+//! Lyapunov matrix, or the analysis SDP), and ‖T_zw‖∞ is recomputed by the Hamiltonian
+//! method of [`s2c_verify::hinf_norm`], independent of both. The Monte Carlo transients
+//! start the plant at random unit states and the controller at `x_k = 0`, and measure
+//! ‖x‖, the plant's state.
+//!
+//! # References
+//! - docs/method.md §4 (verification) and §5c (output feedback) of this project.
+
+use s2c_lmi::{check_output_feedback, AnalysisOptions, OutputFeedbackDesign};
+use s2c_lti::Plant;
+use s2c_verify::{hinf_norm, monte_carlo, MonteCarloReport};
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::verification::VerifyOptions;
+
+/// The relative tolerance of `‖T_zw‖∞ ≤ γ_a (1 + tol)` in [`OutputFeedbackReport::certified`].
+pub const OUTPUT_FEEDBACK_CERT_TOL: f64 = 1e-6;
+
+/// A controller's four matrices, row by row, and its time domain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControllerMatrices {
+    /// `A_k`, n_k × n_k.
+    #[serde(rename = "A_k")]
+    pub a_k: Vec<Vec<f64>>,
+    /// `B_k`, n_k × n_y.
+    #[serde(rename = "B_k")]
+    pub b_k: Vec<Vec<f64>>,
+    /// `C_k`, n_u × n_k.
+    #[serde(rename = "C_k")]
+    pub c_k: Vec<Vec<f64>>,
+    /// `D_k`, n_u × n_y.
+    #[serde(rename = "D_k")]
+    pub d_k: Vec<Vec<f64>>,
+    /// The controller's time domain (the plant's).
+    pub time: s2c_lti::TimeDomain,
+}
+
+impl ControllerMatrices {
+    /// The matrices of `k`.
+    pub fn of(k: &s2c_lti::StateSpace) -> Self {
+        Self {
+            a_k: rows(k.a()),
+            b_k: rows(k.b()),
+            c_k: rows(k.c()),
+            d_k: rows(k.d()),
+            time: k.time(),
+        }
+    }
+
+    /// The controller as a checked [`s2c_lti::StateSpace`]: ragged rows, wrong shapes and
+    /// non-finite entries are errors naming the matrix.
+    pub fn to_state_space(&self) -> Result<s2c_lti::StateSpace> {
+        let a = matrix("A_k", &self.a_k, None)?;
+        let n = a.nrows();
+        let b = matrix("B_k", &self.b_k, None)?;
+        let c = matrix("C_k", &self.c_k, Some(n))?;
+        let d = matrix("D_k", &self.d_k, Some(b.ncols()))?;
+        Ok(s2c_lti::StateSpace::new(a, b, c, d, self.time)?)
+    }
+}
+
+/// A row-major matrix with every row of one length (`cols` when the shape fixes it).
+fn matrix(
+    name: &'static str,
+    r: &[Vec<f64>],
+    cols: Option<usize>,
+) -> std::result::Result<faer::Mat<f64>, s2c_lti::LtiError> {
+    let width = cols.unwrap_or_else(|| r.first().map_or(0, Vec::len));
+    for (i, row) in r.iter().enumerate() {
+        if row.len() != width {
+            return Err(s2c_lti::LtiError::RaggedRow {
+                matrix: name.to_string(),
+                row: i,
+                expected: width,
+                actual: row.len(),
+            });
+        }
+    }
+    Ok(faer::Mat::from_fn(r.len(), width, |i, j| r[i][j]))
+}
+
+fn rows(m: faer::MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// What [`verify_output_feedback`] found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct OutputFeedbackReport {
+    /// The JSON schema version (`s2c_json::SCHEMA_VERSION`).
+    pub schema_version: u32,
+    /// The controller.
+    pub controller: ControllerMatrices,
+    /// The level of the LMI point the controller was built from.
+    #[serde(with = "s2c_json::float")]
+    pub gamma: f64,
+    /// The least γ of the synthesis's first solve.
+    #[serde(with = "s2c_json::float")]
+    pub gamma_solver: f64,
+    /// The certified level γ_a of the closed loop (`None`: no certificate).
+    #[serde(with = "s2c_json::float_opt")]
+    pub gamma_a: Option<f64>,
+    /// ‖T_zw‖∞ of the closed loop, recomputed (Hamiltonian).
+    #[serde(with = "s2c_json::float")]
+    pub hinf_tzw: f64,
+    /// A peak frequency of ‖T_zw‖∞.
+    #[serde(with = "s2c_json::float")]
+    pub hinf_peak_frequency: f64,
+    /// Every closed-loop pole strictly stable.
+    pub stable: bool,
+    /// The closed loop's decay rate (continuous −max Re λ; discrete −ln ρ / T).
+    #[serde(with = "s2c_json::float")]
+    pub decay_rate: f64,
+    /// The closed-loop poles, `[re, im]`.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// The decay region imposed, if any, and whether the poles meet it.
+    #[serde(with = "s2c_json::float_opt")]
+    pub decay_rate_imposed: Option<f64>,
+    /// See the module docs.
+    pub certified: bool,
+    /// β of `X ⪰ β² Y⁻¹` at the synthesis point.
+    #[serde(with = "s2c_json::float")]
+    pub coupling_beta: f64,
+    /// cond(I − X Y) of the reconstruction.
+    #[serde(with = "s2c_json::float")]
+    pub coupling_condition: f64,
+    /// The plant had D22 ≠ 0 and the controller went through the loop transformation.
+    pub d22_transformed: bool,
+    /// `D_k = 0` was imposed.
+    pub strictly_proper: bool,
+    /// LMI solves of the synthesis.
+    pub solves: u32,
+    /// Why there is no certificate, or how it was found.
+    pub reason: Option<String>,
+    /// Transients from random plant states, controller at rest, measured on ‖x‖.
+    pub monte_carlo: MonteCarloReport,
+}
+
+/// Verifies an output-feedback design on its closed loop (module docs).
+///
+/// ```
+/// let nn2 = s2c_lti::compleib::plant("NN2").unwrap();
+/// let d = s2c_lmi::hinf_output_feedback(&nn2, &Default::default()).unwrap().into_design().unwrap();
+/// let r = s2c_design::verify_output_feedback(&nn2, &d, &Default::default()).unwrap();
+/// assert!(r.certified && r.hinf_tzw <= r.gamma_a.unwrap() * (1.0 + 1e-6));
+/// ```
+pub fn verify_output_feedback(
+    plant: &Plant,
+    design: &OutputFeedbackDesign,
+    opts: &VerifyOptions,
+) -> Result<OutputFeedbackReport> {
+    let cl = plant.output_feedback_loop(&design.controller)?;
+    let h = hinf_norm(&cl, &opts.hinf)?;
+    let cert = check_output_feedback(
+        plant,
+        design,
+        Some(h.value).filter(|v| v.is_finite()),
+        &AnalysisOptions::default(),
+    )?;
+    let certified = cert.stable
+        && cert
+            .hinf
+            .gamma_a
+            .is_some_and(|g| h.value <= g * (1.0 + OUTPUT_FEEDBACK_CERT_TOL));
+    let mut mc_opts = match opts.settling_requirement {
+        Some(t) => opts.monte_carlo.extended_for_settling(t)?,
+        None => opts.monte_carlo,
+    };
+    if let Some(ts) = plant.time().sample_time() {
+        mc_opts.dt = ts;
+    }
+    mc_opts.measured_states = Some(plant.dims().nx);
+    let mc = monte_carlo(&cl, &mc_opts)?;
+    Ok(OutputFeedbackReport {
+        schema_version: s2c_json::SCHEMA_VERSION,
+        controller: ControllerMatrices::of(&design.controller),
+        gamma: design.gamma,
+        gamma_solver: design.gamma_solver,
+        gamma_a: cert.hinf.gamma_a,
+        hinf_tzw: h.value,
+        hinf_peak_frequency: h.peak_frequency,
+        stable: cert.stable,
+        decay_rate: cert.decay_rate,
+        closed_loop_eigenvalues: cl.poles()?.iter().map(|l| [l.re, l.im]).collect(),
+        decay_rate_imposed: design.decay_rate,
+        certified,
+        coupling_beta: design.coupling_beta,
+        coupling_condition: design.coupling_condition,
+        d22_transformed: design.d22_transformed,
+        strictly_proper: design.strictly_proper,
+        solves: design.solves,
+        reason: cert.hinf.reason.clone(),
+        monte_carlo: mc,
+    })
+}
