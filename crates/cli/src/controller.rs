@@ -115,13 +115,41 @@ struct OutputFeedbackJson<'a> {
     solver: SolveInfo,
 }
 
+/// What `--emit` asks for.
+pub struct Emit {
+    /// The target language.
+    pub language: s2c::codegen::Language,
+    /// The output directory.
+    pub dir: std::path::PathBuf,
+    /// `--sample-time`.
+    pub sample_time: Option<f64>,
+    /// `--discretise`.
+    pub method: s2c::design::output_feedback::ControllerDiscretisation,
+}
+
 /// Runs `s2c synth --output-feedback` on a loaded plant.
 pub fn synth(
     plant: &Plant,
     opts: &OutputFeedbackOptions,
     settling_requirement: Option<f64>,
     json: bool,
+    emit: Option<&Emit>,
 ) -> Result<(), CliError> {
+    if let Some(e) = emit {
+        // A bad sample time is found before the synthesis, not after it.
+        if let Some(t) = e.sample_time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(CliError::Usage(format!(
+                    "--sample-time must be positive and finite, got {t}"
+                )));
+            }
+        }
+        if plant.time().is_continuous() && e.sample_time.is_none() {
+            return Err(CliError::Usage(
+                "--emit for a continuous plant needs --sample-time T (the controller is emitted in discrete time)".into(),
+            ));
+        }
+    }
     let out = hinf_output_feedback(plant, opts)?;
     let info = out.info();
     let report = match &out {
@@ -135,6 +163,28 @@ pub fn synth(
         )?),
         OutputFeedbackSynthesis::NoDesign(_) => None,
     };
+    if let (Some(e), Some(r)) = (emit, &report) {
+        let artifact = s2c::design::output_feedback::dynamic_artifact(
+            plant,
+            r,
+            e.sample_time,
+            e.method,
+            &crate::design::today(),
+        )
+        .map_err(CliError::Design)?;
+        if let Some(w) = artifact.fastest_pole.filter(|w| w * artifact.ts > 0.1) {
+            output::stderr_line(&format!(
+                "warning: the controller's fastest pole is {w:.4e} rad/s, so ω T = {:.3} > 0.1: its discrete equivalent may differ from the designed controller; choose a smaller --sample-time",
+                w * artifact.ts
+            ));
+        }
+        let files = s2c::codegen::emit_dynamic(&artifact, e.language)
+            .map_err(|err| CliError::Design(err.into()))?;
+        s2c::codegen::write_files(&files, &e.dir).map_err(|err| CliError::Design(err.into()))?;
+        for f in &files {
+            output::stderr_line(&format!("wrote {}", e.dir.join(&f.name).display()));
+        }
+    }
     if json {
         output::json(&OutputFeedbackJson {
             plant: plant.name().to_string(),

@@ -372,7 +372,7 @@ fn summary(r: &DesignReport) -> String {
 }
 
 /// Today's UTC date as YYYY-MM-DD (civil-from-days, H. Hinnant's algorithm).
-fn today() -> String {
+pub(crate) fn today() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs()) as i64;

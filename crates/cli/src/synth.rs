@@ -105,6 +105,31 @@ pub struct SynthArgs {
     /// With --output-feedback: D_k = 0 (no direct feedthrough from y to u).
     #[arg(long, requires = "output_feedback")]
     strictly_proper: bool,
+    /// With --output-feedback: emit the controller in discrete time (rust, python or c)
+    /// into --out DIR: x_k[k+1] = A_d x_k + B_d y, u = C_d x_k + D_d y.
+    #[arg(long, value_name = "LANG", requires_all = ["output_feedback", "out"])]
+    emit: Option<String>,
+    /// Directory for the emitted files.
+    #[arg(long, value_name = "DIR", requires = "emit")]
+    out: Option<std::path::PathBuf>,
+    /// Sample time (s) at which a continuous plant's controller is discretised for
+    /// --emit (a discrete plant's controller runs at the plant's own sample time).
+    #[arg(
+        long,
+        value_name = "T",
+        requires = "emit",
+        allow_negative_numbers = true
+    )]
+    sample_time: Option<f64>,
+    /// How a continuous controller is discretised for --emit: tustin (default) or zoh.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "METHOD",
+        requires = "emit",
+        default_value = "tustin"
+    )]
+    discretise: DiscretiseArg,
     /// Also run s2c-verify's verification report of the design (stability, recomputed
     /// norms, H2, Monte Carlo transients; in the JSON as "verification", with infinite
     /// values as the string "inf").
@@ -168,6 +193,15 @@ impl From<DiscreteMethodArg> for DiscreteMethod {
             DiscreteMethodArg::Tustin => DiscreteMethod::Tustin,
         }
     }
+}
+
+/// `--discretise` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum DiscretiseArg {
+    /// Bilinear (Tustin), no prewarp.
+    Tustin,
+    /// Zero-order hold.
+    Zoh,
 }
 
 /// `--kkt-solver` values ([`KktSolver`] is `#[non_exhaustive]`, so clap gets its own).
@@ -299,7 +333,25 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         };
         o.solver = opts.settings.solver.clone();
         o.validate()?;
-        return crate::controller::synth(&plant, &o, a.settling_time, a.json);
+        let emit = match (&a.emit, &a.out) {
+            (Some(lang), Some(dir)) => Some(crate::controller::Emit {
+                language: lang
+                    .parse::<s2c::codegen::Language>()
+                    .map_err(|e| CliError::Usage(format!("--emit: {e}")))?,
+                dir: dir.clone(),
+                sample_time: a.sample_time,
+                method: match a.discretise {
+                    DiscretiseArg::Tustin => {
+                        s2c::design::output_feedback::ControllerDiscretisation::Tustin
+                    }
+                    DiscretiseArg::Zoh => {
+                        s2c::design::output_feedback::ControllerDiscretisation::Zoh
+                    }
+                },
+            }),
+            _ => None,
+        };
+        return crate::controller::synth(&plant, &o, a.settling_time, a.json, emit.as_ref());
     }
     let is_discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
     let synthesis = hinf_state_feedback(&plant, &opts)?;

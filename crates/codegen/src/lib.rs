@@ -16,6 +16,10 @@
 //! says exactly what docs/method.md §3 allows: the image is LMI-certified, while the discrete
 //! loop's spectral radius and H∞ norm are verified, not certified.
 //!
+//! A dynamic output-feedback controller (docs/method.md §5c) is emitted in discrete time,
+//! `x_k[k+1] = A_d x_k[k] + B_d y[k]`, `u[k] = C_d x_k[k] + D_d y[k]`, by
+//! [`emit_dynamic`] ([`dynamic`]).
+//!
 //! The crate depends on nothing numeric; the caller converts its design report into a
 //! [`ControllerArtifact`]. Nothing here reads a clock, so output is reproducible.
 //!
@@ -47,6 +51,7 @@
 
 pub mod artifact;
 pub mod doc;
+pub mod dynamic;
 pub mod emit;
 pub mod error;
 pub mod hash;
@@ -57,6 +62,7 @@ pub use doc::{
     certificate_text, DISCRETE_STATEMENT, DISCRETE_STATEMENT_NATIVE,
     DISCRETE_STATEMENT_UNCERTIFIED, NOT_CERTIFIED_BANNER,
 };
+pub use dynamic::{emit_dynamic, Discretisation, DynamicCertificate, DynamicControllerArtifact};
 pub use emit::{emit, write_files, GeneratedFile, Language};
 pub use error::CodegenError;
 pub use hash::{plant_hash, sha256};

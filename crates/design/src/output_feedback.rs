@@ -208,3 +208,97 @@ pub fn verify_output_feedback(
         monte_carlo: mc,
     })
 }
+
+/// How a continuous controller is turned into the discrete one that is emitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerDiscretisation {
+    /// Bilinear (Tustin), no prewarp.
+    Tustin,
+    /// Zero-order hold.
+    Zoh,
+}
+
+/// The code-generation artifact of a verified output-feedback design
+/// ([`s2c_codegen::emit_dynamic`]), dated `date`.
+///
+/// A continuous plant's controller is discretised at `sample_time` by `method` (the
+/// certificate in the comments is then the continuous loop's); a discrete plant's
+/// controller is emitted as it is, at the plant's own sample time (`sample_time`, if
+/// given, must equal it).
+///
+/// ```
+/// let nn2 = s2c_lti::compleib::plant("NN2").unwrap();
+/// let d = s2c_lmi::hinf_output_feedback(&nn2, &Default::default()).unwrap().into_design().unwrap();
+/// let r = s2c_design::verify_output_feedback(&nn2, &d, &Default::default()).unwrap();
+/// use s2c_design::output_feedback::{dynamic_artifact, ControllerDiscretisation};
+/// let a = dynamic_artifact(&nn2, &r, Some(0.01), ControllerDiscretisation::Tustin, "2026-12-21")?;
+/// assert_eq!(a.ts, 0.01);
+/// let files = s2c_codegen::emit_dynamic(&a, s2c_codegen::Language::Rust)?;
+/// assert!(files[0].contents.contains("pub fn step"));
+/// # Ok::<(), s2c_design::DesignError>(())
+/// ```
+pub fn dynamic_artifact(
+    plant: &Plant,
+    report: &OutputFeedbackReport,
+    sample_time: Option<f64>,
+    method: ControllerDiscretisation,
+    date: &str,
+) -> Result<s2c_codegen::DynamicControllerArtifact> {
+    use s2c_codegen::Discretisation;
+    let k = report.controller.to_state_space()?;
+    let fastest = k.poles()?.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let (dk, ts, how) = match (plant.time(), sample_time) {
+        (s2c_lti::TimeDomain::Discrete { ts }, given) => {
+            if let Some(t) = given {
+                if (t - ts).abs() > 1e-12 * ts {
+                    return Err(crate::error::DesignError::InvalidOption {
+                        field: "sample_time",
+                        value: format!("{t} (the plant is discrete with T = {ts} s)"),
+                        reason: "a discrete plant's controller runs at the plant's own sample time",
+                    });
+                }
+            }
+            (k, ts, Discretisation::Native)
+        }
+        (s2c_lti::TimeDomain::Continuous, None) => {
+            return Err(crate::error::DesignError::InvalidOption {
+                field: "sample_time",
+                value: "none".into(),
+                reason:
+                    "a continuous controller needs a sample time to be emitted in discrete time",
+            })
+        }
+        (s2c_lti::TimeDomain::Continuous, Some(t)) => {
+            let (m, how) = match method {
+                ControllerDiscretisation::Tustin => (
+                    s2c_lti::Method::Tustin { prewarp: None },
+                    Discretisation::Tustin,
+                ),
+                ControllerDiscretisation::Zoh => (s2c_lti::Method::Zoh, Discretisation::Zoh),
+            };
+            (k.c2d(m, t)?, t, how)
+        }
+    };
+    let a = s2c_codegen::DynamicControllerArtifact {
+        plant_name: plant.name().to_string(),
+        plant_hash: s2c_codegen::plant_hash(plant.to_json_string().as_bytes()),
+        a: rows(dk.a()),
+        b: rows(dk.b()),
+        c: rows(dk.c()),
+        d: rows(dk.d()),
+        ts,
+        discretisation: how,
+        fastest_pole: (how != Discretisation::Native).then_some(fastest),
+        certificate: s2c_codegen::DynamicCertificate {
+            gamma_a: report.gamma_a,
+            hinf_recomputed: report.hinf_tzw,
+            certified: report.certified,
+            decay_rate: report.decay_rate,
+        },
+        generator: format!("s2c {}", env!("CARGO_PKG_VERSION")),
+        date: date.to_string(),
+    };
+    a.validate()?;
+    Ok(a)
+}

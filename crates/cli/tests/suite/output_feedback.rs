@@ -120,3 +120,40 @@ fn an_infeasible_bound_gives_exit_1_and_a_null_controller() {
     let j = crate::common::json_object(&o);
     assert!(j["controller"].is_null());
 }
+
+#[test]
+fn emit_writes_a_discrete_controller_and_refuses_a_missing_sample_time() {
+    let dir = temp_dir("emit");
+    let out = dir.join("code");
+    let o = s2c(&[
+        "synth",
+        "--compleib",
+        "NN2",
+        "--output-feedback",
+        "--emit",
+        "c",
+        "--out",
+        out.to_str().unwrap(),
+        "--sample-time",
+        "0.01",
+        "--discretise",
+        "zoh",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let c = std::fs::read_to_string(out.join("nn2_dynamic_controller.c")).unwrap();
+    assert!(c.contains("zero-order hold at T = 0.01 s"), "{c}");
+    assert!(out.join("nn2_dynamic_controller.h").exists());
+    // A continuous plant without --sample-time: refused before the synthesis, exit 2.
+    let o = s2c(&[
+        "synth",
+        "--compleib",
+        "NN2",
+        "--output-feedback",
+        "--emit",
+        "rust",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--sample-time"), "{}", stderr(&o));
+}

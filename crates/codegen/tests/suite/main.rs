@@ -4,4 +4,5 @@
 mod artifact;
 mod common;
 mod compile;
+mod dynamic;
 mod serde_roundtrip;

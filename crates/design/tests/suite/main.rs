@@ -6,5 +6,6 @@ mod certified_requirements;
 mod codegen;
 mod designer;
 mod html_report;
+mod output_feedback;
 mod overshoot_bound;
 mod serde_roundtrip;
