@@ -44,6 +44,10 @@ pub struct SuiteArgs {
     /// Write the results page (docs/results.md).
     #[arg(long, value_name = "OUT.md")]
     markdown: Option<PathBuf>,
+    /// Leave out the dynamic output-feedback designs of every problem (docs/method.md
+    /// §5c), which are run by default.
+    #[arg(long)]
+    no_output_feedback: bool,
 }
 
 /// A comma-separated list, trimmed, without empty or repeated items (first wins).
@@ -99,6 +103,7 @@ pub fn run(args: SuiteArgs) -> Result<(), CliError> {
         readings,
         methods,
         options: Default::default(),
+        output_feedback: !args.no_output_feedback,
     };
     let n_jobs = jobs(&spec).len();
     if n_jobs == 0 {

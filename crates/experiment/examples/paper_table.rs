@@ -25,6 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         readings: vec![TimeReading::AsStated, TimeReading::Paper],
         methods: ExperimentMethod::ALL.to_vec(),
         options: Default::default(),
+        output_feedback: true,
     };
     let results = run_suite(&spec, &|r| {
         eprintln!(

@@ -1126,6 +1126,9 @@ pub struct SuiteSpec {
     pub methods: Vec<ExperimentMethod>,
     /// Shared settings.
     pub options: ExperimentOptions,
+    /// Also design every problem by dynamic output feedback
+    /// ([`SuiteResults::output_feedback`]).
+    pub output_feedback: bool,
 }
 
 /// Every result of a suite, in a fixed order (reading, problem, method).
@@ -1145,6 +1148,9 @@ pub struct SuiteResults {
     pub convergence_iterations: u32,
     /// The discrete plants designed natively and through Tustin (docs/method.md §5b).
     pub native_discrete: Vec<NativeDiscreteRow>,
+    /// The problems designed by dynamic output feedback (docs/method.md §5c), when
+    /// [`SuiteSpec::output_feedback`] asks for them.
+    pub output_feedback: Vec<OutputFeedbackRow>,
 }
 
 /// The five medians of one method (docs/experiment.md "Metrics").
@@ -1343,6 +1349,173 @@ fn native_discrete_table(s: &mut String, rows: &[NativeDiscreteRow]) {
     }
 }
 
+/// One bundled problem designed by dynamic output feedback (docs/method.md §5c) beside
+/// the static state-feedback optimum and the run's PID loop (as-stated reading, no
+/// decay region, γ minimised).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputFeedbackRow {
+    /// COMPleib name.
+    pub problem: String,
+    /// The output-feedback synthesis's least γ (first solve).
+    #[serde(with = "s2c_json::float_opt")]
+    pub gamma_solver: Option<f64>,
+    /// The certified level γ_a of the closed loop.
+    #[serde(with = "s2c_json::float_opt")]
+    pub gamma_a: Option<f64>,
+    /// The recomputed closed-loop ‖T_zw‖∞.
+    #[serde(with = "s2c_json::float_opt")]
+    pub hinf: Option<f64>,
+    /// Stable ∧ γ_a ∧ ‖T_zw‖∞ ≤ γ_a (1 + 1e-6).
+    pub certified: bool,
+    /// cond(I − X Y) of the reconstruction.
+    #[serde(with = "s2c_json::float_opt")]
+    pub coupling_condition: Option<f64>,
+    /// The static state-feedback BRL's certified γ_c (no decay region), with the paper's
+    /// `X ⪰ 0.1 I`.
+    #[serde(with = "s2c_json::float_opt")]
+    pub state_feedback_gamma: Option<f64>,
+    /// The same with `X ⪰ 1e-6 I`: the paper's bound on X is binding on some problems
+    /// (AC15: 18.02 against 14.86), and only this one is the static optimum that dynamic
+    /// output feedback cannot beat when D21 = 0.
+    #[serde(with = "s2c_json::float_opt")]
+    pub state_feedback_gamma_free: Option<f64>,
+    /// The run's PID loop ‖T_zw‖∞ (when PID was among the methods).
+    #[serde(with = "s2c_json::float_opt")]
+    pub pid_hinf: Option<f64>,
+    /// D21 ≠ 0: the controller sees w through y.
+    pub d21_nonzero: bool,
+    /// Wall time of the synthesis and its verification, s.
+    pub seconds: f64,
+}
+
+/// The [`OutputFeedbackRow`]s of a spec's problems (as-stated plants), in problem order;
+/// `results` supplies the PID norms.
+///
+/// # Errors
+/// [`ExperimentError`] for bad data; a failed synthesis is part of the row.
+pub fn output_feedback_rows(
+    spec: &SuiteSpec,
+    results: &[MethodResult],
+) -> Result<Vec<OutputFeedbackRow>> {
+    let rows: Vec<Result<OutputFeedbackRow>> = spec
+        .problems
+        .par_iter()
+        .map(|problem| {
+            let plant = experiment_plant(problem, TimeReading::AsStated)?;
+            let t = Instant::now();
+            let of = s2c_lmi::hinf_output_feedback(&plant, &Default::default())?;
+            let report = match of.design() {
+                Some(d) => Some(s2c_design::verify_output_feedback(
+                    &plant,
+                    d,
+                    &VerifyOptions {
+                        hinf: spec.options.hinf,
+                        monte_carlo: spec.options.monte_carlo,
+                        settling_requirement: None,
+                    },
+                )?),
+                None => None,
+            };
+            let seconds = t.elapsed().as_secs_f64();
+            let sf_at = |x_min: f64| -> Result<Option<f64>> {
+                let o = HinfOptions::from(HinfConstraints {
+                    x_min_eig: x_min,
+                    ..HinfConstraints::default()
+                });
+                Ok(match hinf_state_feedback(&plant, &o)? {
+                    Synthesis::Design(d) => s2c_lmi::check_certificate(&d)?.gamma_certified,
+                    Synthesis::NoDesign(_) => None,
+                })
+            };
+            let sf = sf_at(0.1)?;
+            let sf_free = sf_at(1e-6)?;
+            let pid_hinf = results
+                .iter()
+                .find(|r| {
+                    r.problem == *problem
+                        && r.reading == TimeReading::AsStated
+                        && r.method == ExperimentMethod::Pid
+                        && r.success
+                })
+                .map(|r| r.hinf_tzw);
+            let d21 = plant.d21();
+            Ok(OutputFeedbackRow {
+                problem: problem.clone(),
+                gamma_solver: of.design().map(|d| d.gamma_solver),
+                gamma_a: report.as_ref().and_then(|r| r.gamma_a),
+                hinf: report.as_ref().map(|r| r.hinf_tzw),
+                certified: report.as_ref().is_some_and(|r| r.certified),
+                coupling_condition: of.design().map(|d| d.coupling_condition),
+                state_feedback_gamma: sf,
+                state_feedback_gamma_free: sf_free,
+                pid_hinf,
+                d21_nonzero: (0..d21.nrows()).any(|i| (0..d21.ncols()).any(|j| d21[(i, j)] != 0.0)),
+                seconds,
+            })
+        })
+        .collect();
+    rows.into_iter().collect()
+}
+
+/// Why the output-feedback γ sits where it does against the state-feedback optimum.
+fn output_feedback_reading(r: &OutputFeedbackRow) -> String {
+    let Some(of) = r.gamma_a.or(r.hinf) else {
+        return "no certified output-feedback design".into();
+    };
+    let Some(sf) = r.state_feedback_gamma_free.or(r.state_feedback_gamma) else {
+        return "no state-feedback design to compare".into();
+    };
+    let paper_binding = r
+        .state_feedback_gamma
+        .is_some_and(|g| g > sf * (1.0 + 1e-3));
+    let binding = if paper_binding {
+        format!(
+            "; the paper's X ⪰ 0.1 I is binding in the static LMI (γ_c {} there)",
+            opt4(r.state_feedback_gamma)
+        )
+    } else {
+        String::new()
+    };
+    if of < sf * (1.0 - 1e-3) {
+        if r.d21_nonzero {
+            format!("below state feedback: D21 ≠ 0, so y carries w and the controller acts on it{binding}")
+        } else {
+            format!("below state feedback with D21 = 0, which exact arithmetic rules out: the static LMI stopped short of its optimum{binding}")
+        }
+    } else if of <= sf * (1.0 + 1e-3) {
+        format!("equal to the static optimum (X ⪰ 1e-6 I): y measures what it needs{binding}")
+    } else {
+        format!("above state feedback: y measures less than the state{binding}")
+    }
+}
+
+fn output_feedback_table(s: &mut String, rows: &[OutputFeedbackRow]) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        s,
+        "| problem | output feedback γ* | γ_a (certified) | ‖T_zw‖∞ | certified | cond(I − XY) | state feedback γ_c (X ⪰ 0.1 I) | (X ⪰ 1e-6 I) | PID ‖T_zw‖∞ | s | reading |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {} |",
+            r.problem,
+            opt4(r.gamma_solver),
+            opt4(r.gamma_a),
+            opt4(r.hinf),
+            if r.certified { "yes" } else { "no" },
+            r.coupling_condition
+                .map_or_else(|| "—".into(), |c| format!("{c:.1e}")),
+            opt4(r.state_feedback_gamma),
+            opt4(r.state_feedback_gamma_free),
+            opt4(r.pid_hinf),
+            r.seconds,
+            output_feedback_reading(r)
+        );
+    }
+}
+
 /// The jobs of a spec, in output order.
 pub fn jobs(spec: &SuiteSpec) -> Vec<(TimeReading, String, ExperimentMethod)> {
     let mut out = Vec::new();
@@ -1384,7 +1557,13 @@ pub fn run_suite(
     let summaries = summarise(&results, &PAPER_PROBLEMS);
     let hf2d_summaries = summarise(&results, &HF2D_PROBLEMS);
     let native_discrete = native_discrete_rows(spec)?;
+    let output_feedback = if spec.output_feedback {
+        output_feedback_rows(spec, &results)?
+    } else {
+        Vec::new()
+    };
     Ok(SuiteResults {
+        output_feedback,
         results,
         summaries,
         hf2d_summaries,
@@ -1789,6 +1968,26 @@ pub fn results_markdown(res: &SuiteResults, machine: &str) -> String {
             res.convergence_iterations
         );
         native_discrete_table(&mut s, &res.native_discrete);
+    }
+    if !res.output_feedback.is_empty() {
+        let _ = writeln!(s, "\n## Dynamic output feedback (docs/method.md §5c)\n");
+        let _ = writeln!(
+            s,
+            "Every problem of the run as COMPleib states it, designed by full-order dynamic output feedback from the measured y \
+             (the Scherer–Gahinet–Chilali LMI, γ minimised, no decay region), beside the static state-feedback BRL optimum (which \
+             measures the whole state) and the run's PID loop (SISO y₁ → u₁, the paper's only output-feedback baseline). γ_a is \
+             the certified level of the reconstructed closed loop of order 2 n_x (its Lyapunov matrix re-checked by Cholesky); \
+             ‖T_zw‖∞ is recomputed by the Hamiltonian method; certified means stable, γ_a found and ‖T_zw‖∞ ≤ γ_a (1 + 1e-6). \
+             Neither comparison is a bound: output feedback can beat state feedback where D21 ≠ 0 (y then carries w), never \
+             where D21 = 0 (Khargonekar, Petersen & Zhou, IEEE TAC 33(8), 1988: dynamic state feedback does no better than \
+             static). The static BRL is shown twice, with the paper's X ⪰ 0.1 I and with X ⪰ 1e-6 I, because the paper's bound \
+             on X is binding on several problems: AC15's 18.02 (the figure an LMI peer's output-feedback 14.87 was compared with) \
+             is 14.86 without it.\n\n\
+             Riccati-based synthesis (python-control 0.10.2's hinfsyn, SLICOT SB10AD; shared/reference/output_feedback.json, \
+             40 s per plant) returned a controller on AC4 only (γ = 0.55729) and did not return on the other continuous problems; \
+             every problem it did not solve that has a \"yes\" below is one s2c certifies where SB10AD gave nothing.\n"
+        );
+        output_feedback_table(&mut s, &res.output_feedback);
     }
     s
 }

@@ -42,6 +42,7 @@ fn a_three_problem_suite_is_identical_across_runs_and_thread_counts() {
         readings: vec![TimeReading::AsStated, TimeReading::Paper],
         methods: ExperimentMethod::ALL.to_vec(),
         options: ExperimentOptions::default(),
+        output_feedback: false,
     };
     let n_methods = spec.methods.len();
     let run = |threads: usize| {
@@ -125,6 +126,7 @@ fn s2c_full_stabilises_all_fourteen_and_its_certificates_hold() {
         readings: vec![TimeReading::AsStated],
         methods: vec![ExperimentMethod::S2cFull],
         options: ExperimentOptions::default(),
+        output_feedback: false,
     };
     let res = run_suite(&spec, &|_| {}).unwrap();
     assert_eq!(res.results.len(), 14);
@@ -180,6 +182,7 @@ fn s2c_full_stabilises_all_fourteen_and_its_certificates_hold() {
             readings: vec![TimeReading::Paper],
             methods: vec![ExperimentMethod::S2cFull],
             options: ExperimentOptions::default(),
+            output_feedback: false,
         },
         &|_| {},
     )
