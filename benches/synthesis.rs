@@ -8,6 +8,10 @@
 //! with nx (see docs/benchmarks.md). `native_discrete`: the discrete bounded-real LMI
 //! (docs/method.md §5b) on DIS5 (with its α_req disk) and on the random plants read as
 //! discrete (T = 0.1 s, A scaled to spectral radius 1.2) with nx = 4, 8, 16.
+//! `output_feedback`: full-order dynamic output-feedback synthesis (docs/method.md §5c:
+//! both scalings, re-centring, the central solve and its closed-loop check, as
+//! `hinf_output_feedback` runs them) on NN1, AC15 and the random plants (ny = 1) with
+//! nx = 4, 8, 16.
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -111,5 +115,30 @@ fn bench_random(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_compleib, bench_random, bench_native_discrete);
+fn bench_output_feedback(c: &mut Criterion) {
+    let mut g = c.benchmark_group("output_feedback");
+    g.sample_size(10);
+    let opts = s2c::lmi::OutputFeedbackOptions::default();
+    let mut plants: Vec<(String, Plant)> = ["NN1", "AC15"]
+        .iter()
+        .map(|n| (n.to_string(), compleib::plant(n).unwrap()))
+        .collect();
+    for nx in [4, 8, 16] {
+        plants.push((format!("random{nx}"), random_plant(nx, 7)));
+    }
+    for (name, plant) in &plants {
+        g.bench_with_input(BenchmarkId::from_parameter(name), plant, |bch, p| {
+            bch.iter(|| s2c::lmi::hinf_output_feedback(black_box(p), black_box(&opts)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_compleib,
+    bench_random,
+    bench_native_discrete,
+    bench_output_feedback
+);
 criterion_main!(benches);
