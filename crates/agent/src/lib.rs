@@ -81,6 +81,7 @@ pub mod llm;
 pub mod replay;
 pub mod rules;
 pub mod spec;
+pub mod structure;
 pub mod traits;
 pub mod types;
 

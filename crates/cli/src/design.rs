@@ -76,6 +76,27 @@ pub struct DesignArgs {
     /// Print the whole DesignReport as JSON.
     #[arg(long)]
     json: bool,
+    /// The controller structure: state-feedback (u = K x), output-feedback (a dynamic
+    /// controller from the measured y, docs/method.md §5c), or auto: output feedback when
+    /// the requirement text asks for it ("only the outputs are measured", "output
+    /// feedback", ...), else state feedback. The output says which and why.
+    #[arg(long, value_enum, value_name = "KIND", default_value = "auto")]
+    controller: ControllerArg,
+    /// With output feedback and --emit for a continuous plant: the sample time (s) at
+    /// which the controller is discretised (Tustin).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    sample_time: Option<f64>,
+}
+
+/// `--controller` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ControllerArg {
+    /// From the requirement text.
+    Auto,
+    /// u = K x.
+    StateFeedback,
+    /// A dynamic controller from y.
+    OutputFeedback,
 }
 
 pub fn run(args: DesignArgs) -> Result<(), CliError> {
@@ -96,6 +117,19 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     };
     let interpreter = s2c::agent::interpreter_from_spec(&args.llm)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
+    let request = s2c::agent::structure::controller_request(&args.spec);
+    let (output_feedback, why) = match (args.controller, &request) {
+        (ControllerArg::OutputFeedback, _) => (true, "--controller output-feedback".to_string()),
+        (ControllerArg::StateFeedback, _) => (false, "--controller state-feedback".to_string()),
+        (ControllerArg::Auto, Some(r)) => (
+            r.kind == s2c::agent::structure::ControllerKind::OutputFeedback,
+            format!("the requirement text says {:?}", r.quote),
+        ),
+        (ControllerArg::Auto, None) => (false, "the text names no structure".to_string()),
+    };
+    if output_feedback {
+        return run_output_feedback(&args, &plant, interpreter.as_ref(), language, &why);
+    }
     let llm = s2c::agent::advisor_from_spec(&args.llm)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
     let synthesis = s2c::lmi::SynthesisSettings {
@@ -165,6 +199,128 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.to_string())),
         _ => Err(CliError::DesignFailed(report.outcome_reason.to_string())),
     }
+}
+
+/// `s2c design` with a dynamic output-feedback controller (docs/method.md §5c).
+fn run_output_feedback(
+    args: &DesignArgs,
+    plant: &s2c::lti::Plant,
+    interpreter: &dyn s2c::agent::SpecInterpreter,
+    language: Option<s2c::codegen::Language>,
+    why: &str,
+) -> Result<(), CliError> {
+    if args.report.is_some() || args.plots.is_some() {
+        return Err(CliError::Usage(
+            "--report and --plots are not available for output feedback yet; use --json".into(),
+        ));
+    }
+    if language.is_some() && plant.time().is_continuous() && args.sample_time.is_none() {
+        return Err(CliError::Usage(
+            "--emit with output feedback on a continuous plant needs --sample-time T".into(),
+        ));
+    }
+    if plant.dims().ny == 0 {
+        return Err(CliError::Usage(format!(
+            "plant {} has no measured outputs (ny = 0): output feedback needs y",
+            plant.name()
+        )));
+    }
+    output::stderr_line(&format!("controller: dynamic output feedback ({why})"));
+    let summary = s2c::design::designer::plant_summary(plant).map_err(CliError::Design)?;
+    let reading = interpreter
+        .interpret(&args.spec, &summary)
+        .map_err(|e| CliError::Design(e.into()))?;
+    let r = s2c::design::output_feedback::design_output_feedback(
+        plant,
+        &reading.requirements,
+        why,
+        &Default::default(),
+    )
+    .map_err(CliError::Design)?;
+    if let (Some(lang), Some(dir), Some(rep)) = (language, &args.out, &r.report) {
+        let artifact = s2c::design::output_feedback::dynamic_artifact(
+            plant,
+            rep,
+            args.sample_time,
+            s2c::design::output_feedback::ControllerDiscretisation::Tustin,
+            &today(),
+        )
+        .map_err(CliError::Design)?;
+        let files =
+            s2c::codegen::emit_dynamic(&artifact, lang).map_err(|e| CliError::Design(e.into()))?;
+        s2c::codegen::write_files(&files, dir).map_err(|e| CliError::Design(e.into()))?;
+        for f in &files {
+            output::stderr_line(&format!("wrote {}", dir.join(&f.name).display()));
+        }
+    }
+    if args.json {
+        output::json(&r)?;
+    } else {
+        output::stdout(&output_feedback_summary(&r))?;
+    }
+    match r.outcome.as_str() {
+        "met" => Ok(()),
+        "best_effort" => Err(CliError::BestEffort(
+            "no output-feedback design met every requirement; delivering the best".into(),
+        )),
+        _ => Err(CliError::DesignFailed(
+            "no output-feedback synthesis produced a design".into(),
+        )),
+    }
+}
+
+fn output_feedback_summary(r: &s2c::design::output_feedback::OutputFeedbackDesignReport) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "plant {}: dynamic output feedback ({}), outcome {} ({} synthesis attempt(s))",
+        r.plant,
+        r.controller_reason,
+        r.outcome,
+        r.attempts.len()
+    );
+    for a in &r.attempts {
+        let _ = writeln!(
+            s,
+            "  attempt: α {} → γ_a {} ‖T_zw‖∞ {} ({} violation(s))",
+            a.decay_rate
+                .map_or_else(|| "—".into(), |v| format!("{v:.4}")),
+            a.gamma_a
+                .map_or_else(|| "none".into(), |v| format!("{v:.6}")),
+            if a.hinf_tzw.is_finite() {
+                format!("{:.6}", a.hinf_tzw)
+            } else {
+                "inf".into()
+            },
+            a.violations
+        );
+    }
+    for j in &r.requirements_met {
+        let _ = writeln!(
+            s,
+            "  {:<16} target {:<10} slack {:<8} measured {:<12.4} certified {:<12} {}",
+            j.requirement.name(),
+            short(j.target),
+            short(j.slack),
+            j.measured,
+            j.certified_bound
+                .map_or_else(|| "—".into(), |b| format!("{b:.4}")),
+            j.verdict
+        );
+    }
+    if let Some(rep) = &r.report {
+        let _ = writeln!(
+            s,
+            "  controller of order {}: γ_a {}, ‖T_zw‖∞ {:.6}, certified: {}",
+            rep.controller.a_k.len(),
+            rep.gamma_a
+                .map_or_else(|| "none".into(), |v| format!("{v:.6}")),
+            rep.hinf_tzw,
+            if rep.certified { "yes" } else { "no" }
+        );
+    }
+    s
 }
 
 /// Whether the report path asks for HTML (`.html`, `.htm`, any case).

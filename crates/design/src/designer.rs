@@ -745,7 +745,7 @@ pub fn constraints_of(t: &DesignTargets) -> HinfConstraints {
     }
 }
 
-fn status_of(s: SolveStatus) -> SynthesisStatus {
+pub(crate) fn status_of(s: SolveStatus) -> SynthesisStatus {
     match s {
         SolveStatus::Optimal => SynthesisStatus::Optimal,
         SolveStatus::AlmostOptimal => SynthesisStatus::Inaccurate,

@@ -302,3 +302,215 @@ pub fn dynamic_artifact(
     a.validate()?;
     Ok(a)
 }
+
+/// One output-feedback synthesis of [`design_output_feedback`] and how it fared.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutputFeedbackAttempt {
+    /// The decay rate α of the LMI region (a design target, never the requirement).
+    #[serde(with = "s2c_json::float_opt")]
+    pub decay_rate: Option<f64>,
+    /// γ_a of the closed loop (`None`: no certificate, or no design).
+    #[serde(with = "s2c_json::float_opt")]
+    pub gamma_a: Option<f64>,
+    /// The recomputed ‖T_zw‖∞ (∞ without a design).
+    #[serde(with = "s2c_json::float")]
+    pub hinf_tzw: f64,
+    /// Requirements not met.
+    pub violations: usize,
+}
+
+/// What [`design_output_feedback`] delivers: the requirements judged on the delivered
+/// controller, with how each is met.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct OutputFeedbackDesignReport {
+    /// The JSON schema version.
+    pub schema_version: u32,
+    /// The plant's name.
+    pub plant: String,
+    /// `"output_feedback"`.
+    pub controller_kind: String,
+    /// Why output feedback was used (the caller's words: a flag, or the SpecInt quote).
+    pub controller_reason: String,
+    /// The user's requirements, as read.
+    pub requirements: s2c_adapt::Requirements,
+    /// `met`, `best_effort` or `failed`.
+    pub outcome: String,
+    /// Every synthesis tried, in order.
+    pub attempts: Vec<OutputFeedbackAttempt>,
+    /// The index of the delivered attempt.
+    pub chosen: Option<usize>,
+    /// Each requirement judged on the delivered controller.
+    pub requirements_met: Vec<s2c_adapt::Judgement>,
+    /// The certified bounds of the delivered closed loop.
+    pub bounds: s2c_adapt::CertifiedBounds,
+    /// The delivered design's verification.
+    pub report: Option<OutputFeedbackReport>,
+}
+
+/// Designs a dynamic output-feedback controller for `requirements` (docs/method.md §5c,
+/// §5a): the decay region α is set from the settling and decay requirements
+/// (α_need = max(3.9 / T_s, α_req)) and tried at α_need × {1.1, 1, 1.25, 1.5}, γ
+/// minimised each time; each controller is verified on its closed loop and its
+/// requirements judged, H∞ certified by γ_a and decay, overshoot and settling by the
+/// fixed loop's Lyapunov decay certificate and state envelope (with the controller
+/// starting at rest, ‖x(t)‖ ≤ ‖(x, x_k)(t)‖ ≤ √κ e^(−αt) ‖x(0)‖, so the loop's envelope
+/// bounds the plant's state). The attempt with the fewest violations (then the smallest
+/// total excess) is delivered. Only the LMI's α moves; the requirements never change.
+///
+/// ```
+/// use s2c_adapt::Requirements;
+/// let nn2 = s2c_lti::compleib::plant("NN2").unwrap();
+/// let req: Requirements = serde_json::from_str(r#"{"h_infinity_norm": {"target": 2.5}}"#).unwrap();
+/// let r = s2c_design::output_feedback::design_output_feedback(&nn2, &req, "requested", &Default::default())?;
+/// assert_eq!(r.outcome, "met");
+/// # Ok::<(), s2c_design::DesignError>(())
+/// ```
+pub fn design_output_feedback(
+    plant: &Plant,
+    requirements: &s2c_adapt::Requirements,
+    reason: &str,
+    opts: &VerifyOptions,
+) -> Result<OutputFeedbackDesignReport> {
+    use s2c_adapt::{judge, CertifiedBounds, RequirementKind};
+    let need = requirements
+        .iter()
+        .filter_map(|q| match q.kind() {
+            RequirementKind::SettlingTime => {
+                Some(s2c_lmi::synthesis::SETTLING_TIME_FACTOR / q.target())
+            }
+            RequirementKind::DecayRate => Some(q.target()),
+            _ => None,
+        })
+        .fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.max(b))));
+    let alphas: Vec<Option<f64>> = match need {
+        Some(a) => [1.1, 1.0, 1.25, 1.5].iter().map(|f| Some(a * f)).collect(),
+        None => vec![None],
+    };
+    let settling = requirements
+        .iter()
+        .find(|q| q.kind() == RequirementKind::SettlingTime)
+        .map(|q| q.target());
+    let vo = VerifyOptions {
+        settling_requirement: settling.or(opts.settling_requirement),
+        ..*opts
+    };
+    let analysis = AnalysisOptions::default();
+    let mut attempts = Vec::new();
+    let mut best: Option<(usize, f64, usize)> = None;
+    type Delivered = (
+        usize,
+        OutputFeedbackReport,
+        CertifiedBounds,
+        Vec<s2c_adapt::Judgement>,
+    );
+    let mut delivered: Vec<Delivered> = Vec::new();
+    for alpha in alphas {
+        let o = s2c_lmi::OutputFeedbackOptions {
+            decay_rate: alpha,
+            ..Default::default()
+        };
+        let out = s2c_lmi::hinf_output_feedback(plant, &o)?;
+        let Some(d) = out.design() else {
+            attempts.push(OutputFeedbackAttempt {
+                decay_rate: alpha,
+                gamma_a: None,
+                hinf_tzw: f64::INFINITY,
+                violations: requirements.iter().count(),
+            });
+            continue;
+        };
+        let r = verify_output_feedback(plant, d, &vo)?;
+        let cl = plant.output_feedback_loop(&d.controller)?;
+        let mut m = crate::designer::loop_measurements(
+            r.stable,
+            -r.decay_rate,
+            r.hinf_tzw,
+            hinf_norm(
+                &s2c_lti::StateSpace::new(
+                    cl.a().to_owned(),
+                    cl.b().to_owned(),
+                    faer::Mat::from_fn(plant.dims().nz, cl.nx(), |i, j| {
+                        if j < plant.dims().nx {
+                            plant.c1()[(i, j)]
+                        } else {
+                            0.0
+                        }
+                    }),
+                    faer::Mat::zeros(plant.dims().nz, plant.dims().nw),
+                    cl.time(),
+                )?,
+                &opts.hinf,
+            )?
+            .value,
+            &r.monte_carlo,
+        );
+        m.synthesis = crate::designer::status_of(d.solve.status);
+        m.gamma = r.gamma_a.unwrap_or(r.gamma);
+        let bounds = if r.certified {
+            let (a, time) = (cl.a(), cl.time());
+            let rate = r.decay_rate.max(0.0);
+            let decay = s2c_lmi::decay_certificate(a, time, 0.999 * rate, &analysis)?;
+            let overshoot = s2c_lmi::min_envelope(a, time, 0.0, &analysis)?;
+            let settle = s2c_lmi::settling_envelope(a, time, &analysis)?;
+            CertifiedBounds {
+                hinf: r.gamma_a,
+                decay_rate: (decay.certified && rate > 0.0).then_some(decay.alpha),
+                overshoot: overshoot.overshoot_bound(),
+                settling_time: settle.settling_bound(Some(r.monte_carlo.dt)),
+            }
+        } else {
+            CertifiedBounds::default()
+        };
+        let j = judge(requirements, &m, &bounds);
+        let violations = j.iter().filter(|j| !j.met()).count();
+        let excess: f64 = requirements
+            .iter()
+            .map(|q| q.excess(m.value_of(q.kind())).max(0.0))
+            .sum();
+        attempts.push(OutputFeedbackAttempt {
+            decay_rate: alpha,
+            gamma_a: r.gamma_a,
+            hinf_tzw: r.hinf_tzw,
+            violations,
+        });
+        let idx = attempts.len() - 1;
+        if best.is_none_or(|(v, e, _)| (violations, excess) < (v, e)) {
+            best = Some((violations, excess, idx));
+        }
+        delivered.push((idx, r, bounds, j));
+        if violations == 0 {
+            break;
+        }
+    }
+    let (outcome, chosen, report, bounds, judged) = match best {
+        None => ("failed", None, None, CertifiedBounds::default(), Vec::new()),
+        Some((v, _, idx)) => {
+            let k = delivered
+                .iter()
+                .position(|d| d.0 == idx)
+                .expect("the best attempt produced a design");
+            let (_, r, b, j) = delivered.swap_remove(k);
+            (
+                if v == 0 { "met" } else { "best_effort" },
+                Some(idx),
+                Some(r),
+                b,
+                j,
+            )
+        }
+    };
+    Ok(OutputFeedbackDesignReport {
+        schema_version: s2c_json::SCHEMA_VERSION,
+        plant: plant.name().to_string(),
+        controller_kind: "output_feedback".into(),
+        controller_reason: reason.to_string(),
+        requirements: requirements.clone(),
+        outcome: outcome.into(),
+        attempts,
+        chosen,
+        requirements_met: judged,
+        bounds,
+        report,
+    })
+}

@@ -157,3 +157,79 @@ fn emit_writes_a_discrete_controller_and_refuses_a_missing_sample_time() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--sample-time"), "{}", stderr(&o));
 }
+
+/// `s2c design` reads "only the outputs are measured" as a request for output feedback,
+/// says so, and judges the requirements on the closed loop of plant and controller: the
+/// H∞ verdict is certified by γ_a, which must bound the loop's norm recomputed here.
+#[test]
+fn design_reads_the_structure_from_the_text_and_judges_on_the_closed_loop() {
+    let o = s2c(&[
+        "design",
+        "--compleib",
+        "AC15",
+        "--spec",
+        "H-infinity norm below 16; only the outputs are measured",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("only the outputs are measured"),
+        "{}",
+        stderr(&o)
+    );
+    let j = crate::common::json_object(&o);
+    assert_eq!(j["controller_kind"], "output_feedback");
+    assert_eq!(j["outcome"], "met");
+    let judged = j["requirements_met"].as_array().unwrap();
+    assert_eq!(judged[0]["requirement"], "h_infinity_norm");
+    assert_eq!(judged[0]["verdict"], "met_certified");
+    let c = &j["report"]["controller"];
+    let k = StateSpace::new(
+        matrix(&c["A_k"]),
+        matrix(&c["B_k"]),
+        matrix(&c["C_k"]),
+        matrix(&c["D_k"]),
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    let cl = compleib::plant("AC15")
+        .unwrap()
+        .output_feedback_loop(&k)
+        .unwrap();
+    let h = hinf_norm(&cl, &HinfNormOptions::default()).unwrap().value;
+    let bound = f(&judged[0]["certified_bound"]);
+    assert!(
+        h <= bound * (1.0 + 1e-6) && bound <= 16.0 * 1.1,
+        "{h} vs {bound}"
+    );
+
+    // Without the phrase, the same text designs state feedback.
+    let o = s2c(&[
+        "design",
+        "--compleib",
+        "AC15",
+        "--spec",
+        "H-infinity norm below 25",
+        "--json",
+        "--max-iter",
+        "1",
+    ]);
+    let j = crate::common::json_object(&o);
+    assert!(
+        j.get("controller_kind").is_none(),
+        "state feedback has the DesignReport shape"
+    );
+    // A report file is not available for output feedback yet: refused before any solve.
+    let o = s2c(&[
+        "design",
+        "--compleib",
+        "AC15",
+        "--spec",
+        "H-infinity norm below 16",
+        "--controller",
+        "output-feedback",
+        "--report",
+        "/tmp/x.md",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
