@@ -26,8 +26,11 @@
 //!   `rad/s` or bare.
 //! - **Metrics**: "H-infinity norm", "H∞", "γ", "gamma", "disturbance rejection";
 //!   "settling time", "settle", "T_s"; "overshoot", "OS"; "decay rate", "α", "alpha", "convergence
-//!   rate", and pole locations ("poles left of −0.5", "Re λ < −0.5", read as a decay rate
-//!   of 0.5).
+//!   rate", and pole locations ("poles left of −0.5", "Re λ < −0.5", "real parts below
+//!   -0.5", read as a decay rate of 0.5; the minus may be `-` or `−`). A pole bound at or
+//!   right of the imaginary axis ("Re λ < 0.5") asks for no decay and a lower bound on the
+//!   real parts ("Re λ > −0.5", "poles right of −0.5") is no decay requirement: both are
+//!   refused, and the message states the bound on Re λ the text gives.
 //! - **Comparisons** are checked against the metric's direction: "settling time above
 //!   3 s" or "decay rate below 0.2" is refused, not flipped.
 //! - **Priorities**: "critical", "crucial", "mandatory" → critical; "high priority",
@@ -1076,6 +1079,8 @@ const COMPARATORS: &[(&[&str], Dir)] = &[
     (&["within"], Dir::Upper),
     (&["inside"], Dir::Upper),
     (&["left", "of"], Dir::Upper),
+    (&["right", "of"], Dir::Lower),
+    (&["more", "positive", "than"], Dir::Lower),
     (&["more", "negative", "than"], Dir::Upper),
     (&["limited", "to"], Dir::Upper),
     (&["capped", "at"], Dir::Upper),
@@ -1384,6 +1389,7 @@ fn read_target(
         None => None,
     };
     if negated {
+        check_pole_bound(l, it, lo, hi, bad)?;
         // A pole location: Re λ ≤ −x means a decay rate of at least x.
         lo = lo.abs();
         hi = hi.map(f64::abs);
@@ -1421,6 +1427,41 @@ fn read_target(
         }
     }
     Ok((lo, None))
+}
+
+/// A pole location bounds the real parts from above, at a negative number: "Re λ < −a",
+/// "poles left of −a" (a decay rate of at least a). A bound at or right of the imaginary
+/// axis ("Re λ < 0.5") does not ask for any decay, and a lower bound on the real parts
+/// ("Re λ > −0.5", "poles right of −0.5") is not a decay requirement at all: both are
+/// refused, saying which way the text bounds Re λ (before, both read as a decay rate of
+/// 0.5, and the refusal of the second called it a lower bound on the decay rate).
+fn check_pole_bound(
+    l: &[&Tok],
+    it: &NumItem,
+    lo: f64,
+    hi: Option<f64>,
+    bad: &dyn Fn(String) -> AgentError,
+) -> Result<(), AgentError> {
+    let shown = |v: f64| format_significant(v, 6).replace('-', "−");
+    if direction(l, 0, it.pos, it.end) == Some(Dir::Lower) {
+        return Err(bad(format!(
+            "the text asks for a lower bound on the real parts of the poles (Re λ > {v}, \
+             poles right of {v}), which allows slow and unstable poles and is not a decay \
+             requirement; s2c bounds the real parts from above: write Re λ < −a (poles left \
+             of −a) for a decay rate of at least a",
+            v = shown(lo)
+        )));
+    }
+    let worst = hi.map_or(lo, |h| h.max(lo));
+    if worst >= 0.0 {
+        return Err(bad(format!(
+            "Re λ < {} does not require the poles to be left of the imaginary axis, so it \
+             does not require a decay rate; write Re λ < −a (poles left of −a, a negative \
+             number) for a decay rate of at least a",
+            shown(worst)
+        )));
+    }
+    Ok(())
 }
 
 fn read_tolerance(

@@ -525,3 +525,45 @@ fn time_units_are_converted_and_other_units_refused() {
         assert!(e.contains(text), "the refusal quotes the clause: {e}");
     }
 }
+
+#[test]
+fn pole_locations_are_read_with_their_direction() {
+    // Before: "Re λ < 0.5" and "poles right of −0.5" became a decay rate of 0.5, and the
+    // refusal of "Re λ > −0.5" called it a lower bound on the decay rate (issue
+    // "hardening", SpecInt). ASCII '-' and Unicode '−' are the same minus.
+    for (text, a) in [
+        ("poles left of −0.5", 0.5),
+        ("poles left of -2", 2.0),
+        ("all poles to the left of −1.5", 1.5),
+        ("Re λ < −0.5", 0.5),
+        ("Re λ <= -0.25", 0.25),
+        ("real parts below -0.5", 0.5),
+        ("closed-loop eigenvalues with real parts less than −3", 3.0),
+        ("spectral abscissa at most -0.1", 0.1),
+    ] {
+        let r = parse(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let (t, s, _) = get(&r, RequirementKind::DecayRate);
+        assert_relative_eq!(t, a, max_relative = 1e-12);
+        assert_relative_eq!(s, 0.0);
+    }
+    // Not a decay requirement: a bound at or right of the imaginary axis, or a lower
+    // bound on the real parts. Each refusal says which way the text bounds Re λ.
+    for (text, says) in [
+        ("Re λ < 0.5", "does not require"),
+        ("poles left of 0.5", "does not require"),
+        ("real parts below 0", "does not require"),
+        ("poles right of −0.5", "lower bound on the real parts"),
+        (
+            "poles to the right of -0.5",
+            "lower bound on the real parts",
+        ),
+        ("Re λ > −0.5", "lower bound on the real parts"),
+        ("real parts above -1", "lower bound on the real parts"),
+    ] {
+        let e = parse(text).unwrap_err().to_string();
+        assert!(e.contains(says), "{text}: {e}");
+        assert!(e.contains(text), "the refusal quotes the clause: {e}");
+        // The refusal never calls a bound on Re λ one on the decay rate the other way.
+        assert!(!e.contains("lower bound on decay_rate"), "{text}: {e}");
+    }
+}
