@@ -21,11 +21,13 @@
 //!   2023-06-01`; request `system`, `messages`, `max_tokens`; response `content[]`,
 //!   `usage.input_tokens`, `usage.output_tokens`).
 
+use std::time::Duration;
+
 use serde_json::{json, Value};
 
 use crate::digest::cache_key;
 use crate::error::AgentError;
-use crate::http::{CachedCompletion, HttpCore, HttpOptions};
+use crate::http::{redact_userinfo, userinfo_secrets, CachedCompletion, HttpCore, HttpOptions};
 use crate::traits::ChatBackend;
 use crate::types::{ChatRequest, Completion, Metered, Role, Usage};
 
@@ -55,7 +57,7 @@ impl std::fmt::Debug for OpenAiConfig {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("OpenAiConfig")
             .field("provider", &self.provider)
-            .field("base_url", &self.base_url)
+            .field("base_url", &redact_userinfo(&self.base_url))
             .field("model", &self.model)
             .field("api_key_env", &self.api_key_env)
             .field("api_key", &self.api_key.as_ref().map(|_| "<redacted>"))
@@ -105,7 +107,10 @@ fn check_url(url: &str) -> Result<String, AgentError> {
         Some(r) if !r.is_empty() && !r.starts_with('/') => Ok(u.to_string()),
         _ => Err(AgentError::config(
             "base_url",
-            format!("{url:?} is not an http:// or https:// URL with a host"),
+            format!(
+                "{:?} is not an http:// or https:// URL with a host",
+                redact_userinfo(url)
+            ),
         )),
     }
 }
@@ -135,6 +140,22 @@ fn resolve_key(key: &Option<String>, env: &Option<String>) -> Result<Option<Secr
     }
 }
 
+/// The HTTP core, told the secrets it must redact: the key and the URL's user-info.
+fn core_with_secrets(
+    http: &HttpOptions,
+    base_url: &str,
+    key: Option<&Secret>,
+) -> Result<HttpCore, AgentError> {
+    let mut core = HttpCore::new(http.clone())?;
+    if let Some(Secret(k)) = key {
+        core.add_secret(k);
+    }
+    for s in userinfo_secrets(base_url) {
+        core.add_secret(&s);
+    }
+    Ok(core)
+}
+
 fn field<'a>(v: &'a Value, path: &[&str]) -> Option<&'a Value> {
     path.iter().try_fold(v, |v, k| v.get(k))
 }
@@ -150,13 +171,16 @@ fn parse_json(context: &str, body: &str) -> Result<Value, AgentError> {
     })
 }
 
-/// Runs one request through cache and HTTP, for both providers.
+/// Runs one request through cache and HTTP, for both providers, within `limit`. Every
+/// string of the result (text, error) is redacted ([`HttpCore::redact`]) before it is
+/// cached or returned.
 fn run(
     core: &HttpCore,
     provider: &str,
     url: &str,
     headers: &[(&str, String)],
     body: &Value,
+    limit: Duration,
     read: impl Fn(&Value) -> Result<CachedCompletion, AgentError>,
 ) -> Metered {
     let mut usage = Usage::default();
@@ -177,26 +201,32 @@ fn run(
             usage,
         };
     }
-    let result = core.post(url, headers, body, &mut usage).and_then(|reply| {
-        let v = parse_json(&format!("{provider} response"), &reply.body)?;
-        let c = read(&v)?;
-        usage.prompt_tokens = usage.prompt_tokens.saturating_add(c.prompt_tokens);
-        usage.completion_tokens = usage.completion_tokens.saturating_add(c.completion_tokens);
-        if let Some(k) = &key {
-            // The directory was checked when the backend was built; a later write
-            // failure (disk full) must not cost the answer, it only loses the entry.
-            let _ = core.cache_put(k, &c);
-        }
-        Ok(Completion {
-            text: c.text,
-            usage,
-            model: c.model,
+    let result = core
+        .post(url, headers, body, &mut usage, limit)
+        .and_then(|reply| {
+            // Redacted before anything reads it: an echoing server's copy of the key must
+            // reach neither the raw reply, nor the cache, nor a reason quoting the reply.
+            let v = parse_json(&format!("{provider} response"), &core.redact(&reply.body))?;
+            let c = read(&v)?;
+            usage.prompt_tokens = usage.prompt_tokens.saturating_add(c.prompt_tokens);
+            usage.completion_tokens = usage.completion_tokens.saturating_add(c.completion_tokens);
+            if let Some(k) = &key {
+                // The directory was checked when the backend was built; a later write
+                // failure (disk full) must not cost the answer, it only loses the entry.
+                let _ = core.cache_put(k, &c);
+            }
+            Ok(Completion {
+                text: c.text,
+                usage,
+                model: c.model,
+            })
+        });
+    let result = result
+        .map(|mut c| {
+            c.usage = usage;
+            c
         })
-    });
-    let result = result.map(|mut c| {
-        c.usage = usage;
-        c
-    });
+        .map_err(|e| core.redact_error(e));
     core.record(usage);
     Metered { result, usage }
 }
@@ -224,7 +254,7 @@ impl OpenAiCompatible {
             return Err(AgentError::config("model", "is empty"));
         }
         let key = resolve_key(&config.api_key, &config.api_key_env)?;
-        let core = HttpCore::new(config.http.clone())?;
+        let core = core_with_secrets(&config.http, &base, key.as_ref())?;
         let mut config = config;
         config.base_url = base;
         Ok(Self { config, key, core })
@@ -289,6 +319,10 @@ impl ChatBackend for OpenAiCompatible {
     }
 
     fn complete_metered(&self, request: &ChatRequest) -> Metered {
+        self.complete_within(request, Duration::MAX)
+    }
+
+    fn complete_within(&self, request: &ChatRequest, limit: Duration) -> Metered {
         let url = format!("{}/chat/completions", self.config.base_url);
         let mut headers = Vec::new();
         if let Some(Secret(k)) = &self.key {
@@ -302,6 +336,7 @@ impl ChatBackend for OpenAiCompatible {
             &url,
             &headers,
             &body,
+            limit,
             |v| read_openai(v, &model),
         )
     }
@@ -338,7 +373,7 @@ pub struct AnthropicConfig {
 impl std::fmt::Debug for AnthropicConfig {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("AnthropicConfig")
-            .field("base_url", &self.base_url)
+            .field("base_url", &redact_userinfo(&self.base_url))
             .field("model", &self.model)
             .field("api_key_env", &self.api_key_env)
             .field("api_key", &self.api_key.as_ref().map(|_| "<redacted>"))
@@ -381,7 +416,7 @@ impl Anthropic {
             return Err(AgentError::config("model", "is empty"));
         }
         let key = resolve_key(&config.api_key, &config.api_key_env)?;
-        let core = HttpCore::new(config.http.clone())?;
+        let core = core_with_secrets(&config.http, &base, key.as_ref())?;
         let mut config = config;
         config.base_url = base;
         Ok(Self { config, key, core })
@@ -457,6 +492,10 @@ impl ChatBackend for Anthropic {
     }
 
     fn complete_metered(&self, request: &ChatRequest) -> Metered {
+        self.complete_within(request, Duration::MAX)
+    }
+
+    fn complete_within(&self, request: &ChatRequest, limit: Duration) -> Metered {
         let url = format!("{}/v1/messages", self.config.base_url);
         let mut headers = vec![("anthropic-version", self.config.api_version.clone())];
         if let Some(Secret(k)) = &self.key {
@@ -464,7 +503,7 @@ impl ChatBackend for Anthropic {
         }
         let body = self.request_body(request);
         let model = self.config.model.clone();
-        run(&self.core, "anthropic", &url, &headers, &body, |v| {
+        run(&self.core, "anthropic", &url, &headers, &body, limit, |v| {
             read_anthropic(v, &model)
         })
     }

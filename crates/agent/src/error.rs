@@ -109,6 +109,46 @@ pub enum AgentError {
         /// The request's cache key (SHA-256 of its canonical JSON).
         key: String,
     },
+    /// The run's circuit breaker is open: after this many consecutive model failures the
+    /// rest of the run is deterministic and the model is not called again
+    /// ([`crate::CallGuard`]).
+    #[error("circuit breaker open after {failures} consecutive model failures: the model is not called again in this run")]
+    CircuitOpen {
+        /// The failures that opened it (the breaker threshold).
+        failures: u32,
+    },
+    /// The run's wall-time budget for model calls is spent ([`crate::CallGuard`]).
+    #[error("the LLM time budget of this run ({budget_seconds} s) is spent: the model is not called again in this run")]
+    BudgetExhausted {
+        /// The budget, seconds.
+        budget_seconds: f64,
+    },
+    /// A value in a model's answer is outside the range s2c accepts for that field.
+    #[error("implausible {field} = {value} in the model's answer: {reason}")]
+    Implausible {
+        /// The field, e.g. `h_infinity_norm.target`.
+        field: String,
+        /// The value the model gave.
+        value: f64,
+        /// The range it should be in, or what is wrong.
+        reason: String,
+    },
+    /// A model's answer contradicts what the requirement text says.
+    #[error("the model's {field} contradicts the text: {reason}")]
+    TextMismatch {
+        /// The field, e.g. `h_infinity_norm.target`.
+        field: String,
+        /// What the model said and what the text says.
+        reason: String,
+    },
+    /// A model recommended stopping for a reason the measurements do not support.
+    #[error("the model's stop claim `{claim}` is false: {reason}")]
+    FalseStopClaim {
+        /// The stop reason claimed, e.g. `requirements_met`.
+        claim: String,
+        /// What the measurements say.
+        reason: String,
+    },
     /// A file could not be read or written (cache, replay log).
     #[error("I/O error on {path}: {source}")]
     Io {
@@ -137,6 +177,11 @@ impl AgentError {
                 | AgentError::Schema { .. }
                 | AgentError::Guardrail(_)
                 | AgentError::ReplayMiss { .. }
+                | AgentError::CircuitOpen { .. }
+                | AgentError::BudgetExhausted { .. }
+                | AgentError::Implausible { .. }
+                | AgentError::TextMismatch { .. }
+                | AgentError::FalseStopClaim { .. }
         )
     }
 

@@ -8,7 +8,20 @@
 //!   d_k = min(max_backoff, Retry-After if the server sent one, else backoff · 2^k)
 //! ```
 //!
-//! Timeouts, transport errors, other 4xx and oversized bodies are not retried. With a
+//! (`max_backoff` is 5 s by default, so `Retry-After: 1e308` waits 5 s), and the whole
+//! logical request, every attempt, sleep and body read together, ends by one deadline
+//!
+//! ```text
+//!   deadline = start + min(timeout, what is left of the run's budget)
+//! ```
+//!
+//! so a slow-trickle body or a server that always answers 503 costs at most `timeout`
+//! per call, not `timeout` per attempt; a retry whose sleep would pass the deadline is
+//! not made. Timeouts, transport errors, other 4xx and oversized bodies are not retried.
+//!
+//! Every string that leaves the core (reply bodies, error messages, URLs) has the API
+//! key and a URL's user-info replaced by `[redacted]`, so an echoing server cannot put
+//! the key in a raw reply, a fallback reason, the cache, a report or a progress line. With a
 //! cache directory, a successful reply is stored under
 //!
 //! ```text
@@ -39,7 +52,8 @@ use crate::types::Usage;
 ///
 /// One logical request is sent at most `1 + max_retries` times; when attempt `k` (from
 /// 0) gets HTTP 429 or 5xx, the client sleeps
-/// `min(max_backoff, Retry-After if sent, else backoff · 2^k)` before retrying.
+/// `min(max_backoff, Retry-After if sent, else backoff · 2^k)` before retrying, and
+/// `timeout` bounds the whole logical request (every attempt and sleep together).
 /// Timeouts, transport errors, other 4xx and oversized bodies are not retried. With a `cache_dir`, a
 /// successful reply is stored under the SHA-256 of provider, URL and request body (never
 /// the API key) and an identical request is answered from disk without an HTTP call.
@@ -68,13 +82,15 @@ use crate::types::Usage;
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[cfg_attr(docsrs, doc(cfg(feature = "http")))]
 pub struct HttpOptions {
-    /// Bound on one HTTP exchange, body included (default 120 s); must be positive.
+    /// Bound on one logical request: every attempt, backoff sleep and body read
+    /// together (default 120 s; the CLI's `--llm-timeout`, the environment's
+    /// `S2C_LLM_TIMEOUT`); must be positive.
     pub timeout: Duration,
     /// Retries after a 429 or 5xx reply (default 3; at most 20).
     pub max_retries: u32,
     /// First backoff, doubled per retry (default 1 s).
     pub backoff: Duration,
-    /// Largest backoff, also the cap on a server's `Retry-After` (default 30 s).
+    /// Largest backoff, also the cap on a server's `Retry-After` (default 5 s).
     pub max_backoff: Duration,
     /// Largest accepted response body in bytes (default 4 MiB); must be positive.
     pub max_response_bytes: u64,
@@ -89,7 +105,8 @@ impl Default for HttpOptions {
             timeout: Duration::from_secs(120),
             max_retries: 3,
             backoff: Duration::from_secs(1),
-            max_backoff: Duration::from_secs(30),
+            // A few seconds: a `Retry-After: 1e308` (or 90) must not stall a run.
+            max_backoff: Duration::from_secs(5),
             max_response_bytes: 4 << 20,
             cache_dir: None,
         }
@@ -137,6 +154,55 @@ pub(crate) struct HttpCore {
     agent: ureq::Agent,
     pub(crate) options: HttpOptions,
     totals: Arc<Mutex<Usage>>,
+    /// Strings never to show: the API key, a URL's user-info.
+    secrets: Vec<String>,
+}
+
+/// What replaces a secret in every string the core returns.
+pub(crate) const REDACTED: &str = "[redacted]";
+
+/// Secrets shorter than this are not redacted: replacing every "ab" in a reply would
+/// garble it, and such a key protects nothing anyway.
+const MIN_SECRET_LEN: usize = 4;
+
+/// The user-info of an `http(s)://user:pass@host/...` URL: the whole `user:pass`, and
+/// the password alone (or the user alone, as some APIs take a token as the user).
+pub(crate) fn userinfo_secrets(url: &str) -> Vec<String> {
+    let Some((_, rest)) = url.split_once("://") else {
+        return Vec::new();
+    };
+    let authority = rest.split(['/', '?', '#']).next().unwrap_or("");
+    let Some((info, _host)) = authority.rsplit_once('@') else {
+        return Vec::new();
+    };
+    let mut out = vec![info.to_string()];
+    match info.split_once(':') {
+        Some((_, pass)) => out.push(pass.to_string()),
+        None => out.push(info.to_string()),
+    }
+    out
+}
+
+/// `url` with its user-info replaced by [`REDACTED`].
+pub(crate) fn redact_userinfo(url: &str) -> String {
+    let mut out = url.to_string();
+    for s in userinfo_secrets(url) {
+        if !s.is_empty() {
+            out = out.replace(&s, REDACTED);
+        }
+    }
+    out
+}
+
+/// The delay before retry `attempt` (from 0): `min(max_backoff, retry_after or
+/// backoff · 2^attempt)`.
+pub(crate) fn retry_delay(
+    o: &HttpOptions,
+    attempt: u32,
+    retry_after: Option<Duration>,
+) -> Duration {
+    let exp = o.backoff.saturating_mul(1u32 << attempt.min(16));
+    retry_after.unwrap_or(exp).min(o.max_backoff)
 }
 
 impl std::fmt::Debug for HttpCore {
@@ -205,7 +271,71 @@ impl HttpCore {
             agent,
             options,
             totals: Arc::new(Mutex::new(Usage::default())),
+            secrets: Vec::new(),
         })
+    }
+
+    /// Adds a string that must never appear in what the core returns.
+    pub(crate) fn add_secret(&mut self, secret: &str) {
+        let s = secret.trim();
+        if s.chars().count() >= MIN_SECRET_LEN && !self.secrets.iter().any(|x| x == s) {
+            self.secrets.push(s.to_string());
+            // Longest first, so that `user:pass` goes before `pass`.
+            self.secrets.sort_by_key(|x| std::cmp::Reverse(x.len()));
+        }
+    }
+
+    /// `text` with every secret replaced by [`REDACTED`].
+    pub(crate) fn redact(&self, text: &str) -> String {
+        let mut out = text.to_string();
+        for s in &self.secrets {
+            if out.contains(s.as_str()) {
+                out = out.replace(s.as_str(), REDACTED);
+            }
+        }
+        out
+    }
+
+    /// `e` with every secret in its strings replaced by [`REDACTED`].
+    pub(crate) fn redact_error(&self, e: AgentError) -> AgentError {
+        let r = |s: String| self.redact(&s);
+        match e {
+            AgentError::Transport { url, message } => AgentError::Transport {
+                url: r(url),
+                message: r(message),
+            },
+            AgentError::Timeout { url, seconds } => AgentError::Timeout {
+                url: r(url),
+                seconds,
+            },
+            AgentError::Http {
+                status,
+                url,
+                attempts,
+                body,
+            } => AgentError::Http {
+                status,
+                url: r(url),
+                attempts,
+                body: r(body),
+            },
+            AgentError::ResponseTooLarge { url, limit } => {
+                AgentError::ResponseTooLarge { url: r(url), limit }
+            }
+            AgentError::InvalidJson { context, message } => AgentError::InvalidJson {
+                context: r(context),
+                message: r(message),
+            },
+            AgentError::Schema { context, message } => AgentError::Schema {
+                context: r(context),
+                message: r(message),
+            },
+            AgentError::Io { path, source } => AgentError::Io {
+                path: r(path),
+                source: std::io::Error::new(source.kind(), r(source.to_string())),
+            },
+            other => other,
+        }
     }
 
     pub(crate) fn totals(&self) -> Usage {
@@ -250,24 +380,39 @@ impl HttpCore {
         std::fs::rename(&tmp, &path).map_err(io)
     }
 
-    /// POSTs `body` to `url` with retries; returns the body of a 2xx reply. `usage`
-    /// receives the requests sent and the time waited, success or not.
+    /// POSTs `body` to `url` with retries, all within `min(timeout, limit)`; returns
+    /// the body of a 2xx reply. `usage` receives the requests sent and the time waited,
+    /// success or not. Nothing returned is redacted yet (see [`Self::redact`]).
     pub(crate) fn post(
         &self,
         url: &str,
         headers: &[(&str, String)],
         body: &serde_json::Value,
         usage: &mut Usage,
+        limit: Duration,
     ) -> Result<Reply, AgentError> {
         let payload = body.to_string();
         let o = &self.options;
         let started = Instant::now();
+        let bound = o.timeout.min(limit);
+        let deadline = started + bound;
         let result = (|| {
             let mut attempt: u32 = 0;
             loop {
+                let Some(left) = deadline
+                    .checked_duration_since(Instant::now())
+                    .filter(|d| !d.is_zero())
+                else {
+                    return Err(self.timeout_after(url, bound));
+                };
                 let mut req = self
                     .agent
                     .post(url)
+                    .config()
+                    // The attempt gets what is left of the call's deadline, not a fresh
+                    // `timeout`: a trickling body or repeated 503s stay within one.
+                    .timeout_global(Some(left))
+                    .build()
                     .header("content-type", "application/json");
                 for (k, v) in headers {
                     req = req.header(*k, v.as_str());
@@ -276,7 +421,7 @@ impl HttpCore {
                 let sent = req.send(payload.as_str());
                 let mut resp = match sent {
                     Ok(r) => r,
-                    Err(e) => return Err(self.map_error(url, e)),
+                    Err(e) => return Err(self.map_error(url, e, bound)),
                 };
                 let status = resp.status().as_u16();
                 let retryable = status == 429 || (500..600).contains(&status);
@@ -284,11 +429,14 @@ impl HttpCore {
                 let wait = retryable
                     .then(|| retry_after(&resp, o.max_backoff))
                     .flatten();
-                let text = self.read_body(url, &mut resp)?;
+                let text = self.read_body(url, &mut resp, bound)?;
                 if (200..300).contains(&status) {
                     return Ok(Reply { body: text });
                 }
-                if !retryable || attempt >= o.max_retries {
+                let delay = retry_delay(o, attempt, wait);
+                // A retry whose sleep alone passes the deadline could only time out.
+                let in_time = Instant::now() + delay < deadline;
+                if !retryable || attempt >= o.max_retries || !in_time {
                     return Err(AgentError::Http {
                         status,
                         url: url.to_string(),
@@ -296,8 +444,7 @@ impl HttpCore {
                         body: excerpt(&text, 300),
                     });
                 }
-                let exp = o.backoff.saturating_mul(1u32 << attempt.min(16));
-                std::thread::sleep(wait.unwrap_or(exp).min(o.max_backoff));
+                std::thread::sleep(delay);
                 attempt += 1;
             }
         })();
@@ -309,6 +456,7 @@ impl HttpCore {
         &self,
         url: &str,
         resp: &mut ureq::http::Response<ureq::Body>,
+        bound: Duration,
     ) -> Result<String, AgentError> {
         let limit = self.options.max_response_bytes;
         let too_large = || AgentError::ResponseTooLarge {
@@ -323,7 +471,7 @@ impl HttpCore {
         let reader = resp.body_mut().as_reader();
         match reader.take(limit + 1).read_to_end(&mut buf) {
             Ok(_) => {}
-            Err(e) => return Err(self.map_io(url, e)),
+            Err(e) => return Err(self.map_io(url, e, bound)),
         }
         if buf.len() as u64 > limit {
             return Err(too_large());
@@ -334,7 +482,7 @@ impl HttpCore {
         })
     }
 
-    fn map_io(&self, url: &str, e: std::io::Error) -> AgentError {
+    fn map_io(&self, url: &str, e: std::io::Error, bound: Duration) -> AgentError {
         use std::io::ErrorKind;
         // ureq reports its own errors through io::Error when reading a body.
         let inner = e
@@ -342,8 +490,10 @@ impl HttpCore {
             .and_then(|i| i.downcast_ref::<ureq::Error>())
             .map(|u| format!("{u}"));
         match e.kind() {
-            ErrorKind::TimedOut | ErrorKind::WouldBlock => self.timeout(url),
-            _ if inner.as_deref().is_some_and(|s| s.starts_with("timeout")) => self.timeout(url),
+            ErrorKind::TimedOut | ErrorKind::WouldBlock => self.timeout_after(url, bound),
+            _ if inner.as_deref().is_some_and(|s| s.starts_with("timeout")) => {
+                self.timeout_after(url, bound)
+            }
             _ => AgentError::Transport {
                 url: url.to_string(),
                 message: inner.unwrap_or_else(|| e.to_string()),
@@ -351,21 +501,21 @@ impl HttpCore {
         }
     }
 
-    fn timeout(&self, url: &str) -> AgentError {
+    fn timeout_after(&self, url: &str, bound: Duration) -> AgentError {
         AgentError::Timeout {
             url: url.to_string(),
-            seconds: self.options.timeout.as_secs_f64(),
+            seconds: bound.as_secs_f64(),
         }
     }
 
-    fn map_error(&self, url: &str, e: ureq::Error) -> AgentError {
+    fn map_error(&self, url: &str, e: ureq::Error, bound: Duration) -> AgentError {
         match e {
-            ureq::Error::Timeout(_) => self.timeout(url),
+            ureq::Error::Timeout(_) => self.timeout_after(url, bound),
             ureq::Error::BodyExceedsLimit(_) => AgentError::ResponseTooLarge {
                 url: url.to_string(),
                 limit: self.options.max_response_bytes,
             },
-            ureq::Error::Io(io) => self.map_io(url, io),
+            ureq::Error::Io(io) => self.map_io(url, io, bound),
             other => AgentError::Transport {
                 url: url.to_string(),
                 message: other.to_string(),
@@ -376,8 +526,47 @@ impl HttpCore {
 
 #[cfg(test)]
 mod tests {
-    use super::retry_after_secs;
+    use super::{redact_userinfo, retry_after_secs, retry_delay, HttpOptions};
     use std::time::Duration;
+
+    #[test]
+    fn default_retry_after_is_capped_at_five_seconds() {
+        // Before: the default cap was 30 s, so `Retry-After: 1e308` on three retries
+        // cost 90 s per call (issue "hardening").
+        let o = HttpOptions::default();
+        for v in ["1e308", "90", "1e20"] {
+            let wait = retry_after_secs(v, o.max_backoff);
+            for attempt in 0..4 {
+                let d = retry_delay(&o, attempt, wait);
+                assert!(d <= Duration::from_secs(5), "{v} at {attempt}: {d:?}");
+            }
+        }
+        // The exponential backoff is capped the same way.
+        assert_eq!(retry_delay(&o, 10, None), Duration::from_secs(5));
+        assert_eq!(retry_delay(&o, 0, None), Duration::from_secs(1));
+        assert_eq!(
+            retry_delay(&o, 0, Some(Duration::from_millis(1500))),
+            Duration::from_millis(1500)
+        );
+    }
+
+    #[test]
+    fn user_info_is_redacted_from_urls() {
+        assert_eq!(
+            redact_userinfo("http://bob:sk-secret-1@127.0.0.1:9/v1"),
+            "http://[redacted]@127.0.0.1:9/v1"
+        );
+        assert_eq!(
+            redact_userinfo("https://sk-token-2@api.example/v1/chat"),
+            "https://[redacted]@api.example/v1/chat"
+        );
+        assert_eq!(
+            redact_userinfo("http://127.0.0.1:9/v1"),
+            "http://127.0.0.1:9/v1"
+        );
+        // An '@' in the path is not user-info.
+        assert_eq!(redact_userinfo("http://h/v1/a@b"), "http://h/v1/a@b");
+    }
 
     #[test]
     fn retry_after_values_are_checked_and_capped() {

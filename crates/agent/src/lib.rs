@@ -74,6 +74,7 @@
 pub mod backend;
 mod digest;
 pub mod error;
+pub mod guard;
 pub mod heuristic;
 #[cfg(feature = "http")]
 mod http;
@@ -94,6 +95,7 @@ pub use llm::{LlmAdvisor, LlmInterpreter};
 pub use replay::{Exchange, Recorder, Replay, ReplayLog};
 
 pub use error::{AgentError, Result};
+pub use guard::{CallGuard, CallLimits, GuardStatus};
 pub use heuristic::HeuristicAdvisor;
 pub use rules::{experiment_sentence, format_significant, RuleBasedInterpreter};
 pub use spec::{advisor_from_spec, backend_from_spec, interpreter_from_spec};

@@ -15,6 +15,26 @@
 //! its items (a non-positive or non-finite value, a lowered gamma floor, an inactive knob,
 //! a forbidden relaxation, ...); magnitude limits only clamp, as for the heuristic.
 //!
+//! What a model says is not taken on trust:
+//! - **Requirements are checked against the text** ([`check_against_text`]): every
+//!   target must be in its plausible range ([`PLAUSIBLE`]), agree within 1 % with the
+//!   rule-based reading where that reads the same requirement, or else be one of the
+//!   numbers of the text (in any of its units); a requirement the rules read and the
+//!   model left out is a mismatch too. "H∞ norm less than 20" answered with 1e-9 or
+//!   1e308 falls back to the rules, and the reason says why.
+//! - **Stop claims are checked against the measurements** ([`check_stop_claim`]):
+//!   `requirements_met` while the last design violates a requirement, or
+//!   `no_improvement` before there are two designs to compare, is a false claim; the
+//!   proposal is ignored and the heuristic answers, with the reason recorded.
+//! - **Update lists are de-duplicated and capped** ([`tidy_proposal`]): the first update
+//!   of each knob and the first relaxation of each requirement are kept, at most
+//!   [`MAX_UPDATES`] items in all, reasons cut at [`MAX_REASON_CHARS`] characters and
+//!   the rationale at [`MAX_RATIONALE_CHARS`]; what was dropped is noted in the
+//!   rationale.
+//! - **Every call goes through the run's [`CallGuard`]** (budget and circuit breaker,
+//!   shared by the SpecInt and Adapt agents of a run with [`LlmInterpreter::with_guard`]
+//!   and [`LlmAdvisor::with_guard`]); any of the failures above counts against it.
+//!
 //! The prompts restate, in our words, the content of the paper's SpecIntAgent and
 //! AdaptAgent prompts (output JSON shape, interpretation rules, adaptation strategy,
 //! iteration bands), with s2c's own defaults (docs/method.md §7) and guardrails (docs/method.md §5),
@@ -25,11 +45,13 @@
 //! - docs/method.md §5 (guardrails, two layers) and §7 (defaults).
 
 use std::sync::Mutex;
+use std::time::Instant;
 
-use s2c_adapt::{apply_with_floor, Band, Proposal, Requirements};
+use s2c_adapt::{apply_with_floor, Band, Proposal, RequirementKind, Requirements, StopReason};
 use serde_json::Value;
 
 use crate::error::AgentError;
+use crate::guard::CallGuard;
 use crate::heuristic::HeuristicAdvisor;
 use crate::rules::RuleBasedInterpreter;
 use crate::traits::{AdviceRequest, ChatBackend, DesignAdvisor, SpecInterpreter};
@@ -254,7 +276,259 @@ pub fn parse_requirements_reply(text: &str) -> Result<Requirements, AgentError> 
     Requirements::from_value(&v).map_err(|e| schema("model reply (requirements)", e))
 }
 
-/// Reads a proposal from a model's reply and checks it against the guardrails.
+/// The plausible range of each requirement's target in a model's answer (inclusive):
+/// H∞ norm 1e-6…1e9, settling time 1e-9…1e7 s, overshoot 1e-6…10 (a fraction, so up to
+/// 1000 %), decay rate 1e-9…1e6 1/s. A slack must be finite, non-negative and at most
+/// 10 × the target (the decay rate: at most the target).
+pub const PLAUSIBLE: [(RequirementKind, f64, f64); 4] = [
+    (RequirementKind::HInfinityNorm, 1e-6, 1e9),
+    (RequirementKind::SettlingTime, 1e-9, 1e7),
+    (RequirementKind::Overshoot, 1e-6, 10.0),
+    (RequirementKind::DecayRate, 1e-9, 1e6),
+];
+
+/// Relative agreement asked of a model's target with the text's reading.
+const AGREE: f64 = 0.01;
+
+/// Numbers of `text` in every unit it could mean: seconds from ns…days, fractions from
+/// percent, γ from dB; plus the qualitative defaults of the prompt (2 s, 1 s, 0.05, 1.5,
+/// 0.5).
+fn text_numbers(text: &str) -> Vec<f64> {
+    let mut raw = Vec::new();
+    let b = text.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() {
+            let start = i;
+            while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.' || b[i] == b',') {
+                i += 1;
+            }
+            // An exponent: 1e-9, 1.2E+05.
+            if i + 1 < b.len() && (b[i] == b'e' || b[i] == b'E') {
+                let mut j = i + 1;
+                if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+                    j += 1;
+                }
+                if j < b.len() && b[j].is_ascii_digit() {
+                    while j < b.len() && b[j].is_ascii_digit() {
+                        j += 1;
+                    }
+                    i = j;
+                }
+            }
+            let lit: String = text[start..i]
+                .trim_end_matches(['.', ','])
+                .chars()
+                .filter(|c| *c != ',')
+                .collect();
+            if let Ok(v) = lit.parse::<f64>() {
+                raw.push(v);
+                // "1.2×10^5": the mantissa times a power of ten.
+                if let Some(rest) = text[i..]
+                    .strip_prefix("×10^")
+                    .or(text[i..].strip_prefix("x10^"))
+                {
+                    let exp: String = rest
+                        .chars()
+                        .take_while(|c| c.is_ascii_digit() || *c == '-' || *c == '+')
+                        .collect();
+                    if let Ok(e) = exp.parse::<i32>() {
+                        raw.push(v * 10f64.powi(e.clamp(-300, 300)));
+                    }
+                }
+            }
+        } else {
+            i += 1;
+        }
+    }
+    let mut out = vec![2.0, 1.0, 0.05, 1.5, 0.5];
+    for v in raw.into_iter().take(256) {
+        for f in [1.0, 1e-2, 1e-3, 1e-6, 1e-9, 60.0, 3600.0, 86_400.0] {
+            out.push(v * f);
+        }
+        out.push(10f64.powf(v / 20.0));
+    }
+    out.retain(|x| x.is_finite());
+    out
+}
+
+fn agrees(a: f64, b: f64) -> bool {
+    (a - b).abs() <= AGREE * a.abs().max(b.abs())
+}
+
+/// Checks a model's requirements against the text they were read from (module docs):
+/// plausible magnitudes, agreement with the rule-based reading `rules` where it reads
+/// the same requirement (`None` when the rules cannot read the text), else a number of
+/// the text; and no requirement of the rules left out.
+///
+/// ```
+/// use s2c_agent::{llm::check_against_text, RuleBasedInterpreter};
+/// use s2c_adapt::Requirements;
+/// let text = "H-infinity norm less than 20";
+/// let rules = RuleBasedInterpreter.parse(text).ok();
+/// let ok = Requirements::from_json(r#"{"h_infinity_norm": {"target": 20}}"#)?;
+/// assert!(check_against_text(&ok, text, rules.as_ref()).is_ok());
+/// let tiny = Requirements::from_json(r#"{"h_infinity_norm": {"target": 1e-9}}"#)?;
+/// let e = check_against_text(&tiny, text, rules.as_ref()).unwrap_err();
+/// assert!(e.to_string().contains("h_infinity_norm.target"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`AgentError::Implausible`] or [`AgentError::TextMismatch`] naming the field.
+pub fn check_against_text(
+    model: &Requirements,
+    text: &str,
+    rules: Option<&Requirements>,
+) -> Result<(), AgentError> {
+    let shown = |x: f64| crate::rules::format_significant(x, 6);
+    for q in model.iter() {
+        let kind = q.kind();
+        let (lo, hi) = PLAUSIBLE
+            .iter()
+            .find(|(k, _, _)| *k == kind)
+            .map_or((0.0, f64::INFINITY), |(_, lo, hi)| (*lo, *hi));
+        let t = q.target();
+        if !(t.is_finite() && (lo..=hi).contains(&t)) {
+            return Err(AgentError::Implausible {
+                field: format!("{kind}.target"),
+                value: t,
+                reason: format!("outside the plausible range {lo:e} to {hi:e}"),
+            });
+        }
+        let s = q.slack();
+        let s_max = if kind.is_lower_bound() { t } else { 10.0 * t };
+        if !(s.is_finite() && (0.0..=s_max).contains(&s)) {
+            return Err(AgentError::Implausible {
+                field: format!("{kind}.slack"),
+                value: s,
+                reason: format!("outside 0 to {} (the target is {})", shown(s_max), shown(t)),
+            });
+        }
+        match rules.and_then(|r| r.get(kind)) {
+            Some(rq) if !agrees(t, rq.target()) => {
+                return Err(AgentError::TextMismatch {
+                    field: format!("{kind}.target"),
+                    reason: format!(
+                        "the model says {}, the text reads as {}",
+                        shown(t),
+                        shown(rq.target())
+                    ),
+                })
+            }
+            Some(_) => {}
+            None => {
+                if !text_numbers(text).iter().any(|&x| agrees(t, x)) {
+                    return Err(AgentError::TextMismatch {
+                        field: format!("{kind}.target"),
+                        reason: format!(
+                            "the model says {}, a number the text does not contain in any unit",
+                            shown(t)
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    if let Some(r) = rules {
+        if let Some(missing) = r.iter().find(|q| model.get(q.kind()).is_none()) {
+            return Err(AgentError::TextMismatch {
+                field: missing.kind().to_string(),
+                reason: format!(
+                    "the text asks for {} (target {}) and the model's answer has none",
+                    missing.kind(),
+                    shown(missing.target())
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks a stop recommendation against the measurements of the request (module docs).
+///
+/// # Errors
+/// [`AgentError::FalseStopClaim`]: `requirements_met` while the last design has
+/// violations, `no_improvement` with fewer than two designs in memory.
+pub fn check_stop_claim(p: &Proposal, r: &AdviceRequest<'_>) -> Result<(), AgentError> {
+    match p.stop {
+        Some(StopReason::RequirementsMet) if !r.violations.is_empty() => {
+            let names: Vec<&str> = r.violations.iter().map(|v| v.metric.as_str()).collect();
+            Err(AgentError::FalseStopClaim {
+                claim: "requirements_met".into(),
+                reason: format!("the last design violates {}", names.join(", ")),
+            })
+        }
+        Some(StopReason::NoImprovement) if r.memory.len() < 2 => Err(AgentError::FalseStopClaim {
+            claim: "no_improvement".into(),
+            reason: format!("{} design(s) so far, nothing to compare", r.memory.len()),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The most target updates plus relaxations kept from one proposal.
+pub const MAX_UPDATES: usize = 16;
+/// The longest reason kept for one update, characters.
+pub const MAX_REASON_CHARS: usize = 200;
+/// The longest rationale kept, characters.
+pub const MAX_RATIONALE_CHARS: usize = 1000;
+
+fn cut(s: &mut String, n: usize) -> bool {
+    if s.chars().count() <= n {
+        return false;
+    }
+    *s = s.chars().take(n).collect::<String>() + "…";
+    true
+}
+
+/// De-duplicates and caps a model's proposal (module docs): the first update of each
+/// knob and the first relaxation of each requirement, at most [`MAX_UPDATES`] in all,
+/// strings cut; a note of what was dropped is appended to the rationale.
+pub fn tidy_proposal(mut p: Proposal) -> Proposal {
+    let n_updates = p.target_updates.len();
+    let n_relax = p.requirement_relaxations.len();
+    let mut seen = Vec::new();
+    p.target_updates.retain(|u| {
+        let new = !seen.contains(&u.field);
+        seen.push(u.field);
+        new
+    });
+    let mut seen = Vec::new();
+    p.requirement_relaxations.retain(|r| {
+        let new = !seen.contains(&r.requirement);
+        seen.push(r.requirement);
+        new
+    });
+    p.target_updates.truncate(MAX_UPDATES);
+    p.requirement_relaxations
+        .truncate(MAX_UPDATES.saturating_sub(p.target_updates.len()));
+    let mut cut_any = false;
+    for u in &mut p.target_updates {
+        cut_any |= cut(&mut u.reason, MAX_REASON_CHARS);
+    }
+    for r in &mut p.requirement_relaxations {
+        cut_any |= cut(&mut r.reason, MAX_REASON_CHARS);
+    }
+    cut_any |= cut(&mut p.rationale, MAX_RATIONALE_CHARS);
+    let dropped = n_updates + n_relax - p.target_updates.len() - p.requirement_relaxations.len();
+    if dropped > 0 || cut_any {
+        let mut note = String::from(" [s2c:");
+        if dropped > 0 {
+            note.push_str(&format!(" dropped {dropped} duplicate or excess item(s);"));
+        }
+        if cut_any {
+            note.push_str(" long text cut;");
+        }
+        note.pop();
+        note.push(']');
+        p.rationale.push_str(&note);
+    }
+    p
+}
+
+/// Reads a proposal from a model's reply, de-duplicates and caps it
+/// ([`tidy_proposal`]) and checks it against the guardrails.
 ///
 /// # Errors
 /// [`AgentError::InvalidJson`], [`AgentError::Schema`], or [`AgentError::Guardrail`]
@@ -262,6 +536,7 @@ pub fn parse_requirements_reply(text: &str) -> Result<Requirements, AgentError> 
 pub fn parse_proposal_reply(text: &str, r: &AdviceRequest<'_>) -> Result<Proposal, AgentError> {
     let v = extract_json(text)?;
     let p: Proposal = serde_json::from_value(v).map_err(|e| schema("model reply (proposal)", e))?;
+    let p = tidy_proposal(p);
     // An error here can only come from the request's input (which the heuristic then
     // reports) or from what the proposal did to the targets: either way, not this answer.
     let applied = apply_with_floor(
@@ -310,17 +585,30 @@ pub struct LlmInterpreter<B: ChatBackend> {
     /// Completion token limit sent with each request (`None`: the backend's default).
     pub max_tokens: Option<u32>,
     totals: Mutex<Usage>,
+    guard: CallGuard,
 }
 
 impl<B: ChatBackend> LlmInterpreter<B> {
-    /// An interpreter over `backend`.
+    /// An interpreter over `backend`, with its own [`CallGuard`] of default limits.
     pub fn new(backend: B) -> Self {
         Self {
             backend,
             fallback: RuleBasedInterpreter,
             max_tokens: None,
             totals: Mutex::new(Usage::default()),
+            guard: CallGuard::default(),
         }
+    }
+
+    /// The same interpreter under `guard` (share one guard between the agents of a run).
+    pub fn with_guard(mut self, guard: CallGuard) -> Self {
+        self.guard = guard;
+        self
+    }
+
+    /// The guard of its calls.
+    pub fn guard(&self) -> &CallGuard {
+        &self.guard
     }
 
     /// The backend.
@@ -341,28 +629,44 @@ impl<B: ChatBackend> LlmInterpreter<B> {
 
 impl<B: ChatBackend> SpecInterpreter for LlmInterpreter<B> {
     fn interpret(&self, text: &str, plant: &PlantSummary) -> Result<Interpretation, AgentError> {
-        let m = self.backend.complete_metered(&self.request(text, plant));
-        add(&self.totals, m.usage);
+        // The rules' reading: what the model's answer is checked against.
+        let rules = self.fallback.parse(text);
         let mut raw = None;
-        let outcome = m.result.and_then(|c| {
-            raw = Some(c.text.clone());
-            parse_requirements_reply(&c.text).map(|r| (r, c.model))
-        });
+        let mut usage = Usage::default();
+        let outcome = match self.guard.admit() {
+            Err(e) => Err(e),
+            Ok(limit) => {
+                let t = Instant::now();
+                let m = self
+                    .backend
+                    .complete_within(&self.request(text, plant), limit);
+                add(&self.totals, m.usage);
+                usage = m.usage;
+                let outcome = m.result.and_then(|c| {
+                    raw = Some(c.text.clone());
+                    let r = parse_requirements_reply(&c.text)?;
+                    check_against_text(&r, text, rules.as_ref().ok())?;
+                    Ok((r, c.model))
+                });
+                self.guard.record(outcome.is_ok(), t.elapsed());
+                outcome
+            }
+        };
         match outcome {
             Ok((requirements, model)) => Ok(Interpretation {
                 requirements,
                 provenance: answered_by(model, &self.backend),
                 raw_reply: raw,
                 fallback: None,
-                usage: m.usage,
+                usage,
             }),
-            Err(e) => {
-                let mut out = self.fallback.interpret(text, plant)?;
-                out.raw_reply = raw;
-                out.fallback = Some(format!("{e}; used the rule-based interpreter"));
-                out.usage = m.usage;
-                Ok(out)
-            }
+            Err(e) => Ok(Interpretation {
+                requirements: rules?,
+                provenance: crate::types::Provenance::RuleBased,
+                raw_reply: raw,
+                fallback: Some(format!("{e}; used the rule-based interpreter")),
+                usage,
+            }),
         }
     }
 
@@ -384,17 +688,30 @@ pub struct LlmAdvisor<B: ChatBackend> {
     /// Completion token limit sent with each request.
     pub max_tokens: Option<u32>,
     totals: Mutex<Usage>,
+    guard: CallGuard,
 }
 
 impl<B: ChatBackend> LlmAdvisor<B> {
-    /// An advisor over `backend`.
+    /// An advisor over `backend`, with its own [`CallGuard`] of default limits.
     pub fn new(backend: B) -> Self {
         Self {
             backend,
             fallback: HeuristicAdvisor::default(),
             max_tokens: None,
             totals: Mutex::new(Usage::default()),
+            guard: CallGuard::default(),
         }
+    }
+
+    /// The same advisor under `guard` (share one guard between the agents of a run).
+    pub fn with_guard(mut self, guard: CallGuard) -> Self {
+        self.guard = guard;
+        self
+    }
+
+    /// The guard of its calls.
+    pub fn guard(&self) -> &CallGuard {
+        &self.guard
     }
 
     /// The backend.
@@ -413,27 +730,39 @@ impl<B: ChatBackend> DesignAdvisor for LlmAdvisor<B> {
             temperature: 0.0,
             max_tokens: self.max_tokens,
         };
-        let m = self.backend.complete_metered(&req);
-        add(&self.totals, m.usage);
         let mut raw = None;
-        let outcome = m.result.and_then(|c| {
-            raw = Some(c.text.clone());
-            parse_proposal_reply(&c.text, r).map(|p| (p, c.model))
-        });
+        let mut usage = Usage::default();
+        let outcome = match self.guard.admit() {
+            Err(e) => Err(e),
+            Ok(limit) => {
+                let t = Instant::now();
+                let m = self.backend.complete_within(&req, limit);
+                add(&self.totals, m.usage);
+                usage = m.usage;
+                let outcome = m.result.and_then(|c| {
+                    raw = Some(c.text.clone());
+                    let p = parse_proposal_reply(&c.text, r)?;
+                    check_stop_claim(&p, r)?;
+                    Ok((p, c.model))
+                });
+                self.guard.record(outcome.is_ok(), t.elapsed());
+                outcome
+            }
+        };
         match outcome {
             Ok((proposal, model)) => Ok(Advice {
                 proposal,
                 proposer: answered_by(model, &self.backend),
                 raw_reply: raw,
                 fallback: None,
-                usage: m.usage,
+                usage,
                 probes: Vec::new(),
             }),
             Err(e) => {
                 let mut out = self.fallback.advise(r)?;
                 out.raw_reply = raw;
                 out.fallback = Some(format!("{e}; used the heuristic advisor"));
-                out.usage = m.usage;
+                out.usage = usage;
                 Ok(out)
             }
         }

@@ -226,14 +226,11 @@ impl<B: ChatBackend> ChatBackend for Recorder<B> {
     }
 
     fn complete_metered(&self, request: &ChatRequest) -> Metered {
-        let m = self.inner.complete_metered(request);
-        if let (Ok(c), Ok(mut log)) = (&m.result, self.log.lock()) {
-            log.exchanges.push(Exchange {
-                request: request.clone(),
-                completion: c.clone(),
-            });
-        }
-        m
+        self.record(request, self.inner.complete_metered(request))
+    }
+
+    fn complete_within(&self, request: &ChatRequest, limit: std::time::Duration) -> Metered {
+        self.record(request, self.inner.complete_within(request, limit))
     }
 
     fn model(&self) -> String {
@@ -242,5 +239,17 @@ impl<B: ChatBackend> ChatBackend for Recorder<B> {
 
     fn usage(&self) -> Usage {
         self.inner.usage()
+    }
+}
+
+impl<B> Recorder<B> {
+    fn record(&self, request: &ChatRequest, m: Metered) -> Metered {
+        if let (Ok(c), Ok(mut log)) = (&m.result, self.log.lock()) {
+            log.exchanges.push(Exchange {
+                request: request.clone(),
+                completion: c.clone(),
+            });
+        }
+        m
     }
 }

@@ -6,13 +6,15 @@
 //!   ChatBackend:      messages                                        → completion + usage
 //! ```
 //!
-//! All are `Send + Sync`, with blanket impls for `&T` and `Box<T>` (also `T: ?Sized`, so
+//! All are `Send + Sync`, with blanket impls for `&T`, `Box<T>` and `Arc<T>` (also `T: ?Sized`, so
 //! `Box<dyn SpecInterpreter>` is itself a `SpecInterpreter`).
 //!
 //! # References
 //! - S2C paper (`s2c-paper.tex`), §"SpecIntAgent", §"AdaptAgent" and Algorithm "S2C
 //!   Iterative Design Pipeline" (`SpecInt.parse_requirements`, `AdaptAgent.refine_specs`).
 //! - docs/method.md §5 and §7.
+
+use std::time::Duration;
 
 use s2c_adapt::{DesignMemory, DesignTargets, Requirements, Violation};
 
@@ -106,6 +108,15 @@ pub trait ChatBackend: Send + Sync {
         Metered { result, usage }
     }
 
+    /// Like [`Self::complete_metered`], within `limit` of wall time at most (all
+    /// attempts, backoff sleeps and body reads together): what is left of the run's
+    /// budget ([`crate::CallGuard`]). The default ignores the limit; the HTTP backends
+    /// cap their per-call deadline by it.
+    fn complete_within(&self, request: &ChatRequest, limit: Duration) -> Metered {
+        let _ = limit;
+        self.complete_metered(request)
+    }
+
     /// Running totals of this backend since it was built (default: none kept).
     fn usage(&self) -> Usage {
         Usage::default()
@@ -149,6 +160,9 @@ macro_rules! forward_impls {
             fn complete_metered(&self, request: &ChatRequest) -> Metered {
                 (**self).complete_metered(request)
             }
+            fn complete_within(&self, request: &ChatRequest, limit: Duration) -> Metered {
+                (**self).complete_within(request, limit)
+            }
             fn usage(&self) -> Usage {
                 (**self).usage()
             }
@@ -156,4 +170,4 @@ macro_rules! forward_impls {
     )*};
 }
 
-forward_impls!(&T, Box<T>);
+forward_impls!(&T, Box<T>, std::sync::Arc<T>);

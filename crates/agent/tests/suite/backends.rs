@@ -20,11 +20,15 @@ use s2c_agent::{
 };
 
 /// A model answer that differs from the rule-based reading, so that success and
-/// fallback can be told apart.
-const OTHER_REPLY: &str =
-    r#"{"overshoot": {"target": 0.08, "priority": "critical", "slack": 0.01}}"#;
+/// fallback can be told apart: the text's numbers (a reply that contradicts them falls
+/// back, see `llm_values_that_contradict_the_text_fall_back`), other priorities and
+/// slacks.
+const OTHER_REPLY: &str = r#"{"overshoot": {"target": 0.1, "priority": "critical", "slack": 0.01},
+  "settling_time": {"target": 16, "priority": "low", "slack": 1},
+  "h_infinity_norm": {"target": 20, "priority": "medium", "slack": 1},
+  "decay_rate": {"target": 0.25, "priority": "low"}}"#;
 
-fn openai(server: &TestServer) -> OpenAiConfig {
+pub(crate) fn openai(server: &TestServer) -> OpenAiConfig {
     OpenAiConfig {
         base_url: format!("{}/v1", server.url()),
         model: "qwen2.5:72b".into(),
@@ -528,7 +532,7 @@ fn reasoning_models_get_no_temperature() {
 // The advisor
 
 /// NN1 after iteration 0 of the paper's table: γ 14.64, OS 93.9 %, T_s 18.6 s.
-struct Nn1State {
+pub(crate) struct Nn1State {
     req: Requirements,
     targets: DesignTargets,
     memory: DesignMemory,
@@ -536,7 +540,7 @@ struct Nn1State {
 }
 
 impl Nn1State {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         let req = Requirements::from_json(NN1_PAPER_REPLY).unwrap();
         let targets = DesignTargets::from_requirements(&req);
         let m = Measurements {
@@ -564,7 +568,11 @@ impl Nn1State {
         }
     }
 
-    fn request(&self) -> AdviceRequest<'_> {
+    pub(crate) fn targets_alpha(&self) -> f64 {
+        self.targets.alpha()
+    }
+
+    pub(crate) fn request(&self) -> AdviceRequest<'_> {
         AdviceRequest {
             requirements: &self.req,
             targets: &self.targets,

@@ -76,6 +76,12 @@ pub enum Reply {
     Undeclared(u16, Vec<u8>),
     /// Read the request, then say nothing for this long (or until the server stops).
     Hang(Duration),
+    /// Status and a declared body of `len` bytes sent one byte per `every` (a
+    /// slow-trickle body), until done or the client goes away.
+    Trickle(u16, usize, Duration),
+    /// The request echoed back as the model's text: method, path, every header (the
+    /// `Authorization` one included) and the body, in an OpenAI reply with this status.
+    Echo(u16),
 }
 
 impl Reply {
@@ -254,6 +260,35 @@ fn serve(
             head.push_str("\r\n");
             let _ = stream.write_all(head.as_bytes());
             let _ = stream.write_all(&body);
+        }
+        Reply::Trickle(status, len, every) => {
+            let head = format!(
+                "HTTP/1.1 {status} {}\r\nContent-Type: application/json\r\nContent-Length: {len}\r\nConnection: close\r\n\r\n",
+                reason(status)
+            );
+            let _ = stream.write_all(head.as_bytes());
+            for _ in 0..len {
+                if stop.load(Ordering::SeqCst) || stream.write_all(b" ").is_err() {
+                    break;
+                }
+                let _ = stream.flush();
+                std::thread::sleep(every);
+            }
+        }
+        Reply::Echo(status) => {
+            let mut dump = format!("{} {}\n", req.method, req.path);
+            for (k, v) in &req.headers {
+                dump.push_str(&format!("{k}: {v}\n"));
+            }
+            dump.push_str(&req.body);
+            let body = openai_reply("echo", &dump, 1, 1).to_string();
+            let head = format!(
+                "HTTP/1.1 {status} {}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+                reason(status),
+                body.len()
+            );
+            let _ = stream.write_all(head.as_bytes());
+            let _ = stream.write_all(body.as_bytes());
         }
         Reply::Undeclared(status, body) => {
             let head = format!(

@@ -7,6 +7,8 @@
 mod backends;
 mod common;
 mod json;
+#[cfg(feature = "http")]
+mod llm_hardening;
 mod replay;
 mod rules;
 mod spec;

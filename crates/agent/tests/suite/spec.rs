@@ -141,7 +141,12 @@ fn spec_url_reaches_the_server_with_v1_appended_once() {
     let server = TestServer::start(|_, _| {
         Reply::json(
             200,
-            &openai_reply("qwen2.5:72b", r#"{"overshoot": {"target": 0.07}}"#, 5, 5),
+            &openai_reply(
+                "qwen2.5:72b",
+                r#"{"overshoot": {"target": 0.1, "slack": 0.02}}"#,
+                5,
+                5,
+            ),
         )
     });
     for spec in [

@@ -101,14 +101,30 @@ fn nonsense_replay_gives_the_deterministic_design() {
             );
         }
         // The model was called (and its cost counted) although its answers were unused:
-        // one SpecInt call plus one per adaptation step.
+        // one SpecInt call plus one per adaptation step until the advisor's circuit
+        // breaker opened after three consecutive failures; from then on the model is
+        // not called, and the fallback reason says so.
         let advice_steps = r
             .iterations
             .iter()
             .filter(|it| it.proposer.is_some())
             .count() as u64;
-        assert!(r.usage.calls > advice_steps, "{:?}", r.usage);
+        assert!(advice_steps > 3, "{advice_steps} steps");
+        assert_eq!(r.usage.calls, 1 + 3, "{:?}", r.usage);
         assert!(r.usage.prompt_tokens >= 100 * r.usage.calls);
+        for it in r
+            .iterations
+            .iter()
+            .filter(|it| it.proposer.is_some())
+            .skip(3)
+        {
+            let f = it.fallback.as_deref().unwrap_or_default();
+            assert!(
+                f.contains("circuit breaker open"),
+                "iteration {}: {f}",
+                it.iteration
+            );
+        }
     }
     assert_eq!(deterministic.usage, Usage::default());
 }
