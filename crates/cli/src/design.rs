@@ -1,7 +1,8 @@
 //! `s2c design`: the whole S2C loop from a requirement sentence (docs/method.md §5).
 //!
 //! ```text
-//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
+//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--llm-timeout S]
+//!            [--llm-budget S] [--max-iter N]
 //!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--discrete-method native|tustin] [--emit rust|python|c --out DIR]
 //!            [--report REPORT.md|REPORT.html] [--plots DIR] [--json]
 //! ```
@@ -40,6 +41,8 @@ pub struct DesignArgs {
     /// anthropic:MODEL, ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
     #[arg(long, value_name = "SPEC", default_value = "none")]
     llm: String,
+    #[command(flatten)]
+    limits: crate::llm::LlmLimits,
     /// Who adapts the design targets: search (solves LMIs to choose each step), rules (the
     /// paper's rule-based AdaptAgent), llm (the --llm model, falling back to the rules), or
     /// auto: llm when --llm is set, else search.
@@ -94,9 +97,10 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         ),
         None => None,
     };
-    let interpreter = s2c::agent::interpreter_from_spec(&args.llm)
-        .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
-    let llm = s2c::agent::advisor_from_spec(&args.llm)
+    // One backend and one call guard for SpecInt and Adapt: the budget and the circuit
+    // breaker cover the whole run.
+    let settings = args.limits.settings()?;
+    let (interpreter, llm) = s2c::agent::spec::agents_from_spec(&args.llm, &settings)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
     let synthesis = s2c::lmi::SynthesisSettings {
         discrete_method: args.discrete_method.into(),

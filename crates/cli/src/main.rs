@@ -9,8 +9,9 @@
 //!           [--gamma-min G] [--gamma-max G] [--x-min-eig E] [--verify] [--json]
 //! s2c norm  (<FILE> | --compleib NAME) [--ts T] [--gain K.json] [--hinf | --h2]
 //!           [--method two-step|bisection] [--json]
-//! s2c spec  "<requirements text>" [--llm SPEC] [--json]
-//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--max-iter N]
+//! s2c spec  "<requirements text>" [--llm SPEC] [--llm-timeout S] [--llm-budget S] [--json]
+//! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--llm-timeout S]
+//!           [--llm-budget S] [--max-iter N]
 //!           [--no-floor] [--emit rust|python|c --out DIR] [--report REPORT.md] [--json]
 //! s2c bench-suite [--problems LIST | --all-bundled] [--time-reading as-stated|paper]
 //!           [--methods LIST] [--json OUT.json] [--markdown OUT.md]
@@ -29,6 +30,7 @@ mod design;
 mod error;
 mod gain;
 mod input;
+mod llm;
 mod norm;
 mod output;
 mod plant;

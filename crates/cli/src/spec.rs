@@ -1,7 +1,7 @@
 //! `s2c spec`: read plain-language requirements into the structured form (SpecInt).
 //!
 //! ```text
-//! s2c spec "<requirements text>" [--llm SPEC] [--json]
+//! s2c spec "<requirements text>" [--llm SPEC] [--llm-timeout S] [--llm-budget S] [--json]
 //! ```
 
 use clap::Args;
@@ -19,13 +19,16 @@ pub struct SpecArgs {
     /// ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
     #[arg(long, value_name = "SPEC", default_value = "none")]
     llm: String,
+    #[command(flatten)]
+    limits: crate::llm::LlmLimits,
     /// Print JSON: {"requirements": {...}, "provenance", "fallback", "usage"}.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(args: SpecArgs) -> Result<(), CliError> {
-    let interpreter = s2c::agent::interpreter_from_spec(&args.llm)
+    let settings = args.limits.settings()?;
+    let (interpreter, _) = s2c::agent::spec::agents_from_spec(&args.llm, &settings)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
     // No plant is given: the interpreter sees an empty summary.
     let plant = PlantSummary {

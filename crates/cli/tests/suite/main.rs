@@ -5,6 +5,7 @@ mod cli;
 mod common;
 mod design;
 mod io;
+mod llm;
 mod norm;
 mod report;
 mod synth;
