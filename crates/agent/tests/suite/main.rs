@@ -6,9 +6,11 @@
 #[cfg(feature = "http")]
 mod backends;
 mod common;
+mod fuzz;
 mod json;
 #[cfg(feature = "http")]
 mod llm_hardening;
 mod replay;
 mod rules;
 mod spec;
+mod specint_table;
