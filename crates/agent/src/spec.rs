@@ -183,7 +183,9 @@ impl LlmSettings {
 /// # Errors
 /// [`AgentError::Config`] naming the spec for an unknown provider, an empty model, a bad
 /// URL or a missing API key variable; [`AgentError::Io`] for an unreadable replay file;
-/// [`AgentError::FeatureDisabled`] for an HTTP provider when the `http` feature is off.
+/// [`AgentError::FeatureDisabled`] for an HTTP provider when the `http` feature is off;
+/// [`AgentError::Config`] naming `S2C_LLM_TIMEOUT` or `S2C_LLM_BUDGET` when one is set to
+/// something other than a positive, finite number of seconds ([`LlmSettings::from_env`]).
 pub fn backend_from_spec(spec: &str) -> Result<Option<Box<dyn ChatBackend>>, AgentError> {
     backend_from_spec_with(spec, &LlmSettings::from_env()?)
 }
@@ -356,10 +358,7 @@ pub type RunAgents = (Box<dyn SpecInterpreter>, Box<dyn DesignAdvisor>);
 ///
 /// # Errors
 /// Those of [`backend_from_spec`] and of [`CallLimits::validate`].
-pub fn agents_from_spec(
-    spec: &str,
-    settings: &LlmSettings,
-) -> Result<RunAgents, AgentError> {
+pub fn agents_from_spec(spec: &str, settings: &LlmSettings) -> Result<RunAgents, AgentError> {
     let guard = CallGuard::new(settings.limits)?;
     Ok(match backend_from_spec_with(spec, settings)? {
         None => (
