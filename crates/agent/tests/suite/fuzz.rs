@@ -1,8 +1,9 @@
 //! proptest fuzzing of the two readers of untrusted text (issue "hardening"): the
 //! rule-based requirement reader and the LLM-reply parsers. Arbitrary bytes and
 //! structured garbage JSON must give a result or a typed error, never a panic or a hang.
-//! Case counts are kept small so that the suite stays fast; `PROPTEST_CASES=100000`
-//! runs a longer campaign.
+//! Case counts are kept small (256) so that the suite stays fast;
+//! `PROPTEST_CASES=20000 cargo test -p s2c-agent --test suite fuzz::` runs a longer
+//! campaign.
 
 use proptest::prelude::*;
 use s2c_adapt::{
@@ -102,6 +103,13 @@ fn state() -> State {
     }
 }
 
+fn campaign_cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 /// A reader's error must be one of its typed variants.
 fn typed_reply_error(e: &AgentError) -> bool {
     matches!(
@@ -138,7 +146,9 @@ fn check_all_reply_parsers(text: &str, st: &State) -> Result<(), TestCaseError> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    // 256 cases by default; PROPTEST_CASES sets a longer campaign (an explicit
+    // `cases` would override the variable).
+    #![proptest_config(ProptestConfig { cases: campaign_cases(), ..ProptestConfig::default() })]
 
     /// The requirement reader on arbitrary bytes (as a user's file would arrive).
     #[test]
