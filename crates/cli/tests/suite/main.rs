@@ -5,6 +5,7 @@ mod cli;
 mod common;
 mod design;
 mod io;
+mod llm;
 mod norm;
 mod output_feedback;
 mod report;
