@@ -5,7 +5,12 @@
 //!            [--llm-budget S] [--max-iter N]
 //!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--discrete-method native|tustin] [--emit rust|python|c --out DIR]
 //!            [--report REPORT.md|REPORT.html] [--plots DIR] [--json]
+//!            [--controller auto|state-feedback|output-feedback] [--sample-time T]
 //! ```
+//!
+//! With output feedback (asked for by `--controller`, or by the text under `auto`) the
+//! requirements are judged on the closed loop of a dynamic controller
+//! (`s2c_design::output_feedback::design_output_feedback`); the JSON is that report.
 //!
 //! `--report` writes Markdown, or with the extension `.html` (`.htm`) the self-contained
 //! HTML certification report with its plots; `--plots DIR` writes the same plots as
@@ -35,8 +40,12 @@ pub struct DesignArgs {
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     ts: Option<f64>,
     /// The requirements in plain language.
-    #[arg(long, value_name = "TEXT")]
-    spec: String,
+    #[arg(long, value_name = "TEXT", required_unless_present = "requirements")]
+    spec: Option<String>,
+    /// The requirements as structured JSON instead of text (the shape `s2c spec --json`
+    /// prints: {"h_infinity_norm": {"target": 20, ...}, ...}).
+    #[arg(long, value_name = "FILE", conflicts_with = "spec")]
+    requirements: Option<PathBuf>,
     /// LLM for SpecInt and Adapt: none (default, deterministic), openai:MODEL,
     /// anthropic:MODEL, ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
     #[arg(long, value_name = "SPEC", default_value = "none")]
@@ -123,7 +132,12 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     let settings = args.limits.settings()?;
     let (interpreter, llm) = s2c::agent::spec::agents_from_spec(&args.llm, &settings)
         .map_err(|e| CliError::Usage(format!("--llm: {e}")))?;
-    let request = s2c::agent::structure::controller_request(&args.spec);
+    let structured = match &args.requirements {
+        Some(path) => Some(read_requirements(path)?),
+        None => None,
+    };
+    let text = args.spec.clone().unwrap_or_default();
+    let request = s2c::agent::structure::controller_request(&text);
     let (output_feedback, why) = match (args.controller, &request) {
         (ControllerArg::OutputFeedback, _) => (true, "--controller output-feedback".to_string()),
         (ControllerArg::StateFeedback, _) => (false, "--controller state-feedback".to_string()),
@@ -134,7 +148,14 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         (ControllerArg::Auto, None) => (false, "the text names no structure".to_string()),
     };
     if output_feedback {
-        return run_output_feedback(&args, &plant, interpreter.as_ref(), language, &why);
+        return run_output_feedback(
+            &args,
+            &plant,
+            interpreter.as_ref(),
+            structured,
+            language,
+            &why,
+        );
     }
     let synthesis = s2c::lmi::SynthesisSettings {
         discrete_method: args.discrete_method.into(),
@@ -165,9 +186,12 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
             )))
         }
     };
-    let designer = Designer::builder()
-        .plant(plant.clone())
-        .requirements_text(args.spec.clone())
+    let builder = Designer::builder().plant(plant.clone());
+    let builder = match structured {
+        Some(r) => builder.requirements(r),
+        None => builder.requirements_text(text),
+    };
+    let designer = builder
         .interpreter(interpreter)
         .boxed_advisor(advisor)
         .max_iterations(args.max_iter)
@@ -210,6 +234,7 @@ fn run_output_feedback(
     args: &DesignArgs,
     plant: &s2c::lti::Plant,
     interpreter: &dyn s2c::agent::SpecInterpreter,
+    structured: Option<s2c::adapt::Requirements>,
     language: Option<s2c::codegen::Language>,
     why: &str,
 ) -> Result<(), CliError> {
@@ -230,13 +255,19 @@ fn run_output_feedback(
         )));
     }
     output::stderr_line(&format!("controller: dynamic output feedback ({why})"));
-    let summary = s2c::design::designer::plant_summary(plant).map_err(CliError::Design)?;
-    let reading = interpreter
-        .interpret(&args.spec, &summary)
-        .map_err(|e| CliError::Design(e.into()))?;
+    let requirements = match structured {
+        Some(r) => r,
+        None => {
+            let summary = s2c::design::designer::plant_summary(plant).map_err(CliError::Design)?;
+            interpreter
+                .interpret(args.spec.as_deref().unwrap_or_default(), &summary)
+                .map_err(|e| CliError::Design(e.into()))?
+                .requirements
+        }
+    };
     let r = s2c::design::output_feedback::design_output_feedback(
         plant,
-        &reading.requirements,
+        &requirements,
         why,
         &Default::default(),
     )
@@ -325,6 +356,19 @@ fn output_feedback_summary(r: &s2c::design::output_feedback::OutputFeedbackDesig
         );
     }
     s
+}
+
+/// Structured requirements from `--requirements FILE`, checked as `Requirements` reads
+/// them (naming the field at fault).
+fn read_requirements(path: &Path) -> Result<s2c::adapt::Requirements, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::Usage(format!(
+            "--requirements: cannot read {}: {e}",
+            path.display()
+        ))
+    })?;
+    serde_json::from_str(&text)
+        .map_err(|e| CliError::Usage(format!("--requirements {}: {e}", path.display())))
 }
 
 /// Whether the report path asks for HTML (`.html`, `.htm`, any case).

@@ -26,6 +26,7 @@
 //! # References
 //! - docs/method.md §1–§4 of this project; `data/compleib/README.md` (plant schema).
 
+mod batch;
 mod controller;
 mod design;
 mod error;
@@ -55,9 +56,11 @@ struct Cli {
 enum Command {
     /// Inspect, convert and list plants.
     Plant(plant::PlantArgs),
-    /// Synthesise a certified H-infinity state-feedback gain u = K x (bounded-real LMI).
+    /// Synthesise a certified H-infinity state-feedback gain u = K x (bounded-real LMI),
+    /// or with --output-feedback a dynamic controller from the measured outputs.
     Synth(synth::SynthArgs),
-    /// H∞ and H2 norms of the w → z channel, open loop or closed with u = K x.
+    /// H∞ and H2 norms of the w → z channel, open loop or closed with u = K x or a
+    /// dynamic controller.
     Norm(norm::NormArgs),
     /// Read plain-language requirements into structured form (SpecInt).
     Spec(spec::SpecArgs),
@@ -65,6 +68,8 @@ enum Command {
     Design(design::DesignArgs),
     /// Rerun the paper's experiment (docs/experiment.md) on the bundled problems.
     BenchSuite(suite::SuiteArgs),
+    /// Run many design or synth jobs from a JSONL file, shardable (docs/scale-out.md).
+    Batch(batch::BatchArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -75,6 +80,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Spec(args) => spec::run(args),
         Command::Design(args) => design::run(args),
         Command::BenchSuite(args) => suite::run(args),
+        Command::Batch(args) => batch::run(args),
     }
 }
 

@@ -1,6 +1,7 @@
 //! The crate's integration tests, one binary: each module was its own test target,
 //! and one link per crate keeps the build small (66 binaries filled CI's disk).
 
+mod batch;
 mod cli;
 mod common;
 mod design;
