@@ -56,7 +56,12 @@
 //! twice: first the least γ*, then, at the fixed level `γ_t = γ* (1 + level_slack)`, the
 //! most central point: it maximises β subject to `[Y βI; βI X] ⪰ 0`, i.e.
 //! `X ⪰ β² Y⁻¹`, with X and Y bounded by a multiple of the first point's size, which
-//! keeps every eigenvalue of `X Y − I` above `β² − 1`. `cond(I − X Y)` and β are reported.
+//! keeps every eigenvalue of `X Y − I` above `β² − 1`. Where that point's closed loop does
+//! not certify within its level, the most compact point is tried too (the least s with
+//! X, Y ⪯ s I and X ⪰ 1.1² Y⁻¹: NN3's largest-β point spans ten decades), and the
+//! least-γ point itself is a candidate; the slack grows (1e-3, 1e-2, 0.1, 1) until a
+//! candidate certifies within its level, and the best-certified one is delivered, with
+//! the Lyapunov matrix that proves its level. `cond(I − X Y)` and β are reported.
 //! Whatever the point, the design is *certified* only by the closed loop it builds
 //! ([`check_output_feedback`]): the analysis bounded-real lemma of that loop of order
 //! 2 n_x, re-checked by Cholesky, and its stability.
@@ -476,6 +481,10 @@ fn region_expr(dat: &Data, bl: &Blocks, alpha: f64) -> Result<MatExpr> {
 struct Central {
     gamma_t: f64,
     size: f64,
+    /// Instead of the largest β: the smallest s with X, Y ⪯ s I and X ⪰ 1.1² Y⁻¹, which
+    /// keeps the closed loop's Lyapunov matrix within what an f64 re-check can decide
+    /// where the largest-β point spans many decades (NN3).
+    compact: bool,
 }
 
 struct Posed {
@@ -523,6 +532,17 @@ fn pose(dat: &Data, opts: &OutputFeedbackOptions, central: Option<&Central>) -> 
             }
             prob.minimize(&gamma.expr())?;
         }
+        Some(c) if c.compact => {
+            let sv = prob.scalar();
+            let (x, y) = (vars.x.expr(), vars.y.expr());
+            let bi = MatExpr::identity(n, COMPACT_BETA);
+            let coupling = MatExpr::block(&[vec![Some(&y), Some(&bi)], vec![Some(&bi), Some(&x)]])?;
+            prob.psd("[Y βI; βI X] >= 0", &coupling, 0.0)?;
+            prob.nsd("X <= s I", &x.sub(&sv.times_identity(n))?, 0.0)?;
+            prob.nsd("Y <= s I", &y.sub(&sv.times_identity(n))?, 0.0)?;
+            prob.scalar_le(&gamma.expr(), c.gamma_t)?;
+            prob.minimize(&sv.expr())?;
+        }
         Some(c) => {
             // [Y βI; βI X] ⪰ 0 (X ⪰ β² Y⁻¹), X ⪯ s I, Y ⪯ s I, γ = γ_t: maximise β.
             let bv = prob.scalar();
@@ -546,6 +566,7 @@ fn pose(dat: &Data, opts: &OutputFeedbackOptions, central: Option<&Central>) -> 
 }
 
 /// One solved point of the change of variables.
+#[derive(Clone)]
 struct Point {
     x: Mat<f64>,
     y: Mat<f64>,
@@ -761,7 +782,19 @@ pub fn hinf_output_feedback(
     let size = opts.size_factor * max_eig(first.x.as_ref()).max(max_eig(first.y.as_ref()));
     // The slack ladder: the most central point at γ* (1 + s) whose closed loop certifies
     // within its level is kept; else the best-certified candidate.
+    let analysis = AnalysisOptions {
+        solver: opts.solver.clone(),
+        ..AnalysisOptions::default()
+    };
     let mut best: Option<(f64, Point, Built)> = None;
+    // The least-γ point itself is a candidate: where no central point certifies better
+    // (HF2D13), it is the design.
+    if let Some(mut built) = reconstruct(&dat, &first, plant.time())? {
+        let level = closed_loop_level(plant, &mut built, gamma_star, &analysis)?;
+        if level.is_finite() {
+            best = Some((level, first.clone(), built));
+        }
+    }
     let mut slacks: Vec<f64> = vec![opts.level_slack];
     slacks.extend(
         SLACK_LADDER
@@ -769,29 +802,39 @@ pub fn hinf_output_feedback(
             .copied()
             .filter(|s| *s > opts.level_slack),
     );
-    let analysis = AnalysisOptions {
-        solver: opts.solver.clone(),
-        ..AnalysisOptions::default()
-    };
     if size.is_finite() && size > 0.0 {
         for slack in slacks {
             // A γ bound caps every rung: a design never lies above what was asked.
             let gamma_t = (gamma_star * (1.0 + slack) + opts.strict_margin)
                 .min(opts.gamma_max.unwrap_or(f64::INFINITY));
-            solves += 1;
-            let Ok(p) = solve(&dat, opts, Some(&Central { gamma_t, size }))? else {
-                continue;
-            };
-            if p.beta.is_nan() || p.beta <= 1.0 {
-                continue;
-            }
-            let Some(built) = reconstruct(&dat, &p, plant.time())? else {
-                continue;
-            };
-            let level = closed_loop_level(plant, &built, gamma_t, &analysis)?;
-            let done = level <= gamma_t * (1.0 + 1e-6);
-            if best.as_ref().is_none_or(|(l, ..)| level < *l) {
-                best = Some((level, p, built));
+            let mut done = false;
+            for compact in [false, true] {
+                let central = Central {
+                    gamma_t,
+                    size,
+                    compact,
+                };
+                solves += 1;
+                let Ok(mut p) = solve(&dat, opts, Some(&central))? else {
+                    continue;
+                };
+                if compact {
+                    p.beta = COMPACT_BETA;
+                }
+                if p.beta.is_nan() || p.beta <= 1.0 {
+                    continue;
+                }
+                let Some(mut built) = reconstruct(&dat, &p, plant.time())? else {
+                    continue;
+                };
+                let level = closed_loop_level(plant, &mut built, gamma_t, &analysis)?;
+                done = level <= gamma_t * (1.0 + 1e-6);
+                if best.as_ref().is_none_or(|(l, ..)| level < *l) {
+                    best = Some((level, p, built));
+                }
+                if done {
+                    break;
+                }
             }
             // Certified within its own level: a later rung cannot do better.
             if done {
@@ -868,6 +911,9 @@ fn recentre(
     Ok((dat, first))
 }
 
+/// β of the compact central point.
+const COMPACT_BETA: f64 = 1.1;
+
 /// The relative γ gain below which re-centring stops.
 const RECENTRE_GAIN: f64 = 1e-4;
 /// Further slacks of the central solve's level, tried when the closed loop of a
@@ -877,10 +923,12 @@ const SLACK_LADDER: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
 /// The certified level of the closed loop of a built controller (designed for the plant
 /// with D22 = 0): first the synthesis's own 𝒳 by Cholesky bisection, then, when that
 /// does not certify within γ_t, the analysis SDPs. ∞ when the loop is unstable or
-/// nothing certifies.
+/// nothing certifies. When the analysis certifies a lower level than the synthesis's 𝒳,
+/// its Lyapunov matrix replaces `built.lyapunov`, so that the design carries the matrix
+/// that proves its level and [`check_output_feedback`] re-checks exactly that.
 fn closed_loop_level(
     plant: &Plant,
-    built: &Built,
+    built: &mut Built,
     gamma_t: f64,
     analysis: &AnalysisOptions,
 ) -> Result<f64> {
@@ -901,16 +949,20 @@ fn closed_loop_level(
         return Ok(f64::INFINITY);
     }
     let hi = 2.0 * gamma_t;
-    if let Some(level) = certified_level_at(&cl, &built.lyapunov, hi) {
+    let own = certified_level_at(&cl, &built.lyapunov, hi);
+    if let Some(level) = own {
         if level <= gamma_t * (1.0 + 1e-6) {
             return Ok(level);
         }
     }
-    Ok(
-        hinf_certificate_with(&cl, None, Some(&built.lyapunov), hi, analysis)?
-            .gamma_a
-            .unwrap_or(f64::INFINITY),
-    )
+    let cert = hinf_certificate_with(&cl, None, Some(&built.lyapunov), hi, analysis)?;
+    let n = cl.nx();
+    if let Some(level) = cert.gamma_a {
+        if own.is_none_or(|o| level < o) && cert.x.len() == n {
+            built.lyapunov = Mat::from_fn(n, n, |i, j| cert.x[i][j]);
+        }
+    }
+    Ok(cert.gamma_a.unwrap_or(f64::INFINITY))
 }
 
 /// `T` with `Tᵀ X T = T⁻¹ Y T⁻ᵀ = Σ` diagonal (`Y = L Lᵀ`, `Lᵀ X L = U Σ² Uᵀ`,
@@ -972,7 +1024,19 @@ pub fn check_output_feedback(
         * design
             .gamma
             .max(hinf_hint.filter(|h| h.is_finite()).unwrap_or(0.0));
-    let hinf = hinf_certificate_with(&cl, hinf_hint, Some(&design.lyapunov), hi, opts)?;
+    let mut hinf = hinf_certificate_with(&cl, hinf_hint, Some(&design.lyapunov), hi, opts)?;
+    // The search without the hint is the one the synthesis ran (its ladder has no
+    // independent norm); where the hinted search lands higher, that one is re-run.
+    let loose = hinf.gamma_a.is_none_or(|g| g > design.gamma * (1.0 + 1e-6));
+    if loose && hinf_hint.is_some() {
+        let plain = hinf_certificate_with(&cl, None, Some(&design.lyapunov), hi, opts)?;
+        if plain
+            .gamma_a
+            .is_some_and(|p| hinf.gamma_a.is_none_or(|g| p < g))
+        {
+            hinf = plain;
+        }
+    }
     let region_met = design.decay_rate.map(|alpha| decay >= alpha * (1.0 - 1e-9));
     Ok(OutputFeedbackCertificate {
         closed_loop: cl,

@@ -11,11 +11,11 @@
 //!   Hamiltonian ‖T_zw‖∞ (s2c-verify) lies at or below γ_a (1 + 1e-6);
 //! - where the peer's reconstruction reached its own γ (`consistent`), s2c's certified
 //!   γ_a ≤ γ_peer (1 + 1e-3);
-//! - where it did not, s2c certifies a controller (the one exception, NN3, is listed and
-//!   must stay the only one);
+//! - where it did not, s2c certifies a controller (all 18 problems are certified);
 //! - where hinfsyn returned a controller (AC4 only among the bundled problems), γ_a is
-//!   compared with its γ: the issue asks ≤ γ (1 + 1e-3); s2c reaches 0.55829 against
-//!   0.55729 (1.8e-3), so the test holds it at 2e-3 and says so.
+//!   compared with its γ: the issue asks ≤ γ (1 + 1e-3); s2c reaches 0.557937 against
+//!   0.557291 (1.16e-3; its recomputed ‖T_zw‖∞ is 0.557788, within 1e-3, so the gap is the
+//!   certificate's), so the test holds it at 2e-3 and says so.
 
 use faer::{mat, Mat};
 use s2c_lmi::{
@@ -83,9 +83,9 @@ fn bundled_problems_against_hinfsyn_and_an_lmi_peer() {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
-    // NN3 (D12 = 0: the infimum lies at unbounded controller gains) is the one problem
-    // whose closed loop s2c cannot certify yet; the peer could not either.
-    assert_eq!(uncertified, vec!["NN3".to_string()]);
+    // NN3 (D12 = 0: the infimum lies at unbounded controller gains) is certified only by
+    // the compact central point, at 15.5 against γ* 8.2; the peer could not certify it.
+    assert!(uncertified.is_empty(), "{uncertified:?}");
 }
 
 /// A plant with a measured state y = x and D21 = 0: a controller with a decoupled
