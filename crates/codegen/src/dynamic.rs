@@ -308,25 +308,18 @@ pub fn emit_dynamic(
         ("D", literals("D_d", &a.d)?),
     ];
     let ts = float_literal(a.ts).unwrap_or_else(|| "0.0".into());
-    let (nk, ny, nu) = a.dims();
+    let body = Body {
+        stem: &stem,
+        doc: &doc,
+        m: &m,
+        ts: &ts,
+        dims: a.dims(),
+        certified: a.certificate.certified,
+    };
     Ok(match language {
-        Language::Rust => vec![rust(
-            &stem,
-            &doc,
-            &m,
-            &ts,
-            (nk, ny, nu),
-            a.certificate.certified,
-        )],
-        Language::Python => vec![python(
-            &stem,
-            &doc,
-            &m,
-            &ts,
-            (nk, ny, nu),
-            a.certificate.certified,
-        )],
-        Language::C => c(&stem, &doc, &m, &ts, (nk, ny, nu), a.certificate.certified),
+        Language::Rust => vec![rust(&body)],
+        Language::Python => vec![python(&body)],
+        Language::C => c(&body),
         #[allow(unreachable_patterns)]
         other => {
             return Err(CodegenError::InvalidField {
@@ -339,6 +332,17 @@ pub fn emit_dynamic(
 
 type Named = [(&'static str, Vec<Vec<String>>); 4];
 
+/// What every emitter writes: the file stem, the documentation, the four matrices as
+/// literals, the sample time's literal, (n_k, n_y, n_u) and the certified flag.
+struct Body<'a> {
+    stem: &'a str,
+    doc: &'a [String],
+    m: &'a Named,
+    ts: &'a str,
+    dims: (usize, usize, usize),
+    certified: bool,
+}
+
 fn rows_text(rows: &[Vec<String>], open: &str, close: &str, indent: &str) -> String {
     let mut s = String::new();
     for r in rows {
@@ -347,23 +351,17 @@ fn rows_text(rows: &[Vec<String>], open: &str, close: &str, indent: &str) -> Str
     s
 }
 
-fn rust(
-    stem: &str,
-    doc: &[String],
-    m: &Named,
-    ts: &str,
-    dims: (usize, usize, usize),
-    certified: bool,
-) -> GeneratedFile {
+fn rust(b: &Body<'_>) -> GeneratedFile {
+    let Body {
+        stem,
+        doc,
+        m,
+        ts,
+        dims,
+        certified,
+    } = *b;
     let (nk, ny, nu) = dims;
-    let mut s = String::new();
-    for line in doc {
-        if line.is_empty() {
-            s.push_str("//!\n");
-        } else {
-            let _ = writeln!(s, "//! {line}");
-        }
-    }
+    let mut s = crate::emit::rust_doc(doc);
     s.push_str(
         "//!\n//! This module uses only `core` (no `std`, no `alloc`), so it can be included in a\n\
          //! `#![no_std]` crate.\n\n\
@@ -434,14 +432,15 @@ fn rust(
     }
 }
 
-fn python(
-    stem: &str,
-    doc: &[String],
-    m: &Named,
-    ts: &str,
-    dims: (usize, usize, usize),
-    certified: bool,
-) -> GeneratedFile {
+fn python(b: &Body<'_>) -> GeneratedFile {
+    let Body {
+        stem,
+        doc,
+        m,
+        ts,
+        dims,
+        certified,
+    } = *b;
     let (nk, ny, nu) = dims;
     let mut s = String::from("\"\"\"\n");
     for line in doc {
@@ -484,24 +483,17 @@ fn python(
     }
 }
 
-fn c(
-    stem: &str,
-    doc: &[String],
-    m: &Named,
-    ts: &str,
-    dims: (usize, usize, usize),
-    certified: bool,
-) -> Vec<GeneratedFile> {
+fn c(b: &Body<'_>) -> Vec<GeneratedFile> {
+    let Body {
+        stem,
+        doc,
+        m,
+        ts,
+        dims,
+        certified,
+    } = *b;
     let (nk, ny, nu) = dims;
-    let mut comment = String::from("/*\n");
-    for line in doc {
-        if line.is_empty() {
-            comment.push_str(" *\n");
-        } else {
-            let _ = writeln!(comment, " * {line}");
-        }
-    }
-    comment.push_str(" */\n");
+    let comment = crate::emit::c_block_comment(doc);
     let guard = format!("S2C_{}_H", stem.to_ascii_uppercase());
     let header = format!("{stem}.h");
     let mut h = comment.clone();

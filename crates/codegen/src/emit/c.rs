@@ -11,19 +11,6 @@ use crate::artifact::{ControllerArtifact, SampleTime};
 use crate::error::CodegenError;
 use crate::text::float_literal;
 
-fn block_comment(doc: &[String]) -> String {
-    let mut s = String::from("/*\n");
-    for line in doc {
-        if line.is_empty() {
-            s.push_str(" *\n");
-        } else {
-            let _ = writeln!(s, " * {line}");
-        }
-    }
-    s.push_str(" */\n");
-    s
-}
-
 pub(super) fn emit(
     a: &ControllerArtifact,
     stem: &str,
@@ -33,7 +20,7 @@ pub(super) fn emit(
     let header_name = format!("{stem}.h");
     let guard = format!("S2C_{}_H", stem.to_ascii_uppercase());
 
-    let mut h = block_comment(doc);
+    let mut h = super::c_block_comment(doc);
     let _ = write!(
         h,
         "\n#ifndef {guard}\n#define {guard}\n\n\
@@ -66,7 +53,7 @@ pub(super) fn emit(
          #ifdef __cplusplus\n}}\n#endif\n\n#endif /* {guard} */\n"
     );
 
-    let mut c = block_comment(doc);
+    let mut c = super::c_block_comment(doc);
     let _ = write!(
         c,
         "\n#include \"{header_name}\"\n\nconst double s2c_K[S2C_NU][S2C_NX] = {{\n"

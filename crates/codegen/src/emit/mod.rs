@@ -167,6 +167,37 @@ fn gain_literals(a: &ControllerArtifact) -> Result<Vec<Vec<String>>, CodegenErro
         .collect()
 }
 
+/// The documentation lines as a Rust inner doc comment (`//!`), one line each.
+pub(crate) fn rust_doc(doc: &[String]) -> String {
+    let mut s = String::new();
+    for line in doc {
+        if line.is_empty() {
+            s.push_str("//!\n");
+        } else {
+            s.push_str("//! ");
+            s.push_str(line);
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// The documentation lines as a C block comment.
+pub(crate) fn c_block_comment(doc: &[String]) -> String {
+    let mut s = String::from("/*\n");
+    for line in doc {
+        if line.is_empty() {
+            s.push_str(" *\n");
+        } else {
+            s.push_str(" * ");
+            s.push_str(line);
+            s.push('\n');
+        }
+    }
+    s.push_str(" */\n");
+    s
+}
+
 /// A list of literals as lines of at most `per_line` items separated by `, `, each line
 /// prefixed by `indent`; the last item has no trailing comma.
 fn literal_lines(items: &[String], per_line: usize, indent: &str) -> Vec<String> {

@@ -54,14 +54,7 @@ pub(super) fn emit(
     doc: &[String],
 ) -> Result<GeneratedFile, CodegenError> {
     let k = gain_literals(a)?;
-    let mut s = String::new();
-    for line in doc {
-        if line.is_empty() {
-            s.push_str("//!\n");
-        } else {
-            let _ = writeln!(s, "//! {line}");
-        }
-    }
+    let mut s = super::rust_doc(doc);
     s.push_str(
         "//!\n//! This module uses only `core` (no `std`, no `alloc`), so it can be included in a\n\
          //! `#![no_std]` crate. Run its self-test with `rustc --edition 2021 --test <file>`.\n\n\
