@@ -81,10 +81,13 @@ pub struct DesignArgs {
 pub fn run(args: DesignArgs) -> Result<(), CliError> {
     // Output paths first: a design is never computed only to be lost at the end.
     if let Some(path) = &args.report {
-        check_report_path(path)?;
+        output::check_file("--report", path)?;
     }
     if let Some(dir) = &args.plots {
-        check_plots_dir(dir)?;
+        output::check_dir("--plots", dir)?;
+    }
+    if let Some(dir) = &args.out {
+        output::check_dir("--out", dir)?;
     }
     let plant = args.plant.load(args.ts)?;
     let language = match &args.emit {
@@ -139,26 +142,38 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         .build()
         .map_err(CliError::Design)?;
     let report = designer.run().map_err(CliError::Design)?;
-    write_report(
+    // A file that cannot be written after all (a full disk) must not discard the design:
+    // the result still goes to stdout, and the write error is the exit status.
+    let mut write_error = write_report(
         &report,
         &plant,
         args.report.as_deref(),
         args.plots.as_deref(),
-    )?;
+    )
+    .err();
     if report.controller.is_none() && language.is_some() {
         output::stderr_line(&format!("no controller to emit: {}", report.outcome_reason));
     } else if let (Some(lang), Some(dir)) = (language, &args.out) {
         let artifact = controller_artifact(&report, &today()).map_err(CliError::Design)?;
         let files = s2c::codegen::emit(&artifact, lang).map_err(|e| CliError::Design(e.into()))?;
-        s2c::codegen::write_files(&files, dir).map_err(|e| CliError::Design(e.into()))?;
-        for f in &files {
-            output::stderr_line(&format!("wrote {}", dir.join(&f.name).display()));
+        match s2c::codegen::write_files(&files, dir) {
+            Ok(()) => {
+                for f in &files {
+                    output::stderr_line(&format!("wrote {}", dir.join(&f.name).display()));
+                }
+            }
+            Err(e) => {
+                write_error.get_or_insert(CliError::Design(e.into()));
+            }
         }
     }
     if args.json {
         output::json(&report)?;
     } else {
         output::stdout(&summary(&report))?;
+    }
+    if let Some(e) = write_error {
+        return Err(e);
     }
     match report.outcome {
         Outcome::Met => Ok(()),
@@ -172,55 +187,6 @@ fn is_html(path: &Path) -> bool {
     path.extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
-}
-
-/// `--report` must name a file in an existing directory, not a directory.
-fn check_report_path(path: &Path) -> Result<(), CliError> {
-    let refuse = |reason: String| CliError::OutputPath {
-        flag: "--report",
-        path: path.display().to_string(),
-        reason,
-    };
-    if path.is_dir() {
-        return Err(refuse(
-            "is a directory; give a file name such as report.html or report.md".into(),
-        ));
-    }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if !parent.is_dir() {
-        return Err(refuse(format!(
-            "the directory {} does not exist",
-            parent.display()
-        )));
-    }
-    Ok(())
-}
-
-/// `--plots` must be a directory or a path whose nearest existing ancestor is one.
-fn check_plots_dir(dir: &Path) -> Result<(), CliError> {
-    let refuse = |reason: String| CliError::OutputPath {
-        flag: "--plots",
-        path: dir.display().to_string(),
-        reason,
-    };
-    if dir.exists() {
-        return if dir.is_dir() {
-            Ok(())
-        } else {
-            Err(refuse("exists and is not a directory".into()))
-        };
-    }
-    match dir
-        .ancestors()
-        .skip(1)
-        .find(|a| !a.as_os_str().is_empty() && a.exists())
-    {
-        Some(a) if !a.is_dir() => Err(refuse(format!("{} is not a directory", a.display()))),
-        _ => Ok(()),
-    }
 }
 
 /// Writes the report (Markdown or HTML by extension) and the plots.

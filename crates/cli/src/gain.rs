@@ -34,7 +34,13 @@ pub fn read(path: &Path, plant: &Plant) -> Result<Gain, CliError> {
         path: path.display().to_string(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+    // The same read limit as plant files: /dev/zero is refused after 64 MiB.
+    let text = s2c_lti::json::read_text_capped(path, s2c_lti::json::MAX_INPUT_BYTES).map_err(
+        |e| match e {
+            s2c_lti::LtiError::Io { source, .. } => err(format!("cannot read it: {source}")),
+            other => err(other.to_string()),
+        },
+    )?;
     let doc: Value = serde_json::from_str(&text).map_err(|e| {
         err(format!(
             "not valid JSON: {e} (a gain file is {{\"K\": [[...], ...]}})"

@@ -191,6 +191,9 @@ fn convert(a: ConvertArgs) -> Result<(), CliError> {
             "--json needs -o: without it the converted plant itself is the JSON output".into(),
         ));
     }
+    if let Some(path) = &a.output {
+        output::check_file("--output", path)?;
+    }
     let p = a.source.load(a.ts)?;
     let converted: Plant = match (a.to, p.time()) {
         (Target::Discrete, TimeDomain::Continuous) => {

@@ -58,6 +58,13 @@ fn list(s: &str) -> Vec<String> {
 }
 
 pub fn run(args: SuiteArgs) -> Result<(), CliError> {
+    // Output paths first: a run of many minutes is never computed only to be lost.
+    if let Some(path) = &args.json {
+        output::check_file("--json", path)?;
+    }
+    if let Some(path) = &args.markdown {
+        output::check_file("--markdown", path)?;
+    }
     let problems = match (&args.problems, args.all_bundled) {
         (Some(p), _) => {
             let p = list(p);

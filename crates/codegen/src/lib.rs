@@ -51,6 +51,7 @@ pub mod emit;
 pub mod error;
 pub mod hash;
 pub mod text;
+pub mod write;
 
 pub use artifact::{CertificateSummary, ControllerArtifact, Pole, RequirementLine, SampleTime};
 pub use doc::{
@@ -61,3 +62,4 @@ pub use emit::{emit, write_files, GeneratedFile, Language};
 pub use error::CodegenError;
 pub use hash::{plant_hash, sha256};
 pub use text::float_literal;
+pub use write::{write_all_atomic, write_atomic};

@@ -91,6 +91,15 @@ pub enum LtiError {
         #[source]
         source: std::io::Error,
     },
+    /// An input file is larger than the read limit (an endless file such as /dev/zero, or
+    /// not a plant file at all).
+    #[error("{path} is larger than the read limit of {} MiB; a plant, gain or controller file is far smaller", limit / (1 << 20))]
+    TooLarge {
+        /// The path.
+        path: String,
+        /// The limit in bytes ([`crate::json::MAX_INPUT_BYTES`] for plant files).
+        limit: u64,
+    },
     /// A catalogue name is unknown.
     #[error("unknown COMPleib problem {name:?}; valid names: {}", valid.join(", "))]
     UnknownPlant {

@@ -132,10 +132,7 @@ impl Plant {
     /// one.
     pub fn from_json_path_with(path: impl AsRef<Path>, options: &PlantReadOptions) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| LtiError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        let text = read_text_capped(path, MAX_INPUT_BYTES)?;
         Self::from_json_str_with(&text, options)
     }
 
@@ -519,4 +516,38 @@ fn enclosing_path(frames: &[Frame]) -> Vec<String> {
         _ => frames,
     };
     key_path(inner)
+}
+
+/// The most bytes read from a plant, gain or controller JSON file: 64 MiB. The largest
+/// plant the LMI path can take (a few hundred states) is a few MB of JSON, so a larger
+/// file is not a plant; an endless one (/dev/zero) is refused here after reading 64 MiB
+/// instead of growing to gigabytes.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// Reads a UTF-8 text file of at most `limit` bytes; a longer file (or an endless one) is
+/// [`LtiError::TooLarge`] after `limit + 1` bytes have been read, and unreadable bytes are
+/// [`LtiError::Io`] naming the path.
+pub fn read_text_capped(path: &Path, limit: u64) -> Result<String> {
+    use std::io::Read;
+    let io = |source: std::io::Error| LtiError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(LtiError::TooLarge {
+            path: path.display().to_string(),
+            limit,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text: {e}"),
+        ))
+    })
 }

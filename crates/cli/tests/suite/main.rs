@@ -6,5 +6,6 @@ mod common;
 mod design;
 mod io;
 mod norm;
+mod outputs;
 mod report;
 mod synth;

@@ -125,7 +125,10 @@ pub fn emit(
     })
 }
 
-/// Write `files` into `dir` (created if missing). Names must be plain file names.
+/// Write `files` into `dir` (created if missing), all-or-nothing: every file goes to a
+/// temporary file in `dir` first and is then renamed over its target, so a failure leaves
+/// every old file as it was and no temporary file behind (see [`crate::write`]). Names
+/// must be plain file names.
 pub fn write_files(files: &[GeneratedFile], dir: &Path) -> Result<(), CodegenError> {
     for f in files {
         let plain = !f.name.is_empty()
@@ -145,11 +148,15 @@ pub fn write_files(files: &[GeneratedFile], dir: &Path) -> Result<(), CodegenErr
         path: dir.to_path_buf(),
         source,
     })?;
-    for f in files {
-        let path = dir.join(&f.name);
-        std::fs::write(&path, &f.contents).map_err(|source| CodegenError::Io { path, source })?;
-    }
-    Ok(())
+    // All-or-nothing: a C pair is never left with a new header and an old source.
+    let paths: Vec<_> = files.iter().map(|f| dir.join(&f.name)).collect();
+    let items: Vec<(&Path, &[u8])> = paths
+        .iter()
+        .zip(files)
+        .map(|(p, f)| (p.as_path(), f.contents.as_bytes()))
+        .collect();
+    crate::write::write_all_atomic(&items)
+        .map_err(|(path, source)| CodegenError::Io { path, source })
 }
 
 /// Exact literals of K, row by row.

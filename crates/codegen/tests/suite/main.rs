@@ -5,3 +5,4 @@ mod artifact;
 mod common;
 mod compile;
 mod serde_roundtrip;
+mod write;

@@ -269,3 +269,35 @@ fn missing_file_is_an_io_error() {
     assert!(matches!(err, LtiError::Io { .. }));
     assert!(err.to_string().contains("/nonexistent/plant.json"));
 }
+
+/// Issue 18, "unbounded reads": an endless file (/dev/zero) is refused at the read limit
+/// with an error naming the path and the limit, instead of growing to gigabytes.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_endless_plant_file_is_refused_at_the_read_limit() {
+    let err = Plant::from_json_path("/dev/zero").unwrap_err();
+    match &err {
+        LtiError::TooLarge { path, limit } => {
+            assert_eq!(path, "/dev/zero");
+            assert_eq!(*limit, s2c_lti::json::MAX_INPUT_BYTES);
+        }
+        other => panic!("expected TooLarge, got {other}"),
+    }
+    let msg = err.to_string();
+    assert!(msg.contains("/dev/zero") && msg.contains("64 MiB"), "{msg}");
+}
+
+#[test]
+fn a_file_just_below_the_read_limit_is_read_whole() {
+    let dir = std::env::temp_dir().join(format!("s2c-lti-cap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("small.json");
+    std::fs::write(&path, b"0123456789").unwrap();
+    let text = s2c_lti::json::read_text_capped(&path, 10).unwrap();
+    assert_eq!(text, "0123456789");
+    assert!(matches!(
+        s2c_lti::json::read_text_capped(&path, 9),
+        Err(LtiError::TooLarge { limit: 9, .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
