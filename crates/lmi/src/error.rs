@@ -75,9 +75,26 @@ pub enum LmiError {
         /// Why it is invalid.
         reason: String,
     },
+    /// The problem would need more memory than [`crate::SolverSettings::memory_limit`]
+    /// allows, by the estimate of [`crate::problem::kkt_memory_estimate`]; refused before
+    /// anything large is allocated.
+    #[error("the LMI problem is too large: about {} GiB estimated ({largest}), above the memory_limit of {} GiB; reduce the plant's order (nx, nw, nz) or raise SolverSettings::memory_limit", gib(*estimate_bytes), gib(*limit_bytes))]
+    TooLarge {
+        /// The estimated peak memory in bytes.
+        estimate_bytes: u64,
+        /// The limit in bytes.
+        limit_bytes: u64,
+        /// What dominates the estimate (the largest LMI and its order).
+        largest: String,
+    },
     /// A plant could not be converted or a matrix could not be formed.
     #[error(transparent)]
     Lti(#[from] s2c_lti::LtiError),
+}
+
+/// Bytes as GiB with one decimal, for messages.
+fn gib(bytes: u64) -> String {
+    format!("{:.1}", bytes as f64 / (1u64 << 30) as f64)
 }
 
 /// Result alias for this crate.

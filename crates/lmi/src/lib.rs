@@ -43,7 +43,10 @@ pub mod problem;
 
 pub use error::{LmiError, Result};
 pub use expr::{FullVar, MatExpr, Scalar, SymmetricVar};
-pub use problem::{KktSolver, LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings};
+pub use problem::{
+    kkt_memory_estimate, KktSolver, LmiProblem, Solution, SolveInfo, SolveStatus, SolverSettings,
+    DEFAULT_MEMORY_LIMIT,
+};
 pub mod analysis;
 pub mod certificate;
 pub mod synthesis;

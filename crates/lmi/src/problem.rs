@@ -59,6 +59,50 @@ pub struct SolverSettings {
     /// Threads for the supernodal factorisation (`0`: all of rayon's; `1`: sequential,
     /// the default, so that a design is bit-for-bit reproducible).
     pub threads: u32,
+    /// The most memory, in bytes, a solve may need by [`kkt_memory_estimate`] (default
+    /// [`DEFAULT_MEMORY_LIMIT`], 8 GiB); a larger problem is [`LmiError::TooLarge`] before
+    /// anything is allocated, instead of an allocation abort inside clarabel.
+    pub memory_limit: u64,
+}
+
+/// The default [`SolverSettings::memory_limit`]: 8 GiB. The largest single PSD cone it
+/// admits has order about 180 (an nx ≈ 170 bounded-real lemma with small nw, nz).
+pub const DEFAULT_MEMORY_LIMIT: u64 = 8 << 30;
+
+/// Bytes per stored entry of clarabel's KKT matrix and of its LDLᵀ factor: an f64 value
+/// and its row index.
+const KKT_ENTRY_BYTES: u64 = 16;
+/// Copies of the dense d × d upper triangle a PSD cone's block costs: the KKT matrix, its
+/// permuted copy, the LDLᵀ factor and the ordering's workspace.
+const KKT_COPIES: u64 = 4;
+
+/// A rough estimate, in bytes, of what clarabel allocates for a problem with PSD cones of
+/// the orders `psd_orders`, `linear` scalar inequalities, `nvars` variables and `nnz`
+/// non-zeros in the constraint matrix.
+///
+/// A PSD cone of order m has d = m(m + 1)/2 slack entries and puts a dense d × d block
+/// (its Nesterov–Todd scaling) into the KKT matrix. Its upper triangle, d²/2 entries of
+/// 16 bytes, is held about four times (the KKT matrix, its permuted copy, the LDLᵀ
+/// factor, the ordering's workspace), so the cone costs about 32 d² bytes. The sparse
+/// part adds 16 bytes per entry of the constraint matrix (twice: the matrix and its
+/// place in the KKT system), per variable and per scalar constraint. For an LMI of order
+/// 400 (nx = 400) the cone alone is 32 · 80 200² ≈ 192 GiB; clarabel's first failed
+/// allocation there was 52 GB.
+pub fn kkt_memory_estimate(psd_orders: &[usize], linear: usize, nvars: usize, nnz: usize) -> u64 {
+    let cones: u64 = psd_orders
+        .iter()
+        .map(|&m| {
+            let d = (m as u64).saturating_mul(m as u64 + 1) / 2;
+            d.saturating_mul(d)
+                .saturating_mul(KKT_ENTRY_BYTES * KKT_COPIES / 2)
+        })
+        .fold(0u64, u64::saturating_add);
+    let sparse = (nnz as u64)
+        .saturating_mul(2)
+        .saturating_add(nvars as u64)
+        .saturating_add(linear as u64)
+        .saturating_mul(KKT_ENTRY_BYTES);
+    cones.saturating_add(sparse)
 }
 
 /// The sparse LDLᵀ factorisation clarabel uses for its KKT systems.
@@ -101,6 +145,7 @@ impl Default for SolverSettings {
             verbose: false,
             kkt_solver: KktSolver::Auto,
             threads: 1,
+            memory_limit: DEFAULT_MEMORY_LIMIT,
         }
     }
 }
@@ -439,6 +484,38 @@ impl LmiProblem {
         Ok(())
     }
 
+    /// The memory clarabel would need for this problem, by [`kkt_memory_estimate`].
+    pub fn memory_estimate(&self) -> u64 {
+        let orders: Vec<usize> = self.lmis.iter().map(|l| l.expr.shape().0).collect();
+        let nnz = self.lmis.iter().map(|l| l.expr.terms.len()).sum::<usize>()
+            + self
+                .linear
+                .iter()
+                .map(|l| l.expr.terms.len())
+                .sum::<usize>();
+        kkt_memory_estimate(&orders, self.linear.len(), self.nvars, nnz)
+    }
+
+    /// [`LmiError::TooLarge`] when [`Self::memory_estimate`] is above `limit`.
+    fn check_memory(&self, limit: u64) -> Result<()> {
+        let estimate = self.memory_estimate();
+        if estimate <= limit {
+            return Ok(());
+        }
+        let largest = self
+            .lmis
+            .iter()
+            .max_by_key(|l| l.expr.shape().0)
+            .map_or("scalar constraints".to_string(), |l| {
+                format!("largest LMI {:?} of order {}", l.name, l.expr.shape().0)
+            });
+        Err(LmiError::TooLarge {
+            estimate_bytes: estimate,
+            limit_bytes: limit,
+            largest,
+        })
+    }
+
     /// Names of the LMI constraints, in order.
     pub fn lmi_names(&self) -> impl Iterator<Item = &str> {
         self.lmis.iter().map(|l| l.name.as_str())
@@ -489,9 +566,12 @@ impl LmiProblem {
     }
 
     /// Solves the problem with clarabel. Infeasibility and early stops are statuses in
-    /// the returned [`Solution`], not errors.
+    /// the returned [`Solution`], not errors; a problem whose [`Self::memory_estimate`]
+    /// exceeds [`SolverSettings::memory_limit`] is [`LmiError::TooLarge`].
     pub fn solve(&self, settings: &SolverSettings) -> Result<Solution> {
         settings.validate()?;
+        // Before lowering: clarabel aborts the process when an allocation fails.
+        self.check_memory(settings.memory_limit)?;
         let start = Instant::now();
         let n = self.nvars;
         let (q, a, b, cones) = self.lower();

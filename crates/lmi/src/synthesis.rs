@@ -593,6 +593,7 @@ pub fn disk_radius(alpha: f64, ts: f64) -> f64 {
 pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
     opts.validate()?;
     let sp = synthesis_plant_for(plant, opts.settings.discrete_method)?;
+    check_synthesis_size(&sp, opts)?;
     let mut best = match attempt(&sp, opts, None)? {
         Ok(a) => a,
         // A numerical failure is not a verdict on feasibility: where the optimum is not
@@ -635,6 +636,60 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
         }
     }
     finish(plant, best.design)
+}
+
+/// Bytes per term of the expression layer (row, column, variable, coefficient), counted
+/// twice for the intermediate products `A X`, `B Y` and their sum.
+const EXPR_TERM_BYTES: u64 = 2 * 32;
+
+/// [`LmiError::TooLarge`] for a plant whose synthesis LMIs would need more than
+/// [`SolverSettings::memory_limit`], decided from the dimensions alone, before any
+/// expression is built: the orders of the cones the synthesis creates are known, and for
+/// nx in the thousands the expression layer alone (every entry of `A X + B Y` has
+/// nx + nu terms) runs to hundreds of GB. [`hinf_state_feedback`] calls it first; a
+/// caller can call it before other work on the plant.
+pub fn check_synthesis_size(sp: &Plant, opts: &HinfOptions) -> Result<()> {
+    let d = sp.dims();
+    let blocks = if matches!(sp.time(), TimeDomain::Discrete { .. }) {
+        2
+    } else {
+        1
+    };
+    let psi = blocks * d.nx + d.nw + d.nz;
+    let mut orders = vec![psi, d.nx];
+    if opts.constraints.x_max_eig.is_some() {
+        orders.push(d.nx);
+    }
+    if opts.constraints.decay_rate.is_some() {
+        orders.push(blocks * d.nx);
+    }
+    if opts.constraints.gain_max.is_some() {
+        orders.push(d.nx + d.nu);
+    }
+    let nvars = d.nx * (d.nx + 1) / 2 + d.nu * d.nx + 1;
+    let per_entry = (d.nx + d.nu) as u64;
+    let nnz: u64 = orders
+        .iter()
+        .map(|&m| {
+            (m as u64)
+                .saturating_mul(m as u64)
+                .saturating_mul(per_entry)
+        })
+        .fold(0, u64::saturating_add);
+    let estimate = crate::problem::kkt_memory_estimate(&orders, 2, nvars, 0)
+        .saturating_add(nnz.saturating_mul(EXPR_TERM_BYTES));
+    let limit = opts.settings.solver.memory_limit;
+    if estimate > limit {
+        return Err(LmiError::TooLarge {
+            estimate_bytes: estimate,
+            limit_bytes: limit,
+            largest: format!(
+                "bounded-real lemma of order {psi} for nx = {}, nw = {}, nz = {}",
+                d.nx, d.nw, d.nz
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// What the best point of one [`attempt`] proves.

@@ -8,6 +8,7 @@ mod gain_bound;
 mod infeasible;
 mod kkt_solver;
 mod lowering;
+mod memory;
 mod misuse;
 mod native_discrete;
 mod recentring;
