@@ -64,12 +64,235 @@ pub fn eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<Complex64>> {
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
+    // A matrix with huge or tiny entries is scaled by an exact power of two first: the QR
+    // iteration overflows on 1e308·ones (it returned 0, 0, 0) and loses accuracy near
+    // the underflow threshold. An eigenvalue that is not representable after scaling back
+    // is an error, never a wrong finite number.
+    let big = a.norm_max();
+    let k = if big > 0.0 && !(EIG_SAFE_MIN..=EIG_SAFE_MAX).contains(&big) {
+        big.log2().floor() as i32
+    } else {
+        0
+    };
+    let (k1, k2) = (k / 2, k - k / 2);
+    let scaled;
+    let a = if k == 0 {
+        a
+    } else {
+        let (f, g) = (2f64.powi(-k1), 2f64.powi(-k2));
+        scaled = Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * f * g);
+        scaled.as_ref()
+    };
     let mut ev = a.eigenvalues().map_err(|_| LtiError::NoConvergence {
         method: "eigenvalue QR iteration",
         iterations: 0,
     })?;
+    if k != 0 {
+        let (f, g) = (2f64.powi(k1), 2f64.powi(k2));
+        for l in &mut ev {
+            *l = *l * f * g;
+        }
+    }
+    if ev.iter().any(|l| !(l.re.is_finite() && l.im.is_finite())) {
+        return Err(LtiError::Overflow {
+            operation: "the eigenvalues of A",
+        });
+    }
     ev.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
     Ok(ev)
+}
+
+/// Outside this range of the largest entry, [`eigenvalues`] rescales the matrix first.
+const EIG_SAFE_MIN: f64 = 3.054936363499605e-151; // 2^-500
+const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
+
+/// Multiples of `n · ε · ‖A‖_F` within which an eigenvalue counts as on the stability
+/// boundary ([`stability_tolerance`]).
+pub const STABILITY_TOL_FACTOR: f64 = 10.0;
+
+/// The tolerance of every stability decision of this crate: `10 · n · ε · ‖Â‖_F` for an
+/// `n × n` matrix A, where Â = D⁻¹ A D is A balanced by an exact diagonal similarity of
+/// powers of two (Parlett–Reinsch, as LAPACK's `dgebal` without permutations). That is
+/// the size of the rounding error of a backward-stable eigenvalue computation on the
+/// balanced matrix, which has A's eigenvalues; balancing keeps a huge off-diagonal
+/// coupling (a 1e155 entry of a triangular A with poles at −1) from inflating it. A
+/// continuous model is stable when every `Re λ < −tol`, a discrete one when every
+/// `|λ| < 1 − tol_d` ([`discrete_stability_tolerance`]). An eigenvalue within the
+/// tolerance of the boundary (−3e-35 for a mode at the origin left there by a gain) is
+/// marginal, and marginal is not stable.
+///
+/// ```
+/// use faer::mat;
+/// let t = s2c_lti::stability_tolerance(mat![[-1.0, 0.0], [0.0, -3e-35]].as_ref());
+/// assert!(t > 3e-35 && t < 1e-13);
+/// ```
+pub fn stability_tolerance(a: MatRef<'_, f64>) -> f64 {
+    STABILITY_TOL_FACTOR * a.nrows() as f64 * f64::EPSILON * balanced_norm(a)
+}
+
+/// The tolerance `tol_d` of a discrete stability decision, `|λ| < 1 − tol_d`:
+/// `10 · n · ε · max(‖Â‖_F, 1)` (see [`stability_tolerance`]).
+pub fn discrete_stability_tolerance(a: MatRef<'_, f64>) -> f64 {
+    STABILITY_TOL_FACTOR * a.nrows() as f64 * f64::EPSILON * balanced_norm(a).max(1.0)
+}
+
+/// ‖D⁻¹ A D‖_F for the Parlett–Reinsch balancing D (radix 2, so exact), at most 64 sweeps,
+/// with an isolated row or column matched against its diagonal entry.
+fn balanced_norm(a: MatRef<'_, f64>) -> f64 {
+    let n = a.nrows();
+    let mut m = a.to_owned();
+    for _ in 0..64 {
+        let mut converged = true;
+        for i in 0..n {
+            // A zero off-diagonal row or column isolates a_ii (LAPACK permutes it out);
+            // here its other side is matched against |a_ii| instead, which shrinks a
+            // huge coupling such as the 1e155 of a triangular A.
+            let d = m[(i, i)].abs();
+            let c: f64 = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| m[(j, i)].abs())
+                .sum::<f64>()
+                .max(d);
+            let r: f64 = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| m[(i, j)].abs())
+                .sum::<f64>()
+                .max(d);
+            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
+                continue;
+            }
+            let s = c + r;
+            let (mut f, mut cc) = (1.0_f64, c);
+            let mut steps = 0;
+            while cc < r / 2.0 && steps < 1000 {
+                f *= 2.0;
+                cc *= 4.0;
+                steps += 1;
+            }
+            while cc >= r * 2.0 && steps < 2000 {
+                f /= 2.0;
+                cc /= 4.0;
+                steps += 1;
+            }
+            // Column i times f, row i divided by f: column sum c·f, row sum r/f.
+            if (c * f + r / f) < 0.95 * s {
+                converged = false;
+                for j in 0..n {
+                    m[(j, i)] *= f;
+                    m[(i, j)] /= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    m.norm_l2()
+}
+
+/// Whether the eigenvalue `l` of A is stable beyond the tolerance (see
+/// [`stability_tolerance`]).
+fn is_stable_eigenvalue(l: Complex64, time: TimeDomain, a: MatRef<'_, f64>) -> bool {
+    match time {
+        TimeDomain::Continuous => l.re < -stability_tolerance(a),
+        TimeDomain::Discrete { .. } => l.norm() < 1.0 - discrete_stability_tolerance(a),
+    }
+}
+
+/// An eigenvalue of A on or beyond the stability boundary (see
+/// [`stability_tolerance`]) that the input cannot move: `rank [A − λI, B] < n` by the
+/// Popov–Belevitch–Hautus test. No static or dynamic feedback stabilises such a plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncontrollableMode {
+    /// The eigenvalue.
+    pub eigenvalue: Complex64,
+    /// The numerical rank of `[A − λI, B]` (below `n`).
+    pub rank: usize,
+    /// The order n of A.
+    pub nx: usize,
+}
+
+impl std::fmt::Display for UncontrollableMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let l = self.eigenvalue;
+        let value = if l.im == 0.0 {
+            format!("{:.6e}", l.re)
+        } else {
+            format!(
+                "{:.6e} {} {:.6e}j",
+                l.re,
+                if l.im < 0.0 { "-" } else { "+" },
+                l.im.abs()
+            )
+        };
+        write!(
+            f,
+            "the eigenvalue {value} of A is not stable and cannot be moved by the input u: rank [A - λI, B] = {} < nx = {} (PBH test)",
+            self.rank, self.nx
+        )
+    }
+}
+
+/// The relative singular-value threshold of the PBH rank test: `[A − λI, B]` has rank
+/// below n when its smallest of n singular values is at most `PBH_RTOL · ‖[A, B]‖_F`.
+pub const PBH_RTOL: f64 = 1e-10;
+
+/// The first eigenvalue of the plant's A (by decreasing instability) that is not stable
+/// within [`stability_tolerance`] and not controllable from u by the PBH test, or `None`
+/// when the plant is stabilisable by state feedback.
+///
+/// The rank of the complex `n × (n + nu)` matrix `M = [A − λI, B]` is read from the
+/// singular values of its real form `[[Re M, −Im M], [Im M, Re M]]`, which has each
+/// singular value of M twice.
+///
+/// ```
+/// use faer::mat;
+/// let p = s2c_lti::compleib::plant("NN1").unwrap();
+/// assert!(s2c_lti::uncontrollable_unstable_mode(&p).unwrap().is_none());
+/// ```
+pub fn uncontrollable_unstable_mode(plant: &Plant) -> Result<Option<UncontrollableMode>> {
+    let (a, b) = (plant.a(), plant.b());
+    let n = a.nrows();
+    let nu = b.ncols();
+    let scale = (a.norm_l2().powi(2) + b.norm_l2().powi(2)).sqrt();
+    for l in eigenvalues(a)? {
+        if is_stable_eigenvalue(l, plant.time(), a) || l.im < 0.0 {
+            continue;
+        }
+        let m = Mat::<f64>::from_fn(2 * n, 2 * (n + nu), |i, j| {
+            let (bi, ii) = (i / n, i % n);
+            let (bj, jj) = (j / (n + nu), j % (n + nu));
+            // Re and Im of M[ii, jj].
+            let (re, im) = if jj < n {
+                (
+                    a[(ii, jj)] - if ii == jj { l.re } else { 0.0 },
+                    if ii == jj { -l.im } else { 0.0 },
+                )
+            } else {
+                (b[(ii, jj - n)], 0.0)
+            };
+            match (bi, bj) {
+                (0, 0) | (1, 1) => re,
+                (0, 1) => -im,
+                _ => im,
+            }
+        });
+        let sv = m.singular_values().map_err(|_| LtiError::NoConvergence {
+            method: "PBH singular values",
+            iterations: 0,
+        })?;
+        // Sorted non-increasing; each singular value of M appears twice.
+        let threshold = PBH_RTOL * scale.max(f64::MIN_POSITIVE);
+        let rank = sv.iter().filter(|&&s| s > threshold).count() / 2;
+        if rank < n {
+            return Ok(Some(UncontrollableMode {
+                eigenvalue: l,
+                rank,
+                nx: n,
+            }));
+        }
+    }
+    Ok(None)
 }
 
 /// Spectral abscissa `max Re λ(A)` (−∞ for an empty matrix).
@@ -113,10 +336,7 @@ fn radius_of(ev: &[Complex64]) -> f64 {
 
 fn stable_for(time: TimeDomain, a: MatRef<'_, f64>) -> Result<bool> {
     let ev = eigenvalues(a)?;
-    Ok(match time {
-        TimeDomain::Continuous => abscissa_of(&ev) < 0.0,
-        TimeDomain::Discrete { .. } => radius_of(&ev) < 1.0,
-    })
+    Ok(ev.iter().all(|&l| is_stable_eigenvalue(l, time, a)))
 }
 
 impl StateSpace {
@@ -136,8 +356,10 @@ impl StateSpace {
     pub fn decay_rate(&self) -> Result<f64> {
         decay_rate(self.a(), self.time())
     }
-    /// Stability in the model's own time domain: `max Re λ < 0` (continuous) or
-    /// `ρ(A) < 1` (discrete). Marginal cases (on the boundary) are unstable.
+    /// Stability in the model's own time domain: `max Re λ < −tol` (continuous) or
+    /// `ρ(A) < 1 − tol_d` (discrete), with the rounding tolerances of
+    /// [`stability_tolerance`]. Marginal cases (on the boundary to working precision) are
+    /// unstable.
     pub fn is_stable(&self) -> Result<bool> {
         stable_for(self.time(), self.a())
     }

@@ -41,7 +41,10 @@ pub mod model;
 /// s2c crates'); use `s2c_lti::faer` to build matrices without a version mismatch.
 pub use faer;
 
-pub use analysis::{decay_rate, eigenvalues, spectral_abscissa, spectral_radius};
+pub use analysis::{
+    decay_rate, discrete_stability_tolerance, eigenvalues, spectral_abscissa, spectral_radius,
+    stability_tolerance, uncontrollable_unstable_mode, UncontrollableMode,
+};
 pub use discretize::{c2d, d2c, discrete_gain, Method, TUSTIN_MIN_RCOND};
 pub use error::{LtiError, Result};
 pub use expm::{expm, expm_into, ExpmWorkspace};

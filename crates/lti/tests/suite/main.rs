@@ -9,3 +9,4 @@ mod expm;
 mod json;
 mod model;
 mod serde_roundtrip;
+mod stability;
