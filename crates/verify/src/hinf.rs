@@ -89,8 +89,9 @@
 //! iteration does not converge, go to faer. Badly scaled matrices are first rescaled by an
 //! exact power of two.
 //!
-//! **Conventions.** An unstable model (continuous: some Re λ(A) ≥ 0; discrete: some
-//! |λ(A)| ≥ 1) has `value = +∞` and `peak_frequency = NaN`: the check is on the
+//! **Conventions.** An unstable or marginal model (continuous: some Re λ(A) ≥ −tol;
+//! discrete: some |λ(A)| ≥ 1 − tol_d, with the rounding tolerances of
+//! `s2c_lti::stability_tolerance`) has `value = +∞` and `peak_frequency = NaN`: the check is on the
 //! realisation, so a hidden unstable mode also gives ∞. A model with no inputs or no
 //! outputs has norm 0 (peak frequency 0). `peak_frequency` may be `+∞` in continuous time.
 //!
@@ -249,8 +250,10 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
     let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
     match sys.time() {
         TimeDomain::Continuous => {
-            // A NaN pole counts as unstable, never as stable.
-            if poles.iter().any(|p| p.re.is_nan() || p.re >= 0.0) {
+            // A NaN pole counts as unstable, never as stable; a pole within rounding of
+            // the axis is marginal, and marginal is unstable (s2c_lti::stability_tolerance).
+            let tol = s2c_lti::stability_tolerance(sys.a());
+            if poles.iter().any(|p| p.re.is_nan() || p.re >= -tol) {
                 return Ok(unstable);
             }
             let eval = |w: f64| {
@@ -286,7 +289,11 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
             })
         }
         TimeDomain::Discrete { ts } => {
-            if poles.iter().any(|p| p.norm().is_nan() || p.norm() >= 1.0) {
+            let tol = s2c_lti::discrete_stability_tolerance(sys.a());
+            if poles
+                .iter()
+                .any(|p| p.norm().is_nan() || p.norm() >= 1.0 - tol)
+            {
                 return Ok(unstable);
             }
             let (ac, bc, cc, dc) = bilinear_image(sys.a(), sys.b(), sys.c(), sys.d())?;
@@ -743,10 +750,85 @@ fn level_set(
         // Only reachable for a pole on the axis, which the stability test excludes.
         return Ok((f64::INFINITY, best.1, 0));
     }
-    match opts.method {
+    let run = |best| match opts.method {
         HinfMethod::TwoStep => two_step(ham, eval, best, opts),
         HinfMethod::Bisection => bisection(ham, eval, best, opts),
+    };
+    let (mut value, mut peak, mut iterations) = run(best)?;
+    // The level tests stop where the computed crossings stop bracketing the peak: for a
+    // sharp or very slow peak (ω ≈ 5e-9 next to a mode at 1) their rounding error,
+    // absolute in ‖H‖, is a large fraction of the peak's width, and the midpoints miss
+    // it (2.6e-6 low on a resonance at 5e-9). A local maximisation of σ_max by
+    // evaluation finds the peak; if it rises above the level already tested, the level
+    // set goes on from there. Every returned value is still an evaluation, a lower bound.
+    for _ in 0..POLISH_ROUNDS {
+        let polished = polish(eval, (value, peak))?;
+        if polished.0 <= value * (1.0 + opts.rel_tol) {
+            if polished.0 > value {
+                (value, peak) = polished;
+            }
+            break;
+        }
+        let (v, w, it) = run(polished)?;
+        (value, peak) = if v >= polished.0 { (v, w) } else { polished };
+        iterations += it;
     }
+    Ok((value, peak, iterations))
+}
+
+/// Rounds of [`polish`] and level-set restarts in [`level_set`].
+const POLISH_ROUNDS: usize = 3;
+
+/// Golden-section steps per interval of [`polish`]: each shrinks it by 0.618, so 48 steps
+/// take a relative half-width of 0.1 to below 1e-10.
+const POLISH_STEPS: usize = 48;
+
+/// A local maximisation of σ_max around the frequency of `best` (golden section on
+/// ln ν over the relative half-widths 1e-1, 1e-3, 1e-6, each around the best point so
+/// far); the largest value evaluated, with its frequency. A peak at 0 or ∞ is kept.
+fn polish(eval: &Sampler<'_>, best: (f64, f64)) -> Result<(f64, f64)> {
+    let mut best = best;
+    if !(best.1.is_finite() && best.1 > 0.0) {
+        return Ok(best);
+    }
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    for half in [1e-1_f64, 1e-3, 1e-6] {
+        let centre = best.1.ln();
+        let (mut a, mut b) = (centre - half.ln_1p(), centre + half.ln_1p());
+        let f = |t: f64| -> Result<(f64, f64)> {
+            let w = t.exp();
+            Ok(((eval.eval)(w)?, w))
+        };
+        let mut c = b - golden * (b - a);
+        let mut d = a + golden * (b - a);
+        let (mut fc, mut fd) = (f(c)?, f(d)?);
+        for _ in 0..POLISH_STEPS {
+            for p in [fc, fd] {
+                if p.0 > best.0 {
+                    best = p;
+                }
+            }
+            if fc.0 >= fd.0 {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - golden * (b - a);
+                fc = f(c)?;
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + golden * (b - a);
+                fd = f(d)?;
+            }
+        }
+        for p in [fc, fd] {
+            if p.0 > best.0 {
+                best = p;
+            }
+        }
+    }
+    Ok(best)
 }
 
 fn two_step(

@@ -2,6 +2,7 @@
 //! and one link per crate keeps the build small (66 binaries filled CI's disk).
 
 mod common;
+mod hinf_accuracy;
 mod lyapunov;
 mod lyapunov_schur;
 mod montecarlo;
