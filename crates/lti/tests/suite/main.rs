@@ -6,6 +6,7 @@ mod common;
 mod compleib;
 mod discretize;
 mod expm;
+mod fuzz;
 mod json;
 mod model;
 mod serde_roundtrip;
