@@ -59,7 +59,7 @@ use s2c_agent::{
     SpecInterpreter, Usage,
 };
 use s2c_lmi::{
-    hinf_state_feedback, AnalysisOptions, HinfConstraints, HinfOptions, SolveStatus,
+    hinf_state_feedback, AnalysisOptions, HinfConstraints, HinfOptions, LmiError, SolveStatus,
     StateFeedbackDesign, Synthesis, SynthesisSettings,
 };
 use s2c_lti::Plant;
@@ -328,6 +328,8 @@ pub(crate) struct Verified {
 
 /// What the loop carries from one iteration to the next.
 struct LoopState {
+    /// The plant's uncontrollable unstable mode, if any (the loop is then not run).
+    unstabilisable: Option<s2c_lti::UncontrollableMode>,
     targets: DesignTargets,
     memory: DesignMemory,
     rows: Vec<IterationRecord>,
@@ -392,10 +394,21 @@ impl Designer {
                 }
             })?;
         }
+        // A plant too large for the LMI path is refused before anything else is computed.
+        s2c_lmi::synthesis::check_synthesis_size(
+            plant,
+            &HinfOptions {
+                constraints: HinfConstraints::default(),
+                settings: self.options.synthesis.clone(),
+            },
+        )?;
         let summary = plant_summary(plant)?;
         let t = Instant::now();
         let (info, usage) = self.interpret(&summary)?;
+        // No gain moves an unreachable unstable mode: say so before spending iterations.
+        let unstabilisable = s2c_lti::uncontrollable_unstable_mode(plant)?;
         let mut state = LoopState {
+            unstabilisable,
             targets: DesignTargets::from_requirements(&info.requirements),
             memory: DesignMemory::new(),
             rows: Vec::new(),
@@ -406,7 +419,12 @@ impl Designer {
                 ..StageTimes::default()
             },
         };
-        for it in 0..self.options.max_iterations {
+        let iterations = if unstabilisable.is_some() {
+            0
+        } else {
+            self.options.max_iterations
+        };
+        for it in 0..iterations {
             if let Step::Stop = self.iterate(it, &info.requirements, &summary, &mut state)? {
                 break;
             }
@@ -458,6 +476,15 @@ impl Designer {
         } = synthesise(&self.plant, &self.options, &state.targets);
         let synthesis_seconds = t.elapsed().as_secs_f64();
         state.timing.synthesis += synthesis_seconds;
+        // Data the LMI layer refuses (non-finite products of huge entries, a problem
+        // above the memory limit) is bad input, the same error as `s2c synth` gives,
+        // not a failed iteration to adapt around.
+        let synthesis = match synthesis {
+            Err(e @ (LmiError::NonFinite { .. } | LmiError::TooLarge { .. })) => {
+                return Err(DesignError::Lmi(e))
+            }
+            other => other,
+        };
 
         let t = Instant::now();
         let Measured {
@@ -596,6 +623,7 @@ impl Designer {
     ) -> Result<DesignReport> {
         let plant = &self.plant;
         let LoopState {
+            unstabilisable,
             targets,
             memory,
             rows,
@@ -642,14 +670,25 @@ impl Designer {
             ),
             None => (None, None, Vec::new()),
         };
-        let outcome_reason = classify(
-            chosen,
-            chosen_design.map(|v| &v.report),
-            &requirements_met,
-            !plant.time().is_continuous(),
-            rows.len(),
-        );
-        let diagnosis = if self.options.diagnose && outcome_reason.outcome() != Outcome::Met {
+        let outcome_reason = match unstabilisable {
+            Some(m) => OutcomeReason::Unstabilisable {
+                re: m.eigenvalue.re,
+                im: m.eigenvalue.im,
+                rank: m.rank,
+                nx: m.nx,
+            },
+            None => classify(
+                chosen,
+                chosen_design.map(|v| &v.report),
+                &requirements_met,
+                !plant.time().is_continuous(),
+                rows.len(),
+            ),
+        };
+        let diagnosis = if self.options.diagnose
+            && unstabilisable.is_none()
+            && outcome_reason.outcome() != Outcome::Met
+        {
             diagnose(
                 plant,
                 &requirements.requirements,

@@ -430,6 +430,20 @@ pub enum OutcomeReason {
         /// Iterations run.
         iterations: usize,
     },
+    /// The plant is not stabilisable by state feedback (PBH test, before the loop): an
+    /// eigenvalue on or beyond the stability boundary that the input cannot move.
+    Unstabilisable {
+        /// Real part of the eigenvalue.
+        #[serde(with = "s2c_json::float")]
+        re: f64,
+        /// Imaginary part of the eigenvalue.
+        #[serde(with = "s2c_json::float")]
+        im: f64,
+        /// Rank of `[A − λI, B]`.
+        rank: usize,
+        /// The plant's number of states.
+        nx: usize,
+    },
 }
 
 impl OutcomeReason {
@@ -440,9 +454,9 @@ impl OutcomeReason {
             OutcomeReason::NotCertified { .. } | OutcomeReason::BestEffort { .. } => {
                 Outcome::BestEffort
             }
-            OutcomeReason::NoStabilisingDesign { .. } | OutcomeReason::NoDesign { .. } => {
-                Outcome::Failed
-            }
+            OutcomeReason::NoStabilisingDesign { .. }
+            | OutcomeReason::NoDesign { .. }
+            | OutcomeReason::Unstabilisable { .. } => Outcome::Failed,
         }
     }
 }
@@ -497,6 +511,15 @@ impl std::fmt::Display for OutcomeReason {
             OutcomeReason::NoDesign { iterations } => write!(
                 f,
                 "no synthesis produced a design in {iterations} iterations"
+            ),
+            OutcomeReason::Unstabilisable { re, im, rank, nx } => write!(
+                f,
+                "the plant is not stabilisable, so no iteration was run: {}",
+                s2c_lti::UncontrollableMode {
+                    eigenvalue: s2c_lti::Complex64::new(*re, *im),
+                    rank: *rank,
+                    nx: *nx,
+                }
             ),
         }
     }

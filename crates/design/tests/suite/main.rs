@@ -8,3 +8,4 @@ mod designer;
 mod html_report;
 mod overshoot_bound;
 mod serde_roundtrip;
+mod unstabilisable;
