@@ -1,10 +1,12 @@
 //! The CLI's error type and its mapping to exit codes and one-line messages.
 //!
-//! Exit codes: 0 success; 3 a best-effort design (`s2c design`); 2 bad input (arguments, option values, input files, plants,
-//! numeric failures on the given input, an output file that cannot be written); 1 a
-//! synthesis that returned no design (infeasible LMI or a solver failure; its JSON report
-//! is printed first), a design whose verification report failed (also printed first), or
-//! a failure to write to stdout.
+//! Exit codes (the table of README.md, "Exit codes", the same for every subcommand):
+//! 0 success; 1 no result (a synthesis or design loop that ran and returned no design,
+//! an unstabilisable plant, a verification that could not be computed, a stdout that
+//! cannot be written; the report, where there is one, is printed first); 2 usage or input
+//! (arguments, option values, input files, plants, an output path that cannot be
+//! written, a problem too large for the LMI path, numeric failures on the given input);
+//! 3 a best-effort design (`s2c design`).
 
 use s2c_lmi::{LmiError, SolveStatus};
 use s2c_lti::LtiError;

@@ -352,9 +352,15 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         output::stdout(&s)?;
     }
     match (design, verified) {
-        (None, _) => Err(CliError::NoDesign {
-            status: info.status,
-        }),
+        (None, _) => {
+            // Say why when the plant itself is the reason: no gain moves this mode.
+            if let Ok(Some(m)) = s2c_lti::uncontrollable_unstable_mode(&plant) {
+                output::stderr_line(&format!("note: the plant is not stabilisable: {m}"));
+            }
+            Err(CliError::NoDesign {
+                status: info.status,
+            })
+        }
         (Some(_), Some(Err(e))) => Err(CliError::VerificationFailed(e)),
         (Some(_), _) => Ok(()),
     }

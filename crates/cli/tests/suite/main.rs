@@ -4,6 +4,7 @@
 mod cli;
 mod common;
 mod design;
+mod exit_codes;
 mod io;
 mod norm;
 mod outputs;
