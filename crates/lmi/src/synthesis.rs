@@ -160,6 +160,11 @@ pub struct SynthesisSettings {
     /// (the paper's method; the certificate covers the image only). Ignored for a
     /// continuous plant.
     pub discrete_method: DiscreteMethod,
+    /// Retry a first solve that ends in `numerical_error` with the other KKT
+    /// factorisation, a larger margin and, with `gamma_max` set, without that bound
+    /// (re-checked against it); see `numerical_retries` in this module. `false` keeps only
+    /// the compact restart (X ⪯ 1e6 x_min I), the behaviour before these retries.
+    pub numerical_retries: bool,
     /// Conic solver settings.
     pub solver: SolverSettings,
 }
@@ -172,6 +177,7 @@ impl Default for SynthesisSettings {
             refinements: 6,
             recentrings: 3,
             discrete_method: DiscreteMethod::Native,
+            numerical_retries: true,
             solver: SolverSettings::default(),
         }
     }
@@ -594,25 +600,18 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
     opts.validate()?;
     let sp = synthesis_plant_for(plant, opts.settings.discrete_method)?;
     check_synthesis_size(&sp, opts)?;
-    let mut best = match attempt(&sp, opts, None)? {
-        Ok(a) => a,
-        // A numerical failure is not a verdict on feasibility: where the optimum is not
-        // attained the iterates can run off toward X → ∞ until the Newton systems break
-        // down (NN3 with OpenBLAS). The same LMI with X ⪯ 1e6 x_min I is compact, and its
-        // solutions are solutions of the original, which re-centring then improves.
-        Err(info)
-            if info.status == crate::SolveStatus::NumericalError
-                && opts.constraints.x_max_eig.is_none() =>
-        {
-            let mut compact = opts.clone();
-            compact.constraints.x_max_eig = Some(COMPACT_RESTART * opts.constraints.x_min_eig);
-            match attempt(&sp, &compact, None)? {
-                Ok(a) => a,
-                Err(_) => return Ok(Synthesis::NoDesign(info)),
+    let (mut best, opts) = match attempt(&sp, opts, None)? {
+        Ok(a) => (a, opts.clone()),
+        // A numerical failure is not a verdict on feasibility: see `numerical_retries`.
+        Err(info) if info.status == crate::SolveStatus::NumericalError => {
+            match numerical_retries(&sp, opts)? {
+                Some(found) => found,
+                None => return Ok(Synthesis::NoDesign(info)),
             }
         }
         Err(info) => return Ok(Synthesis::NoDesign(info)),
     };
+    let opts = &opts;
     let mut rounds = 0;
     // The paper's Ψ without D11 fails the true-D11 check by formulation, not by stalling.
     while opts.constraints.include_d11 && rounds < opts.settings.recentrings && best.stalled() {
@@ -636,6 +635,60 @@ pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesi
         }
     }
     finish(plant, best.design)
+}
+
+/// The retries after a first solve that ended in `numerical_error`, in order; the first
+/// that gives a point is kept, with the options it was solved with.
+///
+/// 1. The compact problem: where the optimum is not attained the iterates can run off
+///    toward X → ∞ until the Newton systems break down (NN3 with OpenBLAS). The same LMI
+///    with X ⪯ 1e6 x_min I is compact, and its solutions are solutions of the original,
+///    which re-centring then improves.
+/// 2. The other factorisation of the KKT systems (QDLDL ↔ faer's supernodal LDLᵀ):
+///    their pivoting and regularisation differ, and so do the breakdowns.
+/// 3. A hundred times the strict margin ε: a solution of it solves the original.
+/// 4. With `gamma_max` set, the problem without that bound: a slack bound γ ≤ G above
+///    the optimum can alone make clarabel fail. A point is kept only when it passes the
+///    re-check with γ_c ≤ G, so that it is a certified solution of the problem asked.
+fn numerical_retries(sp: &Plant, opts: &HinfOptions) -> Result<Option<(Attempt, HinfOptions)>> {
+    let mut variants: Vec<HinfOptions> = Vec::new();
+    if opts.constraints.x_max_eig.is_none() {
+        let mut compact = opts.clone();
+        compact.constraints.x_max_eig = Some(COMPACT_RESTART * opts.constraints.x_min_eig);
+        variants.push(compact);
+    }
+    let mut other_kkt = opts.clone();
+    other_kkt.settings.solver.kkt_solver = match opts.settings.solver.kkt_solver {
+        crate::KktSolver::Faer => crate::KktSolver::Qdldl,
+        _ => crate::KktSolver::Faer,
+    };
+    let mut margin = opts.clone();
+    margin.settings.strict_margin = (opts.settings.strict_margin * 100.0).min(1e-3);
+    let bound = opts.constraints.gamma_max;
+    if opts.settings.numerical_retries {
+        variants.push(other_kkt);
+        variants.push(margin);
+    }
+    if bound.is_some() && opts.settings.numerical_retries {
+        let mut free = opts.clone();
+        free.constraints.gamma_max = None;
+        variants.push(free);
+    }
+    for v in variants {
+        // A failure of a retry (an error of the re-check on a wild point) is only a
+        // retry that did not help.
+        let Ok(Ok(a)) = attempt(sp, &v, None) else {
+            continue;
+        };
+        if v.constraints.gamma_max.is_none() && bound.is_some() {
+            match bound {
+                Some(g) if a.passes && a.certified <= g => {}
+                _ => continue,
+            }
+        }
+        return Ok(Some((a, v)));
+    }
+    Ok(None)
 }
 
 /// Bytes per term of the expression layer (row, column, variable, coefficient), counted

@@ -12,3 +12,4 @@ mod memory;
 mod misuse;
 mod native_discrete;
 mod recentring;
+mod retries;
