@@ -8,4 +8,5 @@ mod designer;
 mod html_report;
 mod overshoot_bound;
 mod serde_roundtrip;
+mod soak;
 mod unstabilisable;
