@@ -827,7 +827,19 @@ fn attempt(
         };
         let k = match polished {
             Some(k) => k,
-            None => gain_from(xm.as_ref(), y_free.as_ref())?,
+            None => match gain_from(xm.as_ref(), y_free.as_ref()) {
+                Ok(k) => k,
+                // A "solved" point whose X is not positive definite is a numerical
+                // failure of this solve, not an error of the input: the earlier point
+                // stands, or the caller's retries take over.
+                Err(LmiError::InvalidOption { option: "X", .. }) => {
+                    return Ok(best.ok_or(SolveInfo {
+                        status: crate::SolveStatus::NumericalError,
+                        ..sol.info
+                    }));
+                }
+                Err(e) => return Err(e),
+            },
         };
         // The certificate is checked at (X, K X): the point the deployed K induces, not
         // the solver's Y, which differs from K X by the rounding of Y X⁻¹.

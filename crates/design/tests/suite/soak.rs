@@ -221,6 +221,11 @@ fn soak(n: usize, seed: u64, measure: bool) -> Tally {
             },
             ..HinfOptions::default()
         };
+        // S2C_SOAK_PRINT_PLANT=i prints plant i and its options, to turn a finding into a
+        // test of its own.
+        if std::env::var("S2C_SOAK_PRINT_PLANT").is_ok_and(|v| v == i.to_string()) {
+            eprintln!("PLANT {i} {opts:?}\n{}", plant.to_json_string());
+        }
         if measure && is_numerical_error(&hinf_state_feedback(&plant, &no_retries(&opts))) {
             t.numerical_errors_without_retries += 1;
             if std::env::var_os("S2C_SOAK_PRINT_RESCUED").is_some()

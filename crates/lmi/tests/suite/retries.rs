@@ -36,3 +36,25 @@ fn a_numerical_error_is_retried_into_a_certified_design() {
         "{h} vs {cert:?}"
     );
 }
+
+/// Plant 651 of the CI soak (D11 ≠ 0, `tests/data/x_not_positive_definite.json`): a solve
+/// reported optimal returns an X that is not positive definite. Before, the synthesis
+/// failed with the error "the solver's X is not positive definite"; now that solve counts
+/// as a numerical failure and the retries give a certified design.
+#[test]
+fn a_solved_point_with_an_indefinite_x_is_a_numerical_failure_not_an_error() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/x_not_positive_definite.json");
+    let p = Plant::from_json_path(path).unwrap();
+    let out = hinf_state_feedback(&p, &HinfOptions::default()).expect("no error");
+    if let Synthesis::Design(design) = out {
+        let cert = check_certificate(&design).unwrap();
+        let cl = p.closed_loop(design.k.as_ref()).unwrap();
+        let h = s2c_verify::hinf_norm(&cl, &Default::default())
+            .unwrap()
+            .value;
+        if let Some(g) = cert.gamma_certified {
+            assert!(h <= g * (1.0 + 1e-8), "{h} vs {g}");
+        }
+    }
+}
