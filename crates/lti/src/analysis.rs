@@ -64,33 +64,42 @@ pub fn eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<Complex64>> {
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
-    // A matrix with huge or tiny entries is scaled by an exact power of two first: the QR
-    // iteration overflows on 1e308·ones (it returned 0, 0, 0) and loses accuracy near
-    // the underflow threshold. An eigenvalue that is not representable after scaling back
-    // is an error, never a wrong finite number.
+    let qr = |m: MatRef<'_, f64>| {
+        m.eigenvalues().map_err(|_| LtiError::NoConvergence {
+            method: "eigenvalue QR iteration",
+            iterations: 0,
+        })
+    };
+    let mut ev = qr(a)?;
+    // With huge or tiny entries the QR iteration can overflow internally and return
+    // wrong finite values (1e308·ones gave 0, 0, 0). There the matrix is scaled by an
+    // exact power of two, and the scaled result is used unless the unscaled one is
+    // finite and its sum matches the trace (a subnormal entry next to a huge one keeps
+    // its value that way; scaling would flush it to zero). An eigenvalue that is not
+    // representable after scaling back is an error, never a wrong finite number.
     let big = a.norm_max();
     let k = if big > 0.0 && !(EIG_SAFE_MIN..=EIG_SAFE_MAX).contains(&big) {
         big.log2().floor() as i32
     } else {
         0
     };
-    let (k1, k2) = (k / 2, k - k / 2);
-    let scaled;
-    let a = if k == 0 {
-        a
-    } else {
-        let (f, g) = (2f64.powi(-k1), 2f64.powi(-k2));
-        scaled = Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * f * g);
-        scaled.as_ref()
-    };
-    let mut ev = a.eigenvalues().map_err(|_| LtiError::NoConvergence {
-        method: "eigenvalue QR iteration",
-        iterations: 0,
-    })?;
     if k != 0 {
-        let (f, g) = (2f64.powi(k1), 2f64.powi(k2));
-        for l in &mut ev {
-            *l = *l * f * g;
+        let (k1, k2) = (k / 2, k - k / 2);
+        let (f, g) = (2f64.powi(-k1), 2f64.powi(-k2));
+        let down = |x: f64| x * f * g;
+        let trace: f64 = (0..a.nrows()).map(|i| down(a[(i, i)])).sum();
+        let sum: f64 = ev.iter().map(|l| down(l.re)).sum();
+        let finite = ev.iter().all(|l| l.re.is_finite() && l.im.is_finite());
+        // In scaled units the entries are O(1): a mismatch beyond rounding means the
+        // unscaled iteration went wrong.
+        let consistent = finite && (sum - trace).abs() <= 1e-8 * (a.nrows() as f64).max(1.0);
+        if !consistent {
+            let scaled = Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| down(a[(i, j)]));
+            let (fu, gu) = (2f64.powi(k1), 2f64.powi(k2));
+            ev = qr(scaled.as_ref())?
+                .into_iter()
+                .map(|l| l * fu * gu)
+                .collect();
         }
     }
     if ev.iter().any(|l| !(l.re.is_finite() && l.im.is_finite())) {
