@@ -28,24 +28,18 @@ pub fn read(path: &Path, plant: &Plant) -> Result<StateSpace, CliError> {
         path: path.display().to_string(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| {
-        err(format!(
-            "not valid JSON: {e} (a controller file is {{\"A_k\": .., \"B_k\": .., \"C_k\": .., \"D_k\": ..}})"
-        ))
-    })?;
-    let obj = match &doc {
-        Value::Object(o) => match o.get("controller") {
-            Some(Value::Object(inner)) => inner,
-            Some(Value::Null) => {
-                return Err(err(
-                    "field `controller` is null (the synth run that wrote it found no design)"
-                        .into(),
-                ))
-            }
-            _ => o,
-        },
-        _ => return Err(err("not a JSON object".into())),
+    let doc = crate::gain::read_object(
+        path,
+        "a controller file is {\"A_k\": .., \"B_k\": .., \"C_k\": .., \"D_k\": ..}",
+    )?;
+    let obj = match doc.get("controller") {
+        Some(Value::Object(inner)) => inner,
+        Some(Value::Null) => {
+            return Err(err(
+                "field `controller` is null (the synth run that wrote it found no design)".into(),
+            ))
+        }
+        _ => &doc,
     };
     let get = |name: &'static str| {
         let v = obj.get(name).ok_or_else(|| {

@@ -34,17 +34,7 @@ pub fn read(path: &Path, plant: &Plant) -> Result<Gain, CliError> {
         path: path.display().to_string(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| {
-        err(format!(
-            "not valid JSON: {e} (a gain file is {{\"K\": [[...], ...]}})"
-        ))
-    })?;
-    let Value::Object(obj) = doc else {
-        return Err(err(
-            "not a JSON object (a gain file is {\"K\": [[...], ...]})".into(),
-        ));
-    };
+    let obj = read_object(path, "a gain file is {\"K\": [[...], ...]}")?;
     let discrete = matches!(plant.time(), TimeDomain::Discrete { .. });
     // synth's report for a discrete plant: K is the Tustin image's gain, K_discrete the
     // plant's own.
@@ -68,6 +58,30 @@ pub fn read(path: &Path, plant: &Plant) -> Result<Gain, CliError> {
         )));
     }
     Ok(Gain { k, field })
+}
+
+/// Reads a JSON object from a file under the plant files' read limit (/dev/zero is
+/// refused after 64 MiB); `shape` tells the user what the file should look like.
+pub(crate) fn read_object(
+    path: &Path,
+    shape: &str,
+) -> Result<serde_json::Map<String, Value>, CliError> {
+    let err = |message: String| CliError::Gain {
+        path: path.display().to_string(),
+        message,
+    };
+    let text = s2c_lti::json::read_text_capped(path, s2c_lti::json::MAX_INPUT_BYTES).map_err(
+        |e| match e {
+            s2c_lti::LtiError::Io { source, .. } => err(format!("cannot read it: {source}")),
+            other => err(other.to_string()),
+        },
+    )?;
+    let doc: Value =
+        serde_json::from_str(&text).map_err(|e| err(format!("not valid JSON: {e} ({shape})")))?;
+    match doc {
+        Value::Object(obj) => Ok(obj),
+        _ => Err(err(format!("not a JSON object ({shape})"))),
+    }
 }
 
 /// Parses a row-major matrix of finite numbers; the message names `field` and the entry.

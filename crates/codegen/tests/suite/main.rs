@@ -6,3 +6,4 @@ mod common;
 mod compile;
 mod dynamic;
 mod serde_roundtrip;
+mod write;

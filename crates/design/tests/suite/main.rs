@@ -9,3 +9,5 @@ mod html_report;
 mod output_feedback;
 mod overshoot_bound;
 mod serde_roundtrip;
+mod soak;
+mod unstabilisable;
