@@ -194,9 +194,17 @@ pub fn synth(
     }
     match report {
         Some(_) => Ok(()),
-        None => Err(CliError::NoDesign {
-            status: info.status,
-        }),
+        None => {
+            // Say why when the plant itself is the reason.
+            if let Ok(Some(why)) = s2c_lmi::output_feedback::structural_obstruction(plant) {
+                output::stderr_line(&format!(
+                    "note: no output-feedback controller exists: {why}"
+                ));
+            }
+            Err(CliError::NoDesign {
+                status: info.status,
+            })
+        }
     }
 }
 

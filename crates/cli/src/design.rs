@@ -270,6 +270,12 @@ fn run_output_feedback(
         )));
     }
     output::stderr_line(&format!("controller: dynamic output feedback ({why})"));
+    // A plant no controller can stabilise fails before any synthesis, naming the mode.
+    if let Some(reason) = s2c_lmi::output_feedback::structural_obstruction(plant)
+        .map_err(|e| CliError::Design(e.into()))?
+    {
+        return Err(CliError::DesignFailed(reason));
+    }
     let requirements = match structured {
         Some(r) => r,
         None => {

@@ -1062,3 +1062,55 @@ pub struct OutputFeedbackCertificate {
     /// The analysis bounded-real certificate γ_a of the closed loop.
     pub hinf: HinfCertificate,
 }
+
+/// Why no output-feedback controller can stabilise `plant`, when the plant itself is the
+/// reason (PBH tests, [`s2c_lti::uncontrollable_unstable_mode`]): an unstable mode that u
+/// cannot move (naming B), or one that y cannot see (naming C: the same test on the dual
+/// pair (Aᵀ, Cᵀ)). `None` when the plant is stabilisable and detectable, so that an
+/// infeasible LMI is then the γ bound's or the decay region's doing.
+///
+/// ```
+/// use faer::mat;
+/// use s2c_lti::{Plant, PlantMatrices, TimeDomain};
+/// let p = Plant::new("hidden", PlantMatrices {
+///     a: mat![[1.0, 0.0], [0.0, -1.0]], b1: mat![[1.0], [1.0]], b: mat![[1.0], [1.0]],
+///     c1: mat![[1.0, 1.0]], c: mat![[0.0, 1.0]], d11: mat![[0.0]], d12: mat![[1.0]],
+///     d21: mat![[1.0]], d22: mat![[0.0]] }, TimeDomain::Continuous).unwrap();
+/// let why = s2c_lmi::output_feedback::structural_obstruction(&p).unwrap().unwrap();
+/// assert!(why.starts_with("C:") && why.contains("not seen"), "{why}");
+/// ```
+pub fn structural_obstruction(plant: &Plant) -> Result<Option<String>> {
+    if let Some(m) = s2c_lti::uncontrollable_unstable_mode(plant)? {
+        return Ok(Some(format!("B: {m}")));
+    }
+    let d = plant.dims();
+    let dual = Plant::new(
+        plant.name(),
+        s2c_lti::PlantMatrices {
+            a: plant.a().transpose().to_owned(),
+            b1: Mat::zeros(d.nx, 1),
+            b: plant.c().transpose().to_owned(),
+            c1: Mat::zeros(1, d.nx),
+            c: Mat::zeros(0, d.nx),
+            d11: Mat::zeros(1, 1),
+            d12: Mat::zeros(1, d.ny),
+            d21: Mat::zeros(0, 1),
+            d22: Mat::zeros(0, d.ny),
+        },
+        plant.time(),
+    )?;
+    Ok(s2c_lti::uncontrollable_unstable_mode(&dual)?.map(|m| {
+        let l = m.eigenvalue;
+        format!(
+            "C: the eigenvalue {:.6e}{} of A is not stable and is not seen in the measured output y: rank [A − λI; C] = {} < nx = {} (PBH test on (Aᵀ, Cᵀ)); no output-feedback controller stabilises the plant",
+            l.re,
+            if l.im == 0.0 {
+                String::new()
+            } else {
+                format!(" {} {:.6e}j", if l.im < 0.0 { "-" } else { "+" }, l.im.abs())
+            },
+            m.rank,
+            m.nx
+        )
+    }))
+}

@@ -233,3 +233,43 @@ fn design_reads_the_structure_from_the_text_and_judges_on_the_closed_loop() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// An unstable mode that y cannot see: `synth --output-feedback` finds no design (exit 1)
+/// and says why, naming C and the mode; `design --controller output-feedback` fails before
+/// any synthesis with the same reason.
+#[test]
+fn an_undetectable_plant_is_named_before_or_after_the_lmi() {
+    let dir = temp_dir("undetectable");
+    let path = dir.join("hidden.json");
+    std::fs::write(
+        &path,
+        r#"{"name": "hidden", "time": "continuous",
+            "dims": {"nx": 2, "nw": 1, "nu": 1, "nz": 1, "ny": 1},
+            "A": [[1.0, 0.0], [0.0, -1.0]], "B1": [[1.0], [1.0]], "B": [[1.0], [1.0]],
+            "C1": [[1.0, 1.0]], "C": [[0.0, 1.0]], "D11": [[0.0]], "D12": [[1.0]],
+            "D21": [[1.0]], "D22": [[0.0]]}"#,
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    let o = s2c(&["synth", p, "--output-feedback"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("C: the eigenvalue 1.000000e0"),
+        "{}",
+        stderr(&o)
+    );
+    let o = s2c(&[
+        "design",
+        p,
+        "--spec",
+        "H-infinity norm below 10",
+        "--controller",
+        "output-feedback",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("not seen in the measured output y"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -212,10 +212,26 @@ fn undetectable_and_unstabilisable_plants_get_no_design() {
         )
         .unwrap()
     };
-    for (what, p) in [
-        ("undetectable", base(mat![[1.0], [1.0]], mat![[0.0, 1.0]])),
-        ("unstabilisable", base(mat![[0.0], [1.0]], mat![[1.0, 1.0]])),
+    for (what, p, part) in [
+        (
+            "undetectable",
+            base(mat![[1.0], [1.0]], mat![[0.0, 1.0]]),
+            "C:",
+        ),
+        (
+            "unstabilisable",
+            base(mat![[0.0], [1.0]], mat![[1.0, 1.0]]),
+            "B:",
+        ),
     ] {
+        // The reason, naming the matrix and the mode λ = 1.
+        let why = s2c_lmi::output_feedback::structural_obstruction(&p)
+            .unwrap()
+            .unwrap_or_else(|| panic!("{what}: no obstruction found"));
+        assert!(
+            why.starts_with(part) && why.contains("1.000000e0"),
+            "{what}: {why}"
+        );
         match hinf_output_feedback(&p, &Default::default()).unwrap() {
             OutputFeedbackSynthesis::NoDesign(info) => {
                 assert!(!info.status.has_solution(), "{what}: {info:?}")
@@ -226,6 +242,15 @@ fn undetectable_and_unstabilisable_plants_get_no_design() {
                 assert!(!c.stable, "{what}: a stabilising controller cannot exist");
             }
         }
+    }
+}
+
+#[test]
+fn the_bundled_plants_have_no_structural_obstruction() {
+    for name in s2c_lti::compleib::names() {
+        let p = s2c_lti::compleib::plant(name).unwrap();
+        let why = s2c_lmi::output_feedback::structural_obstruction(&p).unwrap();
+        assert!(why.is_none(), "{name}: {why:?}");
     }
 }
 
