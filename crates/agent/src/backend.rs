@@ -103,8 +103,35 @@ fn check_url(url: &str) -> Result<String, AgentError> {
     let rest = u
         .strip_prefix("http://")
         .or_else(|| u.strip_prefix("https://"));
+    let bad =
+        |why: String| AgentError::config("base_url", format!("{:?} {why}", redact_userinfo(url)));
     match rest {
-        Some(r) if !r.is_empty() && !r.starts_with('/') => Ok(u.to_string()),
+        Some(r) if !r.is_empty() && !r.starts_with('/') => {
+            // host[:port] after any user-info; a port must be 1..=65535 (a port of 99999
+            // used to be accepted and fail only at the first call).
+            let authority = r.split('/').next().unwrap_or_default();
+            let host_port = authority.rsplit('@').next().unwrap_or_default();
+            let port = if let Some(v6) = host_port.strip_prefix('[') {
+                match v6.split_once(']') {
+                    Some((_, tail)) => tail.strip_prefix(':'),
+                    None => return Err(bad("has an unclosed [IPv6] host".into())),
+                }
+            } else {
+                host_port.rsplit_once(':').map(|(_, p)| p)
+            };
+            let host_empty = host_port.is_empty() || host_port.starts_with(':');
+            if host_empty {
+                return Err(bad("has no host".into()));
+            }
+            if let Some(p) = port {
+                if !matches!(p.parse::<u32>(), Ok(1..=65535)) {
+                    return Err(bad(format!(
+                        "has the port {p:?}: a port is a number from 1 to 65535"
+                    )));
+                }
+            }
+            Ok(u.to_string())
+        }
         _ => Err(AgentError::config(
             "base_url",
             format!(

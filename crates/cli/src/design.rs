@@ -40,8 +40,15 @@ pub struct DesignArgs {
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     ts: Option<f64>,
     /// The requirements in plain language.
-    #[arg(long, value_name = "TEXT", required_unless_present = "requirements")]
+    #[arg(
+        long,
+        value_name = "TEXT",
+        required_unless_present_any = ["requirements", "spec_file"]
+    )]
     spec: Option<String>,
+    /// Read the requirements text from this file, or from stdin with `-` (at most 1 MiB).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["spec", "requirements"])]
+    spec_file: Option<PathBuf>,
     /// The requirements as structured JSON instead of text (the shape `s2c spec --json`
     /// prints: {"h_infinity_norm": {"target": 20, ...}, ...}).
     #[arg(long, value_name = "FILE", conflicts_with = "spec")]
@@ -139,7 +146,11 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         Some(path) => Some(read_requirements(path)?),
         None => None,
     };
-    let text = args.spec.clone().unwrap_or_default();
+    let text = if structured.is_some() {
+        String::new()
+    } else {
+        crate::input::spec_text(args.spec.as_deref(), args.spec_file.as_deref())?
+    };
     let request = s2c::agent::structure::controller_request(&text);
     let (output_feedback, why) = match (args.controller, &request) {
         (ControllerArg::OutputFeedback, _) => (true, "--controller output-feedback".to_string()),
@@ -156,6 +167,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
             &plant,
             interpreter.as_ref(),
             structured,
+            &text,
             language,
             &why,
         );
@@ -250,6 +262,7 @@ fn run_output_feedback(
     plant: &s2c::lti::Plant,
     interpreter: &dyn s2c::agent::SpecInterpreter,
     structured: Option<s2c::adapt::Requirements>,
+    text: &str,
     language: Option<s2c::codegen::Language>,
     why: &str,
 ) -> Result<(), CliError> {
@@ -281,7 +294,7 @@ fn run_output_feedback(
         None => {
             let summary = s2c::design::designer::plant_summary(plant).map_err(CliError::Design)?;
             interpreter
-                .interpret(args.spec.as_deref().unwrap_or_default(), &summary)
+                .interpret(text, &summary)
                 .map_err(|e| CliError::Design(e.into()))?
                 .requirements
         }

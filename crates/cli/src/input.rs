@@ -41,3 +41,46 @@ impl PlantSource {
         }
     }
 }
+
+/// The most bytes a requirements text may have (`--spec-file`, stdin): 1 MiB, far above
+/// any sentence and far below what would make SpecInt or an LLM prompt unreasonable.
+pub const SPEC_MAX_BYTES: u64 = 1 << 20;
+
+/// The requirements text of `--spec TEXT` or `--spec-file FILE` (`-` for stdin), read
+/// under [`SPEC_MAX_BYTES`]; errors name the flag, the path and the limit.
+pub fn spec_text(
+    text: Option<&str>,
+    file: Option<&std::path::Path>,
+) -> Result<String, crate::error::CliError> {
+    use std::io::Read;
+    let usage = crate::error::CliError::Usage;
+    match (text, file) {
+        (Some(t), _) => Ok(t.to_string()),
+        (None, Some(p)) if p.as_os_str() == "-" => {
+            let mut buf = Vec::new();
+            std::io::stdin()
+                .take(SPEC_MAX_BYTES + 1)
+                .read_to_end(&mut buf)
+                .map_err(|e| usage(format!("--spec-file -: cannot read stdin: {e}")))?;
+            if buf.len() as u64 > SPEC_MAX_BYTES {
+                return Err(usage(format!(
+                    "--spec-file -: the text on stdin is larger than the limit of {} KiB",
+                    SPEC_MAX_BYTES >> 10
+                )));
+            }
+            String::from_utf8(buf)
+                .map_err(|_| usage("--spec-file -: the text on stdin is not UTF-8".into()))
+        }
+        (None, Some(p)) => s2c_lti::json::read_text_capped(p, SPEC_MAX_BYTES).map_err(|e| {
+            usage(format!(
+                "--spec-file {}: {} (limit {} KiB)",
+                p.display(),
+                e,
+                SPEC_MAX_BYTES >> 10
+            ))
+        }),
+        (None, None) => Err(usage(
+            "no requirements: give the text, --spec-file FILE (or - for stdin), or --requirements FILE".into(),
+        )),
+    }
+}

@@ -1,7 +1,7 @@
 //! `s2c spec`: read plain-language requirements into the structured form (SpecInt).
 //!
 //! ```text
-//! s2c spec "<requirements text>" [--llm SPEC] [--llm-timeout S] [--llm-budget S] [--json]
+//! s2c spec ("<requirements text>" | --spec-file FILE|-) [--llm SPEC] [--llm-timeout S] [--llm-budget S] [--json]
 //! ```
 
 use clap::Args;
@@ -14,7 +14,11 @@ use crate::output;
 #[derive(Debug, Args)]
 pub struct SpecArgs {
     /// The requirements in plain language.
-    text: String,
+    #[arg(required_unless_present = "spec_file")]
+    text: Option<String>,
+    /// Read the requirements from this file, or from stdin with `-` (at most 1 MiB).
+    #[arg(long, value_name = "FILE", conflicts_with = "text")]
+    spec_file: Option<std::path::PathBuf>,
     /// LLM for SpecInt: none (default, rule-based), openai:MODEL, anthropic:MODEL,
     /// ollama:MODEL@URL, vllm:MODEL@URL, replay:FILE, ...
     #[arg(long, value_name = "SPEC", default_value = "none")]
@@ -41,8 +45,9 @@ pub fn run(args: SpecArgs) -> Result<(), CliError> {
         open_loop_stable: true,
         spectral_abscissa: 0.0,
     };
+    let text = crate::input::spec_text(args.text.as_deref(), args.spec_file.as_deref())?;
     let i = interpreter
-        .interpret(&args.text, &plant)
+        .interpret(&text, &plant)
         .map_err(CliError::Agent)?;
     if args.json {
         output::json(&serde_json::json!({

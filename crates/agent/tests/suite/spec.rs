@@ -50,6 +50,27 @@ fn bad_specs_are_clear_configuration_errors() {
     {
         let e = config_error("vllm:m@ftp://host");
         assert!(e.contains("base_url"), "{e}");
+        // A port out of range is refused here, not at the first call (issue 18: port
+        // 99999 used to be accepted and then fall back on every call).
+        for bad in [
+            "vllm:m@http://127.0.0.1:99999",
+            "vllm:m@http://h:0/v1",
+            "vllm:m@http://h:x",
+            "vllm:m@http://:8000",
+        ] {
+            let e = config_error(bad);
+            assert!(
+                e.contains("base_url") && (e.contains("port") || e.contains("no host")),
+                "{bad}: {e}"
+            );
+        }
+        for good in [
+            "vllm:m@http://127.0.0.1:8000",
+            "vllm:m@http://[::1]:8000/v1",
+            "vllm:m@http://user:pw@h:443",
+        ] {
+            assert!(backend_from_spec(good).is_ok(), "{good}");
+        }
     }
     let e = config_error("replay:");
     assert!(e.contains("replay:FILE"), "{e}");

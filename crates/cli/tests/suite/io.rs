@@ -151,3 +151,45 @@ fn a_very_loose_settling_target_is_measured_not_refused() {
     let steps = mc["horizon"].as_f64().unwrap() / mc["dt"].as_f64().unwrap();
     assert!(steps <= 100_000.0 * (1.0 + 1e-9), "{steps} steps");
 }
+
+/// `--spec-file FILE` and `-` (stdin) read long requirement texts under a 1 MiB limit; an
+/// endless file (/dev/zero) is refused naming the flag and the limit, quickly.
+#[test]
+fn spec_files_and_stdin_are_read_under_a_limit() {
+    let dir = std::env::temp_dir().join(format!("s2c-specfile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("req.txt");
+    std::fs::write(&path, "H-infinity norm below 20; settling time under 16 s").unwrap();
+    let o = crate::common::s2c(&["spec", "--spec-file", path.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", crate::common::stderr(&o));
+    let j = crate::common::json_object(&o);
+    assert_eq!(j["requirements"]["h_infinity_norm"]["target"], 20.0);
+    assert_eq!(j["requirements"]["settling_time"]["target"], 16.0);
+
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_s2c"))
+        .args(["spec", "--spec-file", "-", "--json"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write as _;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"decay rate at least 0.5")
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["requirements"]["decay_rate"]["target"], 0.5);
+
+    let o = crate::common::s2c(&["design", "--compleib", "NN2", "--spec-file", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = crate::common::stderr(&o);
+    assert!(
+        e.contains("--spec-file /dev/zero") && e.contains("1024 KiB"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
