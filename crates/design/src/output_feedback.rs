@@ -448,17 +448,14 @@ pub fn design_output_feedback(
         m.synthesis = crate::designer::status_of(d.solve.status);
         m.gamma = r.gamma_a.unwrap_or(r.gamma);
         let bounds = if r.certified {
-            let (a, time) = (cl.a(), cl.time());
-            let rate = r.decay_rate.max(0.0);
-            let decay = s2c_lmi::decay_certificate(a, time, 0.999 * rate, &analysis)?;
-            let overshoot = s2c_lmi::min_envelope(a, time, 0.0, &analysis)?;
-            let settle = s2c_lmi::settling_envelope(a, time, &analysis)?;
-            CertifiedBounds {
-                hinf: r.gamma_a,
-                decay_rate: (decay.certified && rate > 0.0).then_some(decay.alpha),
-                overshoot: overshoot.overshoot_bound(),
-                settling_time: settle.settling_bound(Some(r.monte_carlo.dt)),
-            }
+            let (_, _, _, mut b) = crate::verification::fixed_loop_certificates(
+                &cl,
+                r.decay_rate,
+                r.monte_carlo.dt,
+                &analysis,
+            )?;
+            b.hinf = r.gamma_a;
+            b
         } else {
             CertifiedBounds::default()
         };

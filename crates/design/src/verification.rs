@@ -185,25 +185,9 @@ pub fn certify_gain(
     };
     let hint = hinf.is_finite().then_some(hinf);
     let hinf_cert = hinf_certificate(&cl, hint, opts)?;
-    let a = cl.a();
-    let time = cl.time();
-    let rate = if decay.is_finite() && decay > 0.0 {
-        decay
-    } else {
-        0.0
-    };
-    let mut decay_cert = decay_certificate(a, time, 0.999 * rate, opts)?;
-    if !decay_cert.certified && rate > 0.0 {
-        decay_cert = decay_certificate(a, time, 0.99 * rate, opts)?;
-    }
-    let overshoot = min_envelope(a, time, 0.0, opts)?;
-    let settling = settling_envelope(a, time, opts)?;
-    let fixed = CertifiedBounds {
-        hinf: hinf_cert.gamma_a,
-        decay_rate: (decay_cert.certified && rate > 0.0).then_some(decay_cert.alpha),
-        overshoot: overshoot.overshoot_bound(),
-        settling_time: settling.settling_bound(Some(dt)),
-    };
+    let (decay_cert, overshoot, settling, mut fixed) =
+        fixed_loop_certificates(&cl, decay, dt, opts)?;
+    fixed.hinf = hinf_cert.gamma_a;
     let b = &mut report.bounds;
     let lower = |x: Option<f64>, y: Option<f64>| match (x, y) {
         (Some(x), Some(y)) => Some(x.min(y)),
@@ -224,6 +208,38 @@ pub fn certify_gain(
         settling,
     });
     Ok(())
+}
+
+/// The fixed-loop certificates of decay, overshoot and settling for the loop `cl` whose
+/// measured decay rate is `decay` (docs/method.md §5a): the Lyapunov decay certificate at
+/// 0.999 × the rate (0.99 × when that fails), the envelope at α = 0 and the
+/// settling-optimal envelope on the Monte Carlo grid `dt`, with the bounds they give
+/// (`hinf` left for the caller's analysis level).
+pub(crate) fn fixed_loop_certificates(
+    cl: &s2c_lti::StateSpace,
+    decay: f64,
+    dt: f64,
+    opts: &AnalysisOptions,
+) -> Result<(DecayCertificate, Envelope, Envelope, CertifiedBounds)> {
+    let (a, time) = (cl.a(), cl.time());
+    let rate = if decay.is_finite() && decay > 0.0 {
+        decay
+    } else {
+        0.0
+    };
+    let mut decay_cert = decay_certificate(a, time, 0.999 * rate, opts)?;
+    if !decay_cert.certified && rate > 0.0 {
+        decay_cert = decay_certificate(a, time, 0.99 * rate, opts)?;
+    }
+    let overshoot = min_envelope(a, time, 0.0, opts)?;
+    let settling = settling_envelope(a, time, opts)?;
+    let bounds = CertifiedBounds {
+        hinf: None,
+        decay_rate: (decay_cert.certified && rate > 0.0).then_some(decay_cert.alpha),
+        overshoot: overshoot.overshoot_bound(),
+        settling_time: settling.settling_bound(Some(dt)),
+    };
+    Ok((decay_cert, overshoot, settling, bounds))
 }
 
 /// The certified bounds of a verified design's loop (the discrete loop for a discrete
