@@ -154,8 +154,10 @@ impl HessenbergRealisation {
         }
         let mut x: Vec<Complex64> = self.b.iter().map(|&x| Complex64::new(x, 0.0)).collect();
         for k in 0..n {
-            // |·| by hypot, not norm_sqr: the squares overflow for entries ≳ 1e154.
-            if k + 1 < n && m[k + 1 + k * n].norm() > m[k + k * n].norm() {
+            // Pivot by |re| + |im| (LAPACK's cabs1): no square to overflow for entries
+            // ≳ 1e154, and no hypot, which was a tenth of a small system's norm.
+            let cabs1 = |z: Complex64| z.re.abs() + z.im.abs();
+            if k + 1 < n && cabs1(m[k + 1 + k * n]) > cabs1(m[k + k * n]) {
                 for j in k..n {
                     m.swap(k + j * n, k + 1 + j * n);
                 }
@@ -181,6 +183,9 @@ impl HessenbergRealisation {
                 }
             }
         }
+        if self.blocked(&m) {
+            return Some(self.finish_blocked(&m, x));
+        }
         for j in 0..nu {
             for k in (0..n).rev() {
                 let mut s = x[k + j * n];
@@ -201,6 +206,46 @@ impl HessenbergRealisation {
             }
         }
         Some(g)
+    }
+
+    /// Whether the back substitution and the product with C̃ go through faer's blocked
+    /// kernels: for many inputs (they are then O(n²·nu) matrix operations, worth 10–50×
+    /// over the scalar loops at n = 160, nu = 160), and only when every entry of the
+    /// eliminated factor lies in [2⁻³⁰⁰, 2³⁰⁰] in magnitude (or is zero off the diagonal),
+    /// so that faer's complex division, which forms |b|², cannot overflow or underflow.
+    /// Otherwise the scalar loops with Smith's division run.
+    fn blocked(&self, m: &[Complex64]) -> bool {
+        let (lo, hi) = (2f64.powi(-300), 2f64.powi(300));
+        let n = self.n;
+        if self.nu < BLOCKED_MIN_INPUTS || n < BLOCKED_MIN_INPUTS {
+            return false;
+        }
+        (0..n).all(|j| {
+            (0..=j).all(|i| {
+                let v = m[i + j * n].re.abs().max(m[i + j * n].im.abs());
+                v <= hi && (v >= lo || (i != j && v == 0.0))
+            })
+        })
+    }
+
+    /// The back substitution `U X = X` and `G = C̃ X + D` by faer's triangular solve and
+    /// two real products (C̃ is real, so `C̃ (X_re + j X_im)` needs no complex product).
+    fn finish_blocked(&self, m: &[Complex64], mut x: Vec<Complex64>) -> Vec<Complex64> {
+        let (n, nu, ny) = (self.n, self.nu, self.ny);
+        let u = MatRef::from_column_major_slice(m, n, n);
+        let xm = faer::MatMut::from_column_major_slice_mut(&mut x, n, nu);
+        faer::linalg::triangular_solve::solve_upper_triangular_in_place(u, xm, faer::Par::Seq);
+        let re = Mat::<f64>::from_fn(n, nu, |i, j| x[i + j * n].re);
+        let im = Mat::<f64>::from_fn(n, nu, |i, j| x[i + j * n].im);
+        let g_re = &self.c * &re + &self.d;
+        let g_im = &self.c * &im;
+        let mut g = Vec::with_capacity(ny * nu);
+        for j in 0..nu {
+            for i in 0..ny {
+                g.push(Complex64::new(g_re[(i, j)], g_im[(i, j)]));
+            }
+        }
+        g
     }
 
     /// σ_max(G(z)); +∞ at an exact pole.
@@ -249,7 +294,10 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     }
     if ny == 1 || nu == 1 {
         // For a vector σ_max is its 2-norm; scaled to avoid overflow.
-        let scale = g.iter().map(|x| x.norm()).fold(0.0, f64::max);
+        let scale = g
+            .iter()
+            .map(|x| x.re.abs().max(x.im.abs()))
+            .fold(0.0, f64::max);
         if scale == 0.0 || !scale.is_finite() {
             return Ok(scale);
         }
@@ -262,25 +310,38 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     // σ_max² = λ_max of the smaller Gram matrix (GᴴG or GGᴴ), after scaling by the largest
     // entry. λ_max of a Hermitian matrix is computed with an error of ε·‖G‖², so σ_max keeps
     // full relative accuracy (only the small singular values, not needed here, would not).
-    let scale = g.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    // max(|re|, |im|) is within √2 of |x| and needs no hypot: any scale near the
+    // largest entry keeps the Gram matrix from overflowing.
+    let scale = g
+        .iter()
+        .map(|x| x.re.abs().max(x.im.abs()))
+        .fold(0.0, f64::max);
     if scale == 0.0 {
         return Ok(0.0);
     }
-    let at = |i: usize, j: usize| g[i + j * ny] / scale;
     let m = ny.min(nu);
-    let gram = |p: usize, q: usize| -> Complex64 {
-        if nu <= ny {
-            (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
-        } else {
-            (0..nu).map(|k| at(p, k) * at(q, k).conj()).sum()
-        }
-    };
+    let gs = MatRef::from_column_major_slice(g, ny, nu);
     let lambda = if m == 2 {
+        let at = |i: usize, j: usize| g[i + j * ny] / scale;
+        let gram = |p: usize, q: usize| -> Complex64 {
+            if nu <= ny {
+                (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
+            } else {
+                (0..nu).map(|k| at(p, k) * at(q, k).conj()).sum()
+            }
+        };
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation.
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
         0.5 * (a + d) + (0.5 * (a - d)).hypot(b.norm())
     } else {
-        let k = Mat::<faer::c64>::from_fn(m, m, gram);
+        // The Gram matrix by one (blocked) product of the scaled G.
+        let inv = 1.0 / scale;
+        let gs = Mat::<faer::c64>::from_fn(ny, nu, |i, j| gs[(i, j)] * inv);
+        let k = if nu <= ny {
+            gs.adjoint() * &gs
+        } else {
+            &gs * gs.adjoint()
+        };
         let eig =
             k.self_adjoint_eigenvalues(faer::Side::Lower)
                 .map_err(|e| VerifyError::Numerical {
@@ -291,6 +352,10 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     };
     Ok(scale * lambda.max(0.0).sqrt())
 }
+
+/// Below this many inputs (or states), [`HessenbergRealisation::transfer`] stays with its
+/// scalar loops, whose fixed costs are lower.
+const BLOCKED_MIN_INPUTS: usize = 8;
 
 /// The point of the complex plane at which a frequency ω (rad/s) is evaluated:
 /// `jω` in continuous time, `e^{jωT}` in discrete time. `None` for ω = ±∞ in continuous

@@ -44,9 +44,13 @@
 //! # Methods
 //!
 //! Both start from the lower bound `γ_lb = max σ_max(G(jω))` over the candidate
-//! frequencies ω = 0, ω = ∞ (σ_max(D)), ω = 1 and, for every pole p, |Im p| and |p|
-//! (Bruinsma–Steinbuch's starting rule, extended so that a supremum at ∞, as for
-//! (s + 1)/(s + 2), is not missed).
+//! frequencies ω = 0, ω = ∞ (σ_max(D)), ω = 1 and, for each pole p, its resonant
+//! frequency `|p| √(max(1/4, 1 − 2ζ²))`, ζ = |Re p|/|p| (Bruinsma–Steinbuch's starting
+//! rule as SLICOT's AB13DD applies it, extended so that a supremum at ∞, as for
+//! (s + 1)/(s + 2), is not missed). When an evaluation is expensive (many inputs and
+//! outputs) only the most resonant poles are seeds (`pole_candidates`). The best seed is
+//! then refined by a local maximisation (the polish below) before the first level test,
+//! so that usually a single Hamiltonian eigenvalue problem decides the norm.
 //!
 //! - [`HinfMethod::TwoStep`] (default; Boyd–Balakrishnan 1990, Bruinsma–Steinbuch 1990):
 //!   test `γ = (1 + rel_tol)·γ_lb`; sort the nonnegative imaginary parts ω₁ < … < ω_k of
@@ -264,9 +268,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 }
             };
             let mut candidates = vec![0.0, f64::INFINITY, 1.0];
-            for p in poles.iter().filter(|p| p.im >= 0.0) {
-                candidates.push(p.im);
-                candidates.push(p.norm());
+            for p in pole_candidates(&poles, sys.nu(), sys.ny()) {
+                candidates.push(resonance_frequency(p));
             }
             let ham = Hamiltonian::new(
                 sys.a(),
@@ -316,7 +319,7 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
             let image_poles = eigenvalues(ac.as_ref(), "eigenvalues of the bilinear image")?;
             // θ = 0, θ = π, θ = π/2, the poles' angles, and the image poles' rules.
             let mut candidates = vec![0.0, f64::INFINITY, 1.0];
-            for p in poles.iter().filter(|p| p.im >= 0.0) {
+            for p in pole_candidates(&poles, sys.nu(), sys.ny()) {
                 let angle = p.im.atan2(p.re);
                 candidates.push(if angle < PI {
                     (angle / 2.0).tan()
@@ -324,9 +327,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                     f64::INFINITY
                 });
             }
-            for p in image_poles.iter().filter(|p| p.im >= 0.0) {
-                candidates.push(p.im);
-                candidates.push(p.norm());
+            for p in pole_candidates(&image_poles, sys.nu(), sys.ny()) {
+                candidates.push(resonance_frequency(p));
             }
             let sigma_dc = crate::freq::sigma_max_of(
                 &(0..dc.ncols())
@@ -359,6 +361,64 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
         }
     }
 }
+
+/// The poles (upper half plane) whose frequencies seed the lower bound: all of them when
+/// an evaluation of σ_max is cheap, else the most resonant ones.
+///
+/// One evaluation costs about `4n²·nu + 4n·nu·ny + 18 m³` flops (Hessenberg solve, the
+/// product with C̃, the Gram matrix and its eigenvalues; m = min(nu, ny)), one eigenvalue
+/// solve of the 2n × 2n Hamiltonian about 200 n³. The seeds are held to
+/// [`SEED_BUDGET`] Hamiltonian solves' worth of evaluations, but never fewer than
+/// [`MIN_SEED_POLES`] poles. They are ranked by Bruinsma and Steinbuch's resonance
+/// measure |Im p| / (|Re p|·|p|) (a mode b/(s² + 2ζωs + ω²) peaks at b/(2|Re p|·|p|)),
+/// real poles last. Any choice keeps the method exact (the level set finds every peak
+/// above the bound); a good bound only saves iterations. With nw = nz = nx = 160 the full
+/// set cost six times the rest of the computation.
+fn pole_candidates(poles: &[Complex64], nu: usize, ny: usize) -> Vec<Complex64> {
+    let mut upper: Vec<Complex64> = poles.iter().copied().filter(|p| p.im >= 0.0).collect();
+    let n = poles.len() as f64;
+    let (fu, fy) = (nu as f64, ny as f64);
+    let m = fu.min(fy);
+    let eval = 4.0 * n * n * fu + 4.0 * n * fu * fy + 18.0 * m * m * m + 1.0;
+    let budget = (SEED_BUDGET * 200.0 * n * n * n / eval).floor();
+    let keep = if budget >= upper.len() as f64 {
+        upper.len()
+    } else {
+        (budget as usize).max(MIN_SEED_POLES)
+    };
+    if keep < upper.len() {
+        let resonance = |p: &Complex64| {
+            let d = p.re.abs() * p.norm();
+            if d > 0.0 {
+                p.im.abs() / d
+            } else {
+                f64::INFINITY
+            }
+        };
+        upper.sort_by(|a, b| resonance(b).total_cmp(&resonance(a)));
+        upper.truncate(keep);
+    }
+    upper
+}
+
+/// The frequency at which a pole's mode peaks: `|p| √(max(1/4, 1 − 2ζ²))` with
+/// `ζ = |Re p| / |p|` (the resonant peak of `1/(s² + 2ζ|p|s + |p|²)`, clamped for
+/// overdamped and real poles, the rule of SLICOT's AB13DD). One seed per pole: the
+/// earlier pair |Im p| and |p| cost twice the evaluations for no better bound.
+fn resonance_frequency(p: Complex64) -> f64 {
+    let r = p.norm();
+    if r == 0.0 {
+        return 0.0;
+    }
+    let zeta = p.re.abs() / r;
+    r * (1.0 - 2.0 * zeta * zeta).max(0.25).sqrt()
+}
+
+/// Hamiltonian solves' worth of σ_max evaluations spent on the pole seeds.
+const SEED_BUDGET: f64 = 2.0;
+
+/// The fewest pole seeds [`pole_candidates`] keeps.
+const MIN_SEED_POLES: usize = 12;
 
 /// Eigenvalues of a real square matrix: the small-matrix Francis iteration
 /// ([`eigenvalues_only`], `crate::schur`) up to order [`SMALL_EIG_MAX`], faer's general
@@ -423,9 +483,11 @@ const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 
 /// Above this order [`eigenvalues`] hands the matrix to faer's multishift QR; at or below
 /// it the unblocked Francis iteration of [`eigenvalues_only`] is used, whose fixed costs
-/// are far lower on the 2n × 2n Hamiltonians of small loops (faer's `lahqr` builds each
-/// 3-element reflector through its general SIMD Householder kernel).
-const SMALL_EIG_MAX: usize = 32;
+/// are far lower (faer's `lahqr` builds each 3-element reflector through its general SIMD
+/// Householder kernel). Measured on the 2-vCPU machine of docs/benchmarks.md: the
+/// Francis iteration is faster up to order 128 (a 64-state loop's Hamiltonian: its norm
+/// in 3.8 ms against 5.4 ms), faer's from order 320 (0.25 s against 0.33 s at 316 states).
+const SMALL_EIG_MAX: usize = 160;
 
 /// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
 /// `s = (z − 1)/(z + 1)`.
@@ -754,6 +816,9 @@ fn level_set(
         HinfMethod::TwoStep => two_step(ham, eval, best, opts),
         HinfMethod::Bisection => bisection(ham, eval, best, opts),
     };
+    // The best seed is polished first: a lower bound within rel_tol of the peak lets the
+    // first level test end the iteration, which is most of the cost for small systems.
+    let best = polish(eval, best)?;
     let (mut value, mut peak, mut iterations) = run(best)?;
     // The level tests stop where the computed crossings stop bracketing the peak: for a
     // sharp or very slow peak (ω ≈ 5e-9 next to a mode at 1) their rounding error,
@@ -761,8 +826,14 @@ fn level_set(
     // it (2.6e-6 low on a resonance at 5e-9). A local maximisation of σ_max by
     // evaluation finds the peak; if it rises above the level already tested, the level
     // set goes on from there. Every returned value is still an evaluation, a lower bound.
+    // A peak the level set did not move is polished already.
+    let mut polished_at = best.1;
     for _ in 0..POLISH_ROUNDS {
+        if peak.to_bits() == polished_at.to_bits() {
+            break;
+        }
         let polished = polish(eval, (value, peak))?;
+        polished_at = polished.1;
         if polished.0 <= value * (1.0 + opts.rel_tol) {
             if polished.0 > value {
                 (value, peak) = polished;
@@ -779,56 +850,152 @@ fn level_set(
 /// Rounds of [`polish`] and level-set restarts in [`level_set`].
 const POLISH_ROUNDS: usize = 3;
 
-/// Golden-section steps per interval of [`polish`]: each shrinks it by 0.618, so 48 steps
-/// take a relative half-width of 0.1 to below 1e-10.
-const POLISH_STEPS: usize = 48;
+/// Iterations per interval of [`polish`]'s Brent search (it stops long before on a
+/// smooth peak: about 10–20 evaluations per interval).
+const POLISH_STEPS: usize = 60;
 
-/// A local maximisation of σ_max around the frequency of `best` (golden section on
-/// ln ν over the relative half-widths 1e-1, 1e-3, 1e-6, each around the best point so
-/// far); the largest value evaluated, with its frequency. A peak at 0 or ∞ is kept.
+/// Brent's search ends when the bracket in ln ν is this narrow: 1e-12 relative in
+/// frequency, below the 3e-11 a resonance with ζ = 1e-6 needs for 1e-9 in value.
+const POLISH_XTOL: f64 = 1e-12;
+
+/// [`polish`]'s Brent search also ends after two evaluations in a row within this of
+/// the best value, relative: 1e-2 of the default rel_tol.
+const POLISH_FTOL: f64 = 1e-11;
+
+/// A local maximisation of σ_max around the frequency of `best`: Brent's method
+/// (parabolic interpolation safeguarded by golden sections) on ln ν over the relative
+/// half-widths 1e-1, 1e-3, 1e-6, each around the best point so far; the largest value
+/// evaluated, with its frequency. A peak at 0 or ∞ is kept.
+///
+/// The narrower intervals catch a peak too sharp for the wide search to see. Brent
+/// replaces the earlier golden section (48 evaluations per interval): with nw = nz = 160
+/// the polish's evaluations were most of the norm's cost.
 fn polish(eval: &Sampler<'_>, best: (f64, f64)) -> Result<(f64, f64)> {
     let mut best = best;
     if !(best.1.is_finite() && best.1 > 0.0) {
         return Ok(best);
     }
-    let golden = 0.5 * (5f64.sqrt() - 1.0);
     for half in [1e-1_f64, 1e-3, 1e-6] {
         let centre = best.1.ln();
-        let (mut a, mut b) = (centre - half.ln_1p(), centre + half.ln_1p());
         let f = |t: f64| -> Result<(f64, f64)> {
             let w = t.exp();
             Ok(((eval.eval)(w)?, w))
         };
-        let mut c = b - golden * (b - a);
-        let mut d = a + golden * (b - a);
-        let (mut fc, mut fd) = (f(c)?, f(d)?);
-        for _ in 0..POLISH_STEPS {
-            for p in [fc, fd] {
-                if p.0 > best.0 {
-                    best = p;
-                }
-            }
-            if fc.0 >= fd.0 {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - golden * (b - a);
-                fc = f(c)?;
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + golden * (b - a);
-                fd = f(d)?;
-            }
+        let (found, converged) = brent_max(
+            &f,
+            centre - half.ln_1p(),
+            centre + half.ln_1p(),
+            (centre, best),
+        )?;
+        if found.0 > best.0 {
+            best = found;
         }
-        for p in [fc, fd] {
-            if p.0 > best.0 {
-                best = p;
-            }
+        if converged {
+            // The bracket closed on a local maximum: a narrower search around the same
+            // point would only repeat it.
+            break;
         }
     }
     Ok(best)
+}
+
+/// The largest value of `f` found by Brent's minimisation of −f on `[a, b]` from the
+/// interior point `start` (its argument and its known value). `f` returns the value and
+/// the frequency evaluated; the best pair seen is returned, and whether the bracket
+/// closed (to [`POLISH_XTOL`]) within [`POLISH_STEPS`] iterations.
+fn brent_max(
+    f: &dyn Fn(f64) -> Result<(f64, f64)>,
+    mut a: f64,
+    mut b: f64,
+    start: (f64, (f64, f64)),
+) -> Result<((f64, f64), bool)> {
+    const C: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    let (x0, best0) = start;
+    let mut best = best0;
+    let (mut x, mut w, mut v) = (x0, x0, x0);
+    let (mut fx, mut fw, mut fv) = (-best0.0, -best0.0, -best0.0);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    let mut flat = 0;
+    for _ in 0..POLISH_STEPS {
+        let m = 0.5 * (a + b);
+        let tol1 = POLISH_XTOL;
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
+            return Ok((best, true));
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // The parabola through (x, fx), (w, fw), (v, fv).
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let previous = e;
+            e = d;
+            if p.abs() < (0.5 * q * previous).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(m - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= m { a - x } else { b - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let found = f(u)?;
+        if found.0 > best.0 {
+            best = found;
+        }
+        let fu = -found.0;
+        // Flat: two evaluations in a row within POLISH_FTOL of the best value sit on
+        // the top of a smooth peak, where closing the bracket to POLISH_XTOL would take
+        // a few dozen more evaluations among rounding noise (about 1e-13 relative).
+        if (fu - fx).abs() <= POLISH_FTOL * fx.abs() {
+            flat += 1;
+            if flat >= 2 {
+                return Ok((best, true));
+            }
+        } else {
+            flat = 0;
+        }
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            // Exact comparisons of abscissae, as in Brent's algorithm: "the same point".
+            if fu <= fw || w.to_bits() == x.to_bits() {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v.to_bits() == x.to_bits() || v.to_bits() == w.to_bits() {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    Ok((best, false))
 }
 
 fn two_step(

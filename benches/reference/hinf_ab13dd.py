@@ -1,0 +1,159 @@
+"""Reference timing: s2c's H-infinity norm against python-control's AB13DD, same run.
+
+Builds seeded random systems (written as s2c plant JSON files whose w -> z channel is the
+system), then for each one times
+  * s2c:  `s2c::verify::hinf_norm` with default options (two-step level set, rel_tol
+          1e-9), through `cargo run --release --example hinf_timing` (median of R calls
+          in one process, file reading excluded);
+  * AB13DD as python-control 0.10.2 `linfnorm` calls it (slycot 0.7.1: equil='S',
+          jobd='Z' when D = 0, tol=1e-10), median of R calls of slycot.ab13dd itself,
+          so python-control's own Python overhead is not counted against it;
+  * AB13DD without balancing and with jobd='D' ("AB13DD plain"), which is faster on the
+          large full-channel systems, as a second reference.
+and compares the values (relative difference against AB13DD).
+
+Families (nw = nz = 2 unless said):
+  small-n   n = 2..5, ten seeds each: lightly damped modes (zeta in [1e-3, 2e-2],
+            omega in [0.5, 200]) in a random orthogonal basis, D = 0.1 * randn;
+  modal     n = 64, 160, 316: the same construction (a flexible structure);
+  full      n = 64, 160, 316: the same A with B1 = I, C1 = I, D = 0, nw = nz = n
+            (COMPleib's default performance channel);
+  dense     n = 64, 160, 316: a dense random A shifted to spectral abscissa -0.05.
+
+Setup and run (from the repository root):
+    pip install control==0.10.2 slycot==0.7.1 numpy
+    python3 benches/reference/hinf_ab13dd.py
+Writes benches/reference/hinf_ab13dd_times.json and prints a markdown table.
+"""
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import slycot
+
+ROOT = Path(__file__).resolve().parents[2]
+OUT = Path(__file__).resolve().parent / "hinf_ab13dd_times.json"
+
+
+def modal(n, rng, nw=2, nz=2, dscale=0.1):
+    m = n // 2
+    w = np.sort(rng.uniform(0.5, 200.0, m))
+    z = rng.uniform(1e-3, 2e-2, m)
+    a = np.zeros((n, n))
+    for i, (wi, zi) in enumerate(zip(w, z)):
+        a[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[0.0, 1.0], [-wi * wi, -2.0 * zi * wi]]
+    if n % 2:
+        a[n - 1, n - 1] = -rng.uniform(0.5, 5.0)
+    t = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    a = t @ a @ t.T
+    b = t @ rng.standard_normal((n, nw))
+    c = rng.standard_normal((nz, n)) @ t.T
+    d = dscale * rng.standard_normal((nz, nw))
+    return a, b, c, d
+
+
+def full(n, rng):
+    a, _, _, _ = modal(n, rng)
+    return a, np.eye(n), np.eye(n), np.zeros((n, n))
+
+
+def dense(n, rng):
+    a = rng.uniform(-1.0, 1.0, (n, n)) * 2.0 / np.sqrt(n)
+    a -= (np.max(np.linalg.eigvals(a).real) + 0.05) * np.eye(n)
+    return a, rng.uniform(-1, 1, (n, 2)), rng.uniform(-1, 1, (2, n)), np.zeros((2, 2))
+
+
+def plant_json(name, a, b, c, d):
+    n, nw, nz = a.shape[0], b.shape[1], c.shape[0]
+    z = lambda r, k: np.zeros((r, k)).tolist()
+    return {
+        "name": name, "source": "random (benches/reference/hinf_ab13dd.py)",
+        "description": "seeded random system for the H-infinity norm comparison",
+        "time": "continuous", "sample_time": None,
+        "dims": {"nx": n, "nw": nw, "nu": 1, "nz": nz, "ny": 1},
+        "A": a.tolist(), "B1": b.tolist(), "B": z(n, 1), "C1": c.tolist(), "C": z(1, n),
+        "D11": d.tolist(), "D12": z(nz, 1), "D21": z(1, nw), "D22": [[0.0]],
+    }
+
+
+def ab13dd(a, b, c, d, repeats, equil, jobd_auto):
+    n, m, p = a.shape[0], b.shape[1], c.shape[0]
+    jobd = ("Z" if not d.any() else "D") if jobd_auto else "D"
+    times, value = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        gpeak, fpeak = slycot.ab13dd("C", "I", equil, jobd, n, m, p, a, np.eye(n), b, c, d, 1e-10)
+        times.append(time.perf_counter() - t0)
+        value = (gpeak, fpeak)
+    return value, float(np.median(times))
+
+
+def main():
+    cases = []  # (family, n, seed, repeats)
+    for n in (2, 3, 4, 5):
+        for seed in range(10):
+            cases.append(("small-n", n, seed, 51))
+    for n, r in ((64, 5), (160, 3), (316, 1)):
+        for fam in ("modal", "full", "dense"):
+            cases.append((fam, n, 1, r))
+    make = {"small-n": modal, "modal": modal, "full": full, "dense": dense}
+    tmp = Path(tempfile.mkdtemp(prefix="s2c-hinf-"))
+    systems, files = [], []
+    for fam, n, seed, r in cases:
+        rng = np.random.default_rng(1000 * n + seed + hash(fam) % 997)
+        a, b, c, d = make[fam](n, rng)
+        f = tmp / f"{fam}-{n}-{seed}.json"
+        f.write_text(json.dumps(plant_json(f.stem, a, b, c, d)))
+        systems.append((fam, n, seed, r, a, b, c, d))
+        files.append(f)
+    subprocess.run(["cargo", "build", "--release", "--example", "hinf_timing"], cwd=ROOT, check=True)
+    exe = ROOT / "target" / "release" / "examples" / "hinf_timing"
+    rows = []
+    for (fam, n, seed, r, a, b, c, d), f in zip(systems, files):
+        line = subprocess.run([str(exe), str(r), str(f)], check=True, capture_output=True, text=True).stdout
+        s2c = json.loads(line)
+        (g1, f1), t1 = ab13dd(a, b, c, d, r, "S", True)
+        (g2, f2), t2 = ab13dd(a, b, c, d, r, "N", False)
+        rows.append({
+            "family": fam, "n": n, "seed": seed, "repeats": r,
+            "s2c": s2c["hinf"], "s2c_seconds": s2c["seconds"],
+            "ab13dd": g1, "ab13dd_seconds": t1,
+            "ab13dd_plain": g2, "ab13dd_plain_seconds": t2,
+            "rel_diff": abs(s2c["hinf"] - g1) / g1,
+        })
+        print(f"{fam:8s} n={n:3d} seed={seed}: s2c {s2c['hinf']:.12g} in {s2c['seconds']:.3g} s,"
+              f" AB13DD {g1:.12g} in {t1:.3g} s (plain {t2:.3g} s), rel diff {rows[-1]['rel_diff']:.1e}",
+              file=sys.stderr)
+    meta = {
+        "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs",
+        "python": platform.python_version(), "numpy": np.__version__,
+        "slycot": getattr(slycot, "__version__", "?"),
+        "date": time.strftime("%Y-%m-%d"),
+    }
+    OUT.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
+    # The table: small systems pooled per n, large ones per case.
+    print("| system | n | s2c | AB13DD (python-control) | speed-up | AB13DD plain | max rel. diff |")
+    print("|---|---|---|---|---|---|---|")
+    groups = {}
+    for row in rows:
+        key = (row["family"], row["n"])
+        groups.setdefault(key, []).append(row)
+    for (fam, n), g in groups.items():
+        s = float(np.median([x["s2c_seconds"] for x in g]))
+        t1 = float(np.median([x["ab13dd_seconds"] for x in g]))
+        t2 = float(np.median([x["ab13dd_plain_seconds"] for x in g]))
+        diff = max(x["rel_diff"] for x in g)
+        fmt = lambda t: f"{t * 1e6:.1f} µs" if t < 1e-3 else (f"{t * 1e3:.2f} ms" if t < 1 else f"{t:.2f} s")
+        label = f"{fam} ({len(g)} seeds, median)" if len(g) > 1 else fam
+        print(f"| {label} | {n} | {fmt(s)} | {fmt(t1)} | {t1 / s:.1f}× | {fmt(t2)} | {diff:.1e} |")
+
+
+if __name__ == "__main__":
+    main()
