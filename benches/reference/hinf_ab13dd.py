@@ -8,8 +8,11 @@ system), then for each one times
   * AB13DD as python-control 0.10.2 `linfnorm` calls it (slycot 0.7.1: equil='S',
           jobd='Z' when D = 0, tol=1e-10), median of R calls of slycot.ab13dd itself,
           so python-control's own Python overhead is not counted against it;
-  * AB13DD without balancing and with jobd='D' ("AB13DD plain"), which is faster on the
-          large full-channel systems, as a second reference.
+  * AB13DD without balancing and with jobd='D' ("AB13DD plain"), faster on some large
+          systems, as a second reference;
+  * for n <= 5 also python-control's documented entry point `control.norm(sys, 'inf')`
+          end to end (its input checks and Python overhead included), what a
+          python-control user pays per call.
 and compares the values (relative difference against AB13DD).
 
 Families (nw = nz = 2 unless said):
@@ -35,11 +38,13 @@ import tempfile
 import time
 from pathlib import Path
 
+import control
 import numpy as np
 import slycot
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = Path(__file__).resolve().parent / "hinf_ab13dd_times.json"
+FAMILIES = ("small-n", "modal", "full", "dense")
 
 
 def modal(n, rng, nw=2, nz=2, dscale=0.1):
@@ -103,11 +108,11 @@ def main():
     for n, r in ((64, 5), (160, 3), (316, 1)):
         for fam in ("modal", "full", "dense"):
             cases.append((fam, n, 1, r))
-    make = {"small-n": modal, "modal": modal, "full": full, "dense": dense}
+    make = dict(zip(FAMILIES, (modal, modal, full, dense)))
     tmp = Path(tempfile.mkdtemp(prefix="s2c-hinf-"))
     systems, files = [], []
     for fam, n, seed, r in cases:
-        rng = np.random.default_rng(1000 * n + seed + hash(fam) % 997)
+        rng = np.random.default_rng(1000 * n + 100 * FAMILIES.index(fam) + seed)
         a, b, c, d = make[fam](n, rng)
         f = tmp / f"{fam}-{n}-{seed}.json"
         f.write_text(json.dumps(plant_json(f.stem, a, b, c, d)))
@@ -121,11 +126,21 @@ def main():
         s2c = json.loads(line)
         (g1, f1), t1 = ab13dd(a, b, c, d, r, "S", True)
         (g2, f2), t2 = ab13dd(a, b, c, d, r, "N", False)
+        t3 = None
+        if n <= 5:
+            ss = control.ss(a, b, c, d)
+            times = []
+            for _ in range(r):
+                t0 = time.perf_counter()
+                control.norm(ss, p="inf")
+                times.append(time.perf_counter() - t0)
+            t3 = float(np.median(times))
         rows.append({
             "family": fam, "n": n, "seed": seed, "repeats": r,
             "s2c": s2c["hinf"], "s2c_seconds": s2c["seconds"],
             "ab13dd": g1, "ab13dd_seconds": t1,
             "ab13dd_plain": g2, "ab13dd_plain_seconds": t2,
+            "control_norm_seconds": t3,
             "rel_diff": abs(s2c["hinf"] - g1) / g1,
         })
         print(f"{fam:8s} n={n:3d} seed={seed}: s2c {s2c['hinf']:.12g} in {s2c['seconds']:.3g} s,"
@@ -134,13 +149,14 @@ def main():
     meta = {
         "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs",
         "python": platform.python_version(), "numpy": np.__version__,
-        "slycot": getattr(slycot, "__version__", "?"),
+        "slycot": getattr(slycot, "__version__", "?"), "control": control.__version__,
         "date": time.strftime("%Y-%m-%d"),
     }
     OUT.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     # The table: small systems pooled per n, large ones per case.
-    print("| system | n | s2c | AB13DD (python-control) | speed-up | AB13DD plain | max rel. diff |")
-    print("|---|---|---|---|---|---|---|")
+    print("| system | n | s2c | AB13DD as linfnorm calls it | speed-up | AB13DD plain |"
+          " control.norm(sys, 'inf') | speed-up | max rel. diff |")
+    print("|---|---|---|---|---|---|---|---|---|")
     groups = {}
     for row in rows:
         key = (row["family"], row["n"])
@@ -152,7 +168,9 @@ def main():
         diff = max(x["rel_diff"] for x in g)
         fmt = lambda t: f"{t * 1e6:.1f} µs" if t < 1e-3 else (f"{t * 1e3:.2f} ms" if t < 1 else f"{t:.2f} s")
         label = f"{fam} ({len(g)} seeds, median)" if len(g) > 1 else fam
-        print(f"| {label} | {n} | {fmt(s)} | {fmt(t1)} | {t1 / s:.1f}× | {fmt(t2)} | {diff:.1e} |")
+        t3s = [x["control_norm_seconds"] for x in g if x["control_norm_seconds"] is not None]
+        t3 = f"{fmt(float(np.median(t3s)))} | {float(np.median(t3s)) / s:.1f}×" if t3s else "— | —"
+        print(f"| {label} | {n} | {fmt(s)} | {fmt(t1)} | {t1 / s:.1f}× | {fmt(t2)} | {t3} | {diff:.1e} |")
 
 
 if __name__ == "__main__":

@@ -122,7 +122,9 @@ How to read the text:
 - Only when no number is given: "fast" means a settling time of 2-3 s (target 2, slack 1); "smooth" means an overshoot of 5-10 % (target 0.05, slack 0.05); "strongly reject disturbances" means an H-infinity norm of 1.5-2.0 (target 1.5, slack 0.5).
 - Priority: the one the text states ("high priority", "critical", "low priority", ...). When it states none: high for h_infinity_norm and overshoot, medium for settling_time and decay_rate.
 - Slack: when the text gives none: 10 % of the target for h_infinity_norm, 0 for settling_time and decay_rate, 0.05 for overshoot.
-- Never invent a requirement the text does not contain. If no requirement can be read, answer {}."#;
+- Never invent a requirement the text does not contain. If no requirement can be read, answer {}.
+
+One more key, also only when the text asks for it: "controller", the structure of the controller, as {"kind": "state_feedback" | "output_feedback", "quote": <the exact words of the text that ask for it>}. Output feedback means the controller may use only the measured outputs y ("only the outputs are measured", "using measurements y", "the states are not measured"); state feedback means every state is measured ("full state feedback", "all states are measured")."#;
 
 /// The Adapt system prompt.
 pub const ADAPT_SYSTEM_PROMPT: &str = r#"You refine the design targets of an iterative H-infinity state-feedback design after each verification, so that the next design meets the user's requirements.
@@ -265,6 +267,71 @@ fn schema(context: &str, e: impl std::fmt::Display) -> AgentError {
         context: context.into(),
         message: e.to_string(),
     }
+}
+
+/// Reads the requirements and the controller structure from a SpecInt reply to `text`.
+///
+/// The reply's optional `"controller"` entry, `{"kind": "state_feedback" |
+/// "output_feedback", "quote": "<the words of the text>"}`, is taken out before the
+/// requirements are read (a `null` one is no entry). Its quote must occur in `text`
+/// (ignoring case and surrounding white space): a structure the text does not ask for is
+/// an answer s2c does not use.
+///
+/// ```
+/// let text = "H-infinity below 3; only the outputs are measured";
+/// let reply = r#"{"h_infinity_norm": {"target": 3, "priority": "high", "slack": 0.3},
+///   "controller": {"kind": "output_feedback", "quote": "only the outputs are measured"}}"#;
+/// let (r, c) = s2c_agent::llm::parse_specint_reply(reply, text).unwrap();
+/// assert!(r.get(s2c_adapt::RequirementKind::HInfinityNorm).is_some());
+/// assert_eq!(c.unwrap().kind, s2c_agent::structure::ControllerKind::OutputFeedback);
+/// let made_up = reply.replace("only the outputs are measured", "no sensors at all");
+/// assert!(s2c_agent::llm::parse_specint_reply(&made_up, text).is_err());
+/// ```
+pub fn parse_specint_reply(
+    reply: &str,
+    text: &str,
+) -> Result<(Requirements, Option<crate::structure::ControllerRequest>), AgentError> {
+    use crate::structure::{ControllerKind, ControllerRequest};
+    let mut v = extract_json(reply)?;
+    let entry = v.as_object_mut().and_then(|o| o.remove("controller"));
+    let controller = match entry {
+        None | Some(Value::Null) => None,
+        Some(c) => {
+            let kind = match c.get("kind").and_then(Value::as_str) {
+                Some("state_feedback") => ControllerKind::StateFeedback,
+                Some("output_feedback") => ControllerKind::OutputFeedback,
+                _ => {
+                    return Err(schema(
+                        "model reply (controller)",
+                        format!("controller.kind must be \"state_feedback\" or \"output_feedback\", found {c}"),
+                    ))
+                }
+            };
+            let quote = c
+                .get("quote")
+                .and_then(Value::as_str)
+                .map(str::trim)
+                .filter(|q| !q.is_empty())
+                .ok_or_else(|| {
+                    schema(
+                        "model reply (controller)",
+                        format!("controller.quote must be the words of the text that ask for it, found {c}"),
+                    )
+                })?;
+            if !text.to_lowercase().contains(&quote.to_lowercase()) {
+                return Err(AgentError::TextMismatch {
+                    field: "controller.quote".into(),
+                    reason: format!("{quote:?} is not in the requirement text"),
+                });
+            }
+            Some(ControllerRequest {
+                kind,
+                quote: quote.to_string(),
+            })
+        }
+    };
+    let r = Requirements::from_value(&v).map_err(|e| schema("model reply (requirements)", e))?;
+    Ok((r, controller))
 }
 
 /// Reads requirements from a model's reply.
@@ -644,21 +711,23 @@ impl<B: ChatBackend> SpecInterpreter for LlmInterpreter<B> {
                 usage = m.usage;
                 let outcome = m.result.and_then(|c| {
                     raw = Some(c.text.clone());
-                    let r = parse_requirements_reply(&c.text)?;
+                    let (r, controller) = parse_specint_reply(&c.text, text)?;
                     check_against_text(&r, text, rules.as_ref().ok())?;
-                    Ok((r, c.model))
+                    Ok((r, controller, c.model))
                 });
                 self.guard.record(outcome.is_ok(), t.elapsed());
                 outcome
             }
         };
         match outcome {
-            Ok((requirements, model)) => Ok(Interpretation {
+            Ok((requirements, controller, model)) => Ok(Interpretation {
                 requirements,
                 provenance: answered_by(model, &self.backend),
                 raw_reply: raw,
                 fallback: None,
                 usage,
+                // A model that names no structure leaves the rules' reading standing.
+                controller: controller.or_else(|| crate::structure::controller_request(text)),
             }),
             Err(e) => Ok(Interpretation {
                 requirements: rules?,
@@ -666,6 +735,7 @@ impl<B: ChatBackend> SpecInterpreter for LlmInterpreter<B> {
                 raw_reply: raw,
                 fallback: Some(format!("{e}; used the rule-based interpreter")),
                 usage,
+                controller: crate::structure::controller_request(text),
             }),
         }
     }

@@ -100,6 +100,7 @@ impl SpecInterpreter for RuleBasedInterpreter {
             raw_reply: None,
             fallback: None,
             usage: Usage::default(),
+            controller: crate::structure::controller_request(text),
         })
     }
 

@@ -232,6 +232,12 @@ pub struct Interpretation {
     pub fallback: Option<String>,
     /// Usage of this call.
     pub usage: Usage,
+    /// The controller structure the text asks for, with the words that ask for it: the
+    /// model's reading when it answered with a quote that is in the text, else the
+    /// rule-based one ([`crate::structure::controller_request`]); `None` when the text
+    /// names no structure. Read with the requirements by the same provenance.
+    #[serde(default)]
+    pub controller: Option<crate::structure::ControllerRequest>,
 }
 
 /// What a [`crate::DesignAdvisor`] returns.

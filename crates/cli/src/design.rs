@@ -151,13 +151,29 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     } else {
         crate::input::spec_text(args.spec.as_deref(), args.spec_file.as_deref())?
     };
-    let request = s2c::agent::structure::controller_request(&text);
+    // Under `auto` SpecInt reads the text once, here, for the structure it asks for (the
+    // model's reading when a model answered, else the rules'); the design then gets the
+    // same interpretation, not a second model call.
+    let interpreter = Remembered::new(interpreter);
+    let request = if matches!(args.controller, ControllerArg::Auto) && !text.trim().is_empty() {
+        let summary = s2c::design::designer::plant_summary(&plant).map_err(CliError::Design)?;
+        let first = interpreter
+            .remember(&text, &summary)
+            .map_err(|e| CliError::Design(e.into()))?;
+        first.controller.map(|c| (c, first.provenance))
+    } else {
+        None
+    };
     let (output_feedback, why) = match (args.controller, &request) {
         (ControllerArg::OutputFeedback, _) => (true, "--controller output-feedback".to_string()),
         (ControllerArg::StateFeedback, _) => (false, "--controller state-feedback".to_string()),
-        (ControllerArg::Auto, Some(r)) => (
+        (ControllerArg::Auto, Some((r, by))) => (
             r.kind == s2c::agent::structure::ControllerKind::OutputFeedback,
-            format!("the requirement text says {:?}", r.quote),
+            format!(
+                "the requirement text says {:?}, read by {}",
+                r.quote,
+                provenance_text(by)
+            ),
         ),
         (ControllerArg::Auto, None) => (false, "the text names no structure".to_string()),
     };
@@ -165,7 +181,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         return run_output_feedback(
             &args,
             &plant,
-            interpreter.as_ref(),
+            &interpreter,
             structured,
             &text,
             language,
@@ -253,6 +269,66 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
         Outcome::Met => Ok(()),
         Outcome::BestEffort => Err(CliError::BestEffort(report.outcome_reason.to_string())),
         _ => Err(CliError::DesignFailed(report.outcome_reason.to_string())),
+    }
+}
+
+/// A SpecInt agent that keeps one answer: [`Remembered::remember`] asks the inner agent
+/// and stores the interpretation, and the next [`SpecInterpreter::interpret`] of the same
+/// text returns it instead of asking again.
+struct Remembered {
+    inner: Box<dyn s2c::agent::SpecInterpreter>,
+    kept: std::sync::Mutex<Option<(String, s2c::agent::Interpretation)>>,
+}
+
+impl Remembered {
+    fn new(inner: Box<dyn s2c::agent::SpecInterpreter>) -> Self {
+        Self {
+            inner,
+            kept: std::sync::Mutex::new(None),
+        }
+    }
+
+    /// Interprets `text` and keeps the answer for the next call.
+    fn remember(
+        &self,
+        text: &str,
+        plant: &s2c::agent::PlantSummary,
+    ) -> Result<s2c::agent::Interpretation, s2c::agent::AgentError> {
+        let i = self.inner.interpret(text, plant)?;
+        if let Ok(mut kept) = self.kept.lock() {
+            *kept = Some((text.to_string(), i.clone()));
+        }
+        Ok(i)
+    }
+}
+
+impl s2c::agent::SpecInterpreter for Remembered {
+    fn interpret(
+        &self,
+        text: &str,
+        plant: &s2c::agent::PlantSummary,
+    ) -> Result<s2c::agent::Interpretation, s2c::agent::AgentError> {
+        let kept = self.kept.lock().ok().and_then(|mut k| k.take());
+        match kept {
+            Some((t, i)) if t == text => Ok(i),
+            _ => self.inner.interpret(text, plant),
+        }
+    }
+
+    fn name(&self) -> String {
+        self.inner.name()
+    }
+
+    fn usage(&self) -> s2c::agent::Usage {
+        self.inner.usage()
+    }
+}
+
+/// Who read the structure: "the rule-based reader" or "the model NAME".
+fn provenance_text(p: &s2c::agent::Provenance) -> String {
+    match p.model() {
+        Some(model) => format!("the model {model}"),
+        None => "the rule-based reader".to_string(),
     }
 }
 

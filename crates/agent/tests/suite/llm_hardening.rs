@@ -366,3 +366,60 @@ fn duplicated_and_overlong_update_lists_are_cut_down() {
         &a.proposal.rationale[a.proposal.rationale.len() - 80..]
     );
 }
+
+/// The controller structure through the model (issue 16): a quoted request that is in the
+/// text is used; a quote the text does not contain, or a kind that is none of the two, is
+/// an answer not used, and the rules' reading of the text stands.
+#[test]
+fn the_models_controller_structure_is_checked_against_the_text() {
+    use s2c_agent::structure::ControllerKind;
+    let text = format!("{NN1} Only the outputs are measured.");
+    let ask = |controller: serde_json::Value| {
+        let mut reply: serde_json::Value = serde_json::from_str(NN1_PAPER_REPLY).unwrap();
+        reply["controller"] = controller;
+        let reply = reply.to_string();
+        let server =
+            TestServer::start(move |_, _| Reply::json(200, &openai_reply("m", &reply, 1, 1)));
+        LlmInterpreter::new(OpenAiCompatible::new(openai(&server)).unwrap())
+            .interpret(&text, &nn1_plant())
+            .unwrap()
+    };
+    let good = ask(
+        serde_json::json!({"kind": "output_feedback", "quote": "only the outputs are measured"}),
+    );
+    assert!(good.fallback.is_none(), "{:?}", good.fallback);
+    assert_ne!(good.provenance, Provenance::RuleBased);
+    let c = good.controller.unwrap();
+    assert_eq!(c.kind, ControllerKind::OutputFeedback);
+    assert_eq!(c.quote, "only the outputs are measured");
+    for (bad, says) in [
+        (
+            serde_json::json!({"kind": "state_feedback", "quote": "every state is measured"}),
+            "controller.quote",
+        ),
+        (
+            serde_json::json!({"kind": "pid", "quote": "Only the outputs are measured"}),
+            "controller.kind",
+        ),
+        (
+            serde_json::json!({"kind": "output_feedback"}),
+            "controller.quote",
+        ),
+    ] {
+        let out = ask(bad.clone());
+        let why = out.fallback.unwrap_or_default();
+        assert!(why.contains(says), "{bad}: {why}");
+        assert_eq!(out.provenance, Provenance::RuleBased, "{bad}");
+        // The rules read the same text: output feedback, quoted in the text's own case.
+        let c = out.controller.unwrap();
+        assert_eq!(c.kind, ControllerKind::OutputFeedback, "{bad}");
+        assert_eq!(c.quote, "Only the outputs are measured");
+    }
+    // A model that names no structure leaves the rules' reading.
+    let none = ask(serde_json::Value::Null);
+    assert!(none.fallback.is_none());
+    assert_eq!(
+        none.controller.unwrap().kind,
+        ControllerKind::OutputFeedback
+    );
+}

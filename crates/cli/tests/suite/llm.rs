@@ -1,7 +1,7 @@
 //! `--llm-timeout`, `--llm-budget`, the circuit breaker and key redaction through the
 //! binary (issue "hardening"), against a tiny HTTP server on 127.0.0.1 started by each
-//! test: it answers every request the same way (HTTP 500, silence, or an echo of the
-//! request, headers included, as the model's text) and counts requests.
+//! test: it answers every request the same way (HTTP 500, silence, a fixed answer, or an
+//! echo of the request, headers included, as the model's text) and counts requests.
 
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
@@ -17,6 +17,8 @@ enum Mode {
     Fail500,
     Hang,
     Echo,
+    /// This text as the model's answer to every request.
+    Fixed(&'static str),
 }
 
 struct Server {
@@ -102,6 +104,13 @@ fn serve(mut stream: TcpStream, mode: Mode, stop: &AtomicBool, hits: &AtomicUsiz
             return;
         }
         Mode::Fail500 => (500, "internal error".to_string()),
+        Mode::Fixed(text) => {
+            let reply = serde_json::json!({
+                "model": "fixed",
+                "choices": [{"message": {"role": "assistant", "content": text}}],
+            });
+            (200, reply.to_string())
+        }
         Mode::Echo => {
             let dump = String::from_utf8_lossy(&buf).to_string();
             let reply = serde_json::json!({
@@ -306,4 +315,59 @@ fn an_echoing_server_never_gets_the_key_into_output_reports_or_the_cache() {
     }
     assert!(entries > 0);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `design --controller auto` with a model (issue 16): the model reads a structure the
+/// rule-based phrases do not know ("y alone"), its quote is in the text, and the run says
+/// that the model chose output feedback. One SpecInt call, not one for the structure and
+/// another for the design.
+#[test]
+fn design_auto_takes_the_structure_from_the_model_and_says_so() {
+    const TEXT: &str = "H-infinity norm below 16; the controller sees y alone";
+    assert!(s2c::agent::structure::controller_request(TEXT).is_none());
+    let server = Server::start(Mode::Fixed(
+        r#"{"h_infinity_norm": {"target": 16, "priority": "high", "slack": 1.6},
+            "controller": {"kind": "output_feedback", "quote": "the controller sees y alone"}}"#,
+    ));
+    let llm = format!("openai:m@{}/v1", server.url());
+    let o = s2c_env(
+        &[
+            "design",
+            "--compleib",
+            "AC15",
+            "--spec",
+            TEXT,
+            "--llm",
+            &llm,
+            "--json",
+        ],
+        &[("OPENAI_API_KEY", "k")],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the controller sees y alone") && err.contains("read by the model fixed"),
+        "{err}"
+    );
+    assert_eq!(json_object(&o)["controller_kind"], "output_feedback");
+    assert_eq!(server.hits(), 1, "SpecInt asked once");
+    // The rules alone read nothing there: state feedback.
+    let o = s2c_env(
+        &[
+            "design",
+            "--compleib",
+            "AC15",
+            "--spec",
+            TEXT,
+            "--json",
+            "--max-iter",
+            "1",
+        ],
+        &[],
+    );
+    assert!(
+        json_object(&o).get("controller_kind").is_none(),
+        "{}",
+        stderr(&o)
+    );
 }
