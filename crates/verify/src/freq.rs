@@ -145,14 +145,26 @@ impl HessenbergRealisation {
     /// G(z) = C (zI − A)⁻¹ B + D, as a column-major `ny × nu` vector, or `None` when
     /// `zI − A` is exactly singular.
     pub(crate) fn transfer(&self, z: Complex64) -> Option<Vec<Complex64>> {
+        let mut buffers = Buffers::default();
+        self.transfer_into(z, &mut buffers)
+            .then(|| std::mem::take(&mut buffers.g))
+    }
+
+    /// [`Self::transfer`] into reusable buffers (`buffers.g` holds G); `false` when
+    /// `zI − A` is exactly singular. The buffers only save allocations: a small system's
+    /// norm evaluates G a few dozen times.
+    fn transfer_into(&self, z: Complex64, buffers: &mut Buffers) -> bool {
         let (n, nu, ny) = (self.n, self.nu, self.ny);
         let zero = Complex64::new(0.0, 0.0);
         // M = zI − H (column-major) and X = B̃, eliminated in place.
-        let mut m: Vec<Complex64> = self.h.iter().map(|&x| Complex64::new(-x, 0.0)).collect();
+        let Buffers { m, x, g } = buffers;
+        m.clear();
+        m.extend(self.h.iter().map(|&x| Complex64::new(-x, 0.0)));
         for i in 0..n {
             m[i + i * n] += z;
         }
-        let mut x: Vec<Complex64> = self.b.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+        x.clear();
+        x.extend(self.b.iter().map(|&x| Complex64::new(x, 0.0)));
         for k in 0..n {
             // Pivot by |re| + |im| (LAPACK's cabs1): no square to overflow for entries
             // ≳ 1e154, and no hypot, which was a tenth of a small system's norm.
@@ -167,7 +179,7 @@ impl HessenbergRealisation {
             }
             let pivot = m[k + k * n];
             if pivot == zero {
-                return None;
+                return false;
             }
             if k + 1 < n {
                 let l = cdiv(m[k + 1 + k * n], pivot);
@@ -183,8 +195,9 @@ impl HessenbergRealisation {
                 }
             }
         }
-        if self.blocked(&m) {
-            return Some(self.finish_blocked(&m, x));
+        if self.blocked(m) {
+            *g = self.finish_blocked(m, std::mem::take(x));
+            return true;
         }
         for j in 0..nu {
             for k in (0..n).rev() {
@@ -195,17 +208,17 @@ impl HessenbergRealisation {
                 x[k + j * n] = cdiv(s, m[k + k * n]);
             }
         }
-        let mut g = vec![zero; ny * nu];
+        g.clear();
         for j in 0..nu {
             for i in 0..ny {
                 let mut s = Complex64::new(self.d[(i, j)], 0.0);
                 for k in 0..n {
                     s += x[k + j * n] * self.c[(i, k)];
                 }
-                g[i + j * ny] = s;
+                g.push(s);
             }
         }
-        Some(g)
+        true
     }
 
     /// Whether the back substitution and the product with C̃ go through faer's blocked
@@ -250,10 +263,14 @@ impl HessenbergRealisation {
 
     /// σ_max(G(z)); +∞ at an exact pole.
     pub(crate) fn sigma_max(&self, z: Complex64) -> Result<f64> {
-        match self.transfer(z) {
-            None => Ok(f64::INFINITY),
-            Some(g) => sigma_max_of(&g, self.ny, self.nu),
-        }
+        BUFFERS.with(|b| {
+            let mut b = b.borrow_mut();
+            if self.transfer_into(z, &mut b) {
+                sigma_max_of(&b.g, self.ny, self.nu)
+            } else {
+                Ok(f64::INFINITY)
+            }
+        })
     }
 
     /// σ_max(D), the continuous-time value at ω = ∞.
@@ -264,6 +281,19 @@ impl HessenbergRealisation {
             .collect();
         sigma_max_of(&g, self.ny, self.nu)
     }
+}
+
+/// The work arrays of one evaluation of G: M = zI − H, X and G.
+#[derive(Debug, Default)]
+struct Buffers {
+    m: Vec<Complex64>,
+    x: Vec<Complex64>,
+    g: Vec<Complex64>,
+}
+
+thread_local! {
+    /// Each thread's [`Buffers`] for [`HessenbergRealisation::sigma_max`].
+    static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
 }
 
 /// `a / b` by Smith's algorithm. num-complex divides by `|b|²`, which overflows for
