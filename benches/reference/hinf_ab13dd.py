@@ -16,6 +16,9 @@ system), then for each one times
 and compares the values (relative difference against AB13DD).
 
 Families (nw = nz = 2 unless said):
+  compleib  the BRL closed loops (A + B K, B1, C1 + D12 K, D11) of the 17 continuous
+            bundled COMPleib problems, K from `s2c synth --compleib NAME --json`
+            (default options; DIS5 is discrete and left out), n = 2..5;
   small-n   n = 2..5, ten seeds each: lightly damped modes (zeta in [1e-3, 2e-2],
             omega in [0.5, 200]) in a random orthogonal basis, D = 0.1 * randn;
   modal     n = 64, 160, 316: the same construction (a flexible structure);
@@ -29,8 +32,14 @@ Setup and run (from the repository root):
 Writes benches/reference/hinf_ab13dd_times.json and prints a markdown table.
 """
 
-import json
 import os
+
+# One thread for the BLAS under slycot and numpy, as s2c runs on one: on the 2-vCPU
+# machine a multi-threaded OpenBLAS next to another process made AB13DD's times vary 100x.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import json
 import platform
 import subprocess
 import sys
@@ -44,7 +53,9 @@ import slycot
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = Path(__file__).resolve().parent / "hinf_ab13dd_times.json"
-FAMILIES = ("small-n", "modal", "full", "dense")
+FAMILIES = ("small-n", "modal", "full", "dense", "compleib")
+COMPLEIB = ("NN2", "AC5", "REA2", "NN1", "NN3", "NN4", "NN8", "HE1", "HE2", "DIS2",
+            "AC4", "AC15", "AC17", "HF2D12", "HF2D13", "HF2D14", "HF2D18")
 
 
 def modal(n, rng, nw=2, nz=2, dscale=0.1):
@@ -111,6 +122,20 @@ def main():
     make = dict(zip(FAMILIES, (modal, modal, full, dense)))
     tmp = Path(tempfile.mkdtemp(prefix="s2c-hinf-"))
     systems, files = [], []
+    subprocess.run(["cargo", "build", "--release", "-p", "s2c-cli"], cwd=ROOT, check=True)
+    for name in COMPLEIB:
+        plant = json.loads((ROOT / "data" / "compleib" / f"{name}.json").read_text())
+        out = subprocess.run([str(ROOT / "target" / "release" / "s2c"), "synth", "--compleib", name, "--json"],
+                             check=True, capture_output=True, text=True).stdout
+        k = np.array(json.loads(out)["K"])
+        m = lambda key: np.array(plant[key], dtype=float).reshape(len(plant[key]), -1)
+        a = m("A") + m("B") @ k
+        c = m("C1") + m("D12") @ k
+        b, d = m("B1"), m("D11")
+        f = tmp / f"compleib-{name}.json"
+        f.write_text(json.dumps(plant_json(f.stem, a, b, c, d)))
+        systems.append(("compleib", a.shape[0], name, 501, a, b, c, d))
+        files.append(f)
     for fam, n, seed, r in cases:
         rng = np.random.default_rng(1000 * n + 100 * FAMILIES.index(fam) + seed)
         a, b, c, d = make[fam](n, rng)
@@ -127,7 +152,7 @@ def main():
         (g1, f1), t1 = ab13dd(a, b, c, d, r, "S", True)
         (g2, f2), t2 = ab13dd(a, b, c, d, r, "N", False)
         t3 = None
-        if n <= 5:
+        if n <= 5:  # the small systems and the COMPleib loops
             ss = control.ss(a, b, c, d)
             times = []
             for _ in range(r):
@@ -150,7 +175,9 @@ def main():
         "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs",
         "python": platform.python_version(), "numpy": np.__version__,
         "slycot": getattr(slycot, "__version__", "?"), "control": control.__version__,
-        "date": time.strftime("%Y-%m-%d"),
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "load_average": os.getloadavg(),
+        "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
     }
     OUT.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     # The table: small systems pooled per n, large ones per case.
@@ -159,7 +186,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     groups = {}
     for row in rows:
-        key = (row["family"], row["n"])
+        key = (row["family"], "2–5" if row["family"] == "compleib" else row["n"])
         groups.setdefault(key, []).append(row)
     for (fam, n), g in groups.items():
         s = float(np.median([x["s2c_seconds"] for x in g]))
@@ -167,10 +194,15 @@ def main():
         t2 = float(np.median([x["ab13dd_plain_seconds"] for x in g]))
         diff = max(x["rel_diff"] for x in g)
         fmt = lambda t: f"{t * 1e6:.1f} µs" if t < 1e-3 else (f"{t * 1e3:.2f} ms" if t < 1 else f"{t:.2f} s")
-        label = f"{fam} ({len(g)} seeds, median)" if len(g) > 1 else fam
+        label = fam if len(g) == 1 else (
+            f"COMPleib BRL loops ({len(g)}, median)" if fam == "compleib" else f"{fam} ({len(g)} seeds, median)")
         t3s = [x["control_norm_seconds"] for x in g if x["control_norm_seconds"] is not None]
         t3 = f"{fmt(float(np.median(t3s)))} | {float(np.median(t3s)) / s:.1f}×" if t3s else "— | —"
         print(f"| {label} | {n} | {fmt(s)} | {fmt(t1)} | {t1 / s:.1f}× | {fmt(t2)} | {t3} | {diff:.1e} |")
+    small = [x for x in rows if x["control_norm_seconds"] is not None]
+    ratios = sorted(x["control_norm_seconds"] / x["s2c_seconds"] for x in small)
+    print(f"\nn <= 5, per system: control.norm / s2c from {ratios[0]:.1f}x to {ratios[-1]:.1f}x,"
+          f" median {float(np.median(ratios)):.1f}x; >= 5x on {sum(r >= 5 for r in ratios)} of {len(ratios)}.")
 
 
 if __name__ == "__main__":

@@ -816,9 +816,11 @@ fn level_set(
         HinfMethod::TwoStep => two_step(ham, eval, best, opts),
         HinfMethod::Bisection => bisection(ham, eval, best, opts),
     };
-    // The best seed is polished first: a lower bound within rel_tol of the peak lets the
-    // first level test end the iteration, which is most of the cost for small systems.
-    let best = polish(eval, best)?;
+    // The best seed is polished first, briefly: a lower bound within rel_tol of the peak
+    // lets the first level test end the iteration, which is most of the cost for small
+    // systems. A seed on the flank of a peak outside ±10 % would only walk to the edge of
+    // the bracket (DIS2: 39 evaluations), so the quick polish has a small budget.
+    let best = polish(eval, best, Polish::Quick)?;
     let (mut value, mut peak, mut iterations) = run(best)?;
     // The level tests stop where the computed crossings stop bracketing the peak: for a
     // sharp or very slow peak (ω ≈ 5e-9 next to a mode at 1) their rounding error,
@@ -832,7 +834,7 @@ fn level_set(
         if peak.to_bits() == polished_at.to_bits() {
             break;
         }
-        let polished = polish(eval, (value, peak))?;
+        let polished = polish(eval, (value, peak), Polish::Full)?;
         polished_at = polished.1;
         if polished.0 <= value * (1.0 + opts.rel_tol) {
             if polished.0 > value {
@@ -854,6 +856,20 @@ const POLISH_ROUNDS: usize = 3;
 /// smooth peak: about 10–20 evaluations per interval).
 const POLISH_STEPS: usize = 60;
 
+/// How much of [`polish`] to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Polish {
+    /// The ±10 % interval only, at most [`QUICK_POLISH_STEPS`] evaluations: a better
+    /// start for the level set, nothing more.
+    Quick,
+    /// All three intervals with [`POLISH_STEPS`] each: the safety net after the level set.
+    Full,
+}
+
+/// The evaluation budget of [`Polish::Quick`]: a smooth interior peak is flat to
+/// [`POLISH_FTOL`] after about 7.
+const QUICK_POLISH_STEPS: usize = 12;
+
 /// Brent's search ends when the bracket in ln ν is this narrow: 1e-12 relative in
 /// frequency, below the 3e-11 a resonance with ζ = 1e-6 needs for 1e-9 in value.
 const POLISH_XTOL: f64 = 1e-12;
@@ -870,12 +886,16 @@ const POLISH_FTOL: f64 = 1e-11;
 /// The narrower intervals catch a peak too sharp for the wide search to see. Brent
 /// replaces the earlier golden section (48 evaluations per interval): with nw = nz = 160
 /// the polish's evaluations were most of the norm's cost.
-fn polish(eval: &Sampler<'_>, best: (f64, f64)) -> Result<(f64, f64)> {
+fn polish(eval: &Sampler<'_>, best: (f64, f64), how: Polish) -> Result<(f64, f64)> {
     let mut best = best;
     if !(best.1.is_finite() && best.1 > 0.0) {
         return Ok(best);
     }
-    for half in [1e-1_f64, 1e-3, 1e-6] {
+    let (scales, steps): (&[f64], usize) = match how {
+        Polish::Quick => (&[1e-1], QUICK_POLISH_STEPS),
+        Polish::Full => (&[1e-1, 1e-3, 1e-6], POLISH_STEPS),
+    };
+    for &half in scales {
         let centre = best.1.ln();
         let f = |t: f64| -> Result<(f64, f64)> {
             let w = t.exp();
@@ -886,6 +906,7 @@ fn polish(eval: &Sampler<'_>, best: (f64, f64)) -> Result<(f64, f64)> {
             centre - half.ln_1p(),
             centre + half.ln_1p(),
             (centre, best),
+            steps,
         )?;
         if found.0 > best.0 {
             best = found;
@@ -902,12 +923,13 @@ fn polish(eval: &Sampler<'_>, best: (f64, f64)) -> Result<(f64, f64)> {
 /// The largest value of `f` found by Brent's minimisation of −f on `[a, b]` from the
 /// interior point `start` (its argument and its known value). `f` returns the value and
 /// the frequency evaluated; the best pair seen is returned, and whether the bracket
-/// closed (to [`POLISH_XTOL`]) within [`POLISH_STEPS`] iterations.
+/// closed (to [`POLISH_XTOL`]) within `steps` iterations.
 fn brent_max(
     f: &dyn Fn(f64) -> Result<(f64, f64)>,
     mut a: f64,
     mut b: f64,
     start: (f64, (f64, f64)),
+    steps: usize,
 ) -> Result<((f64, f64), bool)> {
     const C: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
     let (x0, best0) = start;
@@ -916,7 +938,7 @@ fn brent_max(
     let (mut fx, mut fw, mut fv) = (-best0.0, -best0.0, -best0.0);
     let (mut d, mut e) = (0.0_f64, 0.0_f64);
     let mut flat = 0;
-    for _ in 0..POLISH_STEPS {
+    for _ in 0..steps {
         let m = 0.5 * (a + b);
         let tol1 = POLISH_XTOL;
         let tol2 = 2.0 * tol1;
