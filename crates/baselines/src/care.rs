@@ -39,7 +39,9 @@
 //! when it no longer halves (rounding level). An (almost) singular `Z_k` (1-norm rcond
 //! below 1e-14) means an eigenvalue of H on or next to the imaginary axis: no stabilising
 //! solution. A rank-deficient `[W₁₂; W₂₂ + I]` means the stable subspace is not a graph
-//! (an unstabilisable or undetectable mode).
+//! (an unstabilisable or undetectable mode). The sign iteration and the graph solve are
+//! the shared routine [`s2c_lti::hamiltonian::riccati_from_hamiltonian`], which the H∞
+//! Riccati path of `s2c-lmi` uses too.
 //!
 //! **Refinement and checks.** The sign solution is then refined by Newton steps on the
 //! residual (Kleinman's iteration written as a correction, Benner–Byers 1998):
@@ -93,13 +95,13 @@
 //! - N. J. Higham, *Functions of Matrices*, SIAM, 2008, ch. 5 (sign function, scaling,
 //!   stopping).
 
-use faer::linalg::solvers::{DenseSolveCore, SolveLstsq};
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{Mat, MatRef, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{BaselineError, Result};
 use crate::linalg::{
-    check_finite, check_shape, check_symmetric, fro, inverse_rcond, max_abs, min_eigenvalue, norm1,
+    check_finite, check_shape, check_symmetric, fro, inverse_rcond, max_abs, min_eigenvalue,
     symmetrise,
 };
 
@@ -382,46 +384,15 @@ pub fn care_with(
     let at = &p.a - &p.b * &p.rinv * p.s.transpose();
     let g = symmetrise((&p.b * &p.rinv * p.b.transpose()).as_ref());
     let qt = p.q_tilde();
-    let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
-    for j in 0..n {
-        for i in 0..n {
-            h[(i, j)] = at[(i, j)];
-            h[(i, j + n)] = -g[(i, j)];
-            h[(i + n, j)] = -qt[(i, j)];
-            h[(i + n, j + n)] = -at[(j, i)];
-        }
-    }
-    let (w, iterations) = sign_function(h, opts)?;
-    // (W + I)[I; X] = 0, solved in the least-squares sense.
-    let mut lhs = Mat::<f64>::zeros(2 * n, n);
-    let mut rhs = Mat::<f64>::zeros(2 * n, n);
-    for j in 0..n {
-        for i in 0..n {
-            lhs[(i, j)] = w[(i, j + n)];
-            lhs[(i + n, j)] = w[(i + n, j + n)] + if i == j { 1.0 } else { 0.0 };
-            rhs[(i, j)] = -(w[(i, j)] + if i == j { 1.0 } else { 0.0 });
-            rhs[(i + n, j)] = -w[(i + n, j)];
-        }
-    }
-    let sv = lhs
-        .singular_values()
-        .map_err(|_| BaselineError::NoConvergence {
-            method: "singular values of [W12; W22 + I]",
-            iterations: 0,
-        })?;
-    let smax = sv.first().copied().unwrap_or(0.0);
-    let smin = sv.last().copied().unwrap_or(0.0);
-    if !(smin > 1e-12 * smax) {
-        return Err(BaselineError::NoStabilisingSolution {
-            reason: format!(
-                "the stable invariant subspace of the Hamiltonian is not the graph of a matrix \
-                 (sigma_min/sigma_max of [W12; W22 + I] = {:.3e}): an unstabilisable or \
-                 undetectable mode",
-                if smax > 0.0 { smin / smax } else { 0.0 }
-            ),
-        });
-    }
-    let x0 = lhs.qr().solve_lstsq(&rhs);
+    let h = s2c_lti::hamiltonian::hamiltonian(at.as_ref(), g.as_ref(), qt.as_ref());
+    let sign_opts = s2c_lti::hamiltonian::SignOptions {
+        max_iterations: opts.max_sign_iterations,
+        tol: opts.sign_tol,
+    };
+    let graph =
+        s2c_lti::hamiltonian::riccati_from_hamiltonian(h, &sign_opts).map_err(stable_error)?;
+    let iterations = graph.iterations;
+    let x0 = graph.x;
     let mut x = symmetrise(x0.as_ref());
     let (_, mut rel) = p.residual(x.as_ref());
     let mut kept = 0;
@@ -497,52 +468,18 @@ fn finish(
     })
 }
 
-/// `sign(H)` by the scaled Newton iteration; returns it and the iteration count.
-fn sign_function(mut z: Mat<f64>, opts: &CareOptions) -> Result<(Mat<f64>, usize)> {
-    let dim = z.nrows();
-    let mut prev = f64::INFINITY;
-    let mut scale = true;
-    for it in 1..=opts.max_sign_iterations {
-        let (zinv, rcond) = inverse_rcond(z.as_ref(), "the Hamiltonian iterate Z")?;
-        if !(rcond >= 1e-14) {
-            return Err(BaselineError::NoStabilisingSolution {
-                reason: format!(
-                    "the Hamiltonian has an eigenvalue on or next to the imaginary axis \
-                     (sign iteration {it}: rcond {rcond:.3e})"
-                ),
-            });
-        }
-        let c = if scale {
-            let lu = z.partial_piv_lu();
-            let u = lu.U();
-            let logdet: f64 = (0..dim).map(|i| u[(i, i)].abs().ln()).sum();
-            let c = (logdet / dim as f64).exp();
-            if c.is_finite() && c > 0.0 {
-                c
-            } else {
-                1.0
-            }
-        } else {
-            1.0
-        };
-        let zn = (0.5 / c) * &z + (0.5 * c) * &zinv;
-        let step = norm1((&zn - &z).as_ref()) / norm1(zn.as_ref());
-        z = zn;
-        if !step.is_finite() {
-            break;
-        }
-        if step <= opts.sign_tol || (step < 1e-6 && step > 0.5 * prev) {
-            return Ok((z, it));
-        }
-        if step < 1e-2 {
-            scale = false;
-        }
-        prev = step;
+/// The CARE's reading of a failure of the shared sign-function routine.
+fn stable_error(e: s2c_lti::hamiltonian::StableSubspaceError) -> BaselineError {
+    use s2c_lti::hamiltonian::StableSubspaceError as E;
+    match e {
+        E::NoConvergence { iterations } => BaselineError::NoConvergence {
+            method: "matrix sign function of the Hamiltonian",
+            iterations,
+        },
+        other => BaselineError::NoStabilisingSolution {
+            reason: other.to_string(),
+        },
     }
-    Err(BaselineError::NoConvergence {
-        method: "matrix sign function of the Hamiltonian",
-        iterations: opts.max_sign_iterations,
-    })
 }
 
 /// The stabilising solution by Newton–Kleinman from the stabilising gain `k0`

@@ -3,7 +3,8 @@
 //! LTI models and generalised plants for s2c: checked constructors ([`model`]), JSON in
 //! the COMPleib schema ([`json`]), the bundled COMPleib catalogue ([`compleib`]),
 //! eigenvalues, stability and `G(s) = C (sI − A)⁻¹ B + D` ([`analysis`]), the matrix
-//! exponential ([`mod@expm`]) and logarithm ([`mod@logm`]), and discretisation by Tustin
+//! exponential ([`mod@expm`]) and logarithm ([`mod@logm`]), the stable subspace of a
+//! Hamiltonian and its Riccati solution by the matrix sign function ([`hamiltonian`]), and discretisation by Tustin
 //! and zero-order hold in both directions, with the discrete gain of docs/method.md §3
 //! ([`discretize`]). Every failure is an [`LtiError`] naming the matrix or field at fault.
 //!
@@ -32,6 +33,7 @@ pub mod compleib;
 pub mod discretize;
 pub mod error;
 pub mod expm;
+pub mod hamiltonian;
 pub mod json;
 pub mod linalg;
 pub mod logm;
