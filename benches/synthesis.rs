@@ -12,6 +12,14 @@
 //! both scalings, re-centring, the central solve and its closed-loop check, as
 //! `hinf_output_feedback` runs them) on NN1, AC15 and the random plants (ny = 1) with
 //! nx = 4, 8, 16.
+//!
+//! The groups above force the LMI path (`SynthesisMethod::Lmi`), which is what they have
+//! always measured. `riccati`: the Riccati path (docs/method.md §2a, forced) on the random
+//! plants with nx = 4 … 128, X free (x_min = 1e-9); `scaling_lmi`: the LMI on the same
+//! plants and options, nx = 4 … 32 (`SCALING_LMI_MAX`; nx = 64 takes minutes per solve).
+//! Before timing (when the filter names `riccati` or `scaling`), each size prints one line to stderr with both paths' certified γ_c, the
+//! relative difference and a single wall time, the data of docs/benchmarks.md's
+//! "Synthesis at scale".
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -22,8 +30,83 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use s2c::lmi::{hinf_state_feedback, HinfConstraints, HinfOptions};
+use s2c::lmi::{hinf_state_feedback, HinfConstraints, HinfOptions, SynthesisMethod};
 use s2c::lti::{compleib, Plant, PlantMatrices, TimeDomain};
+
+/// Default options with the LMI path forced (what the LMI groups measure).
+fn lmi(mut o: HinfOptions) -> HinfOptions {
+    o.settings.method = SynthesisMethod::Lmi;
+    o
+}
+
+/// The options of the scaling groups: X free, the path forced.
+fn scaling_options(method: SynthesisMethod) -> HinfOptions {
+    let mut o = HinfOptions::from(HinfConstraints {
+        x_min_eig: 1e-9,
+        ..HinfConstraints::default()
+    });
+    o.settings.method = method;
+    o
+}
+
+/// The largest nx of `scaling_lmi`.
+const SCALING_LMI_MAX: usize = 32;
+/// The sizes of the scaling groups.
+const SCALING_SIZES: [usize; 6] = [4, 8, 16, 32, 64, 128];
+
+/// One design's certified level (the LMI checks and the recomputed norm), and the wall time.
+fn certified_run(p: &Plant, o: &HinfOptions) -> (f64, bool, f64) {
+    let t = std::time::Instant::now();
+    let d = hinf_state_feedback(p, o).unwrap().into_design().unwrap();
+    let secs = t.elapsed().as_secs_f64();
+    let cert = s2c::lmi::check_certificate(&d).unwrap();
+    let cl = d.synthesis_plant.closed_loop(d.k.as_ref()).unwrap();
+    let norm = s2c::verify::hinf_norm(&cl, &Default::default()).unwrap().value;
+    let cert = cert.with_hinf_norm(norm, false);
+    (
+        cert.gamma_certified.unwrap_or(f64::NAN),
+        cert.certified,
+        secs,
+    )
+}
+
+fn bench_scaling(c: &mut Criterion) {
+    // The one-shot comparison only when these groups are asked for by name.
+    let asked = std::env::args().any(|a| a.contains("riccati") || a.contains("scaling"));
+    for nx in SCALING_SIZES.into_iter().filter(|_| asked) {
+        let p = random_plant(nx, 7);
+        let (gr, okr, tr) = certified_run(&p, &scaling_options(SynthesisMethod::Riccati));
+        if nx <= SCALING_LMI_MAX {
+            let (gl, okl, tl) = certified_run(&p, &scaling_options(SynthesisMethod::Lmi));
+            eprintln!(
+                "scaling nx={nx}: riccati γ_c={gr:.12e} certified={okr} {tr:.4}s | lmi γ_c={gl:.12e} certified={okl} {tl:.4}s | rel={:+.3e}",
+                (gr - gl) / gl
+            );
+        } else {
+            eprintln!("scaling nx={nx}: riccati γ_c={gr:.12e} certified={okr} {tr:.4}s");
+        }
+    }
+    let mut g = c.benchmark_group("riccati");
+    g.sample_size(10);
+    let opts = scaling_options(SynthesisMethod::Riccati);
+    for nx in SCALING_SIZES {
+        let plant = random_plant(nx, 7);
+        g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
+            bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("scaling_lmi");
+    g.sample_size(10);
+    let opts = scaling_options(SynthesisMethod::Lmi);
+    for nx in SCALING_SIZES.into_iter().filter(|&n| n <= SCALING_LMI_MAX) {
+        let plant = random_plant(nx, 7);
+        g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
+            bch.iter(|| hinf_state_feedback(black_box(p), black_box(&opts)).unwrap())
+        });
+    }
+    g.finish();
+}
 
 fn random_plant(nx: usize, seed: u64) -> Plant {
     random_plant_in(nx, seed, TimeDomain::Continuous)
@@ -63,14 +146,14 @@ fn bench_native_discrete(c: &mut Criterion) {
     let mut g = c.benchmark_group("native_discrete");
     g.sample_size(10);
     let dis5 = compleib::plant("DIS5").unwrap();
-    let alpha = HinfOptions::from(HinfConstraints {
+    let alpha = lmi(HinfOptions::from(HinfConstraints {
         decay_rate: Some(0.08478),
         ..HinfConstraints::default()
-    });
+    }));
     g.bench_with_input(BenchmarkId::from_parameter("DIS5"), &dis5, |bch, p| {
         bch.iter(|| hinf_state_feedback(black_box(p), black_box(&alpha)).unwrap())
     });
-    let opts = HinfOptions::default();
+    let opts = lmi(HinfOptions::default());
     for nx in [4, 8, 16] {
         let p = random_plant_in(nx, 7, TimeDomain::discrete(0.1).unwrap());
         // An unstable open loop of moderate size: ρ(A) = 1.2.
@@ -87,8 +170,8 @@ fn bench_native_discrete(c: &mut Criterion) {
 
 fn bench_compleib(c: &mut Criterion) {
     for (group, opts) in [
-        ("brl", HinfOptions::default()),
-        ("brl_alpha", HinfOptions::from_settling_time(10.0).unwrap()),
+        ("brl", lmi(HinfOptions::default())),
+        ("brl_alpha", lmi(HinfOptions::from_settling_time(10.0).unwrap())),
     ] {
         let mut g = c.benchmark_group(group);
         g.sample_size(20);
@@ -105,7 +188,7 @@ fn bench_compleib(c: &mut Criterion) {
 fn bench_random(c: &mut Criterion) {
     let mut g = c.benchmark_group("brl_random");
     g.sample_size(10);
-    let opts = HinfOptions::default();
+    let opts = lmi(HinfOptions::default());
     for nx in [4, 8, 16, 32] {
         let plant = random_plant(nx, 7);
         g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {
@@ -139,6 +222,7 @@ criterion_group!(
     bench_compleib,
     bench_random,
     bench_native_discrete,
-    bench_output_feedback
+    bench_output_feedback,
+    bench_scaling
 );
 criterion_main!(benches);

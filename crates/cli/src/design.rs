@@ -3,7 +3,7 @@
 //! ```text
 //! s2c design (<FILE> | --compleib NAME) --spec "<text>" [--llm SPEC] [--llm-timeout S]
 //!            [--llm-budget S] [--max-iter N]
-//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--discrete-method native|tustin] [--emit rust|python|c --out DIR]
+//!            [--advisor auto|search|rules|llm] [--search-budget N] [--no-floor] [--discrete-method native|tustin] [--method auto|riccati|lmi] [--emit rust|python|c --out DIR]
 //!            [--report REPORT.md|REPORT.html] [--plots DIR] [--json]
 //!            [--controller auto|state-feedback|output-feedback] [--sample-time T]
 //! ```
@@ -78,6 +78,10 @@ pub struct DesignArgs {
     /// Tustin image). Ignored for a continuous plant.
     #[arg(long, value_enum, value_name = "METHOD", default_value = "native")]
     discrete_method: crate::synth::DiscreteMethodArg,
+    /// The synthesis path of every iteration: auto (the default: the Riccati path where it
+    /// applies, the LMI otherwise), riccati or lmi (docs/method.md §2a).
+    #[arg(long, value_enum, value_name = "METHOD", default_value = "auto")]
+    method: crate::synth::MethodArg,
     /// Emit the controller in this language (needs --out).
     #[arg(long, value_name = "LANG", requires = "out")]
     emit: Option<String>,
@@ -174,6 +178,7 @@ pub fn run(args: DesignArgs) -> Result<(), CliError> {
     }
     let synthesis = s2c::lmi::SynthesisSettings {
         discrete_method: args.discrete_method.into(),
+        method: args.method.into(),
         ..s2c::lmi::SynthesisSettings::default()
     };
     let advisor: Box<dyn DesignAdvisor> = match args.advisor.as_str() {

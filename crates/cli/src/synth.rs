@@ -19,6 +19,12 @@
 //! `--kkt-solver qdldl|faer` forces clarabel's KKT factorisation (default `auto`), and
 //! `--threads N` lets the supernodal one use N threads.
 //!
+//! `--method auto|riccati|lmi` picks the path (docs/method.md §2a): `auto` (the default)
+//! runs the γ-iteration on the H∞ Riccati equation where it applies and the constraints
+//! allow, and the LMI otherwise; both are certified by the same Cholesky re-check of Ψ.
+//! The text's `method:` line and the JSON fields `method`, `method_requested` and
+//! `method_note` say which path produced the design and why.
+//!
 //! A discrete plant is synthesised on its exact Tustin image; the report then also gives
 //! `K_d`, the spectral radius `ρ(A_d + B_d K_d)` and the discrete loop's H∞ norm
 //! (verified, not LMI-certified), and `certified` stays false (docs/method.md §3).
@@ -38,7 +44,7 @@ use faer::MatRef;
 use s2c::{verify_design, VerificationReport, VerifyOptions};
 use s2c_lmi::{
     check_certificate, hinf_state_feedback, Certificate, DiscreteMethod, HinfConstraints,
-    HinfOptions, KktSolver, SolveInfo, StateFeedbackDesign, Synthesis,
+    HinfOptions, KktSolver, SolveInfo, StateFeedbackDesign, Synthesis, SynthesisMethod,
 };
 use s2c_lti::{Complex64, Plant, TimeDomain};
 use s2c_verify::{hinf_norm, HinfNormOptions, MonteCarloReport};
@@ -96,6 +102,13 @@ pub struct SynthArgs {
     /// exact Tustin image; the image is certified). Ignored for a continuous plant.
     #[arg(long, value_enum, value_name = "METHOD", default_value = "native")]
     discrete_method: DiscreteMethodArg,
+    /// The synthesis path: auto (the default: the Riccati path where it applies and the
+    /// constraints allow, the LMI otherwise), riccati (γ-iteration on the H∞ Riccati
+    /// equation, O(n³) per step and O(n²) memory; an error where it does not apply) or lmi
+    /// (the bounded-real-lemma LMI). Both are certified by the same Cholesky re-check of Ψ
+    /// (docs/method.md §2a).
+    #[arg(long, value_enum, value_name = "METHOD", default_value = "auto")]
+    method: MethodArg,
     /// Synthesise a full-order dynamic output-feedback controller from the measured
     /// outputs y instead of u = K x (docs/method.md §5c); certified on the closed loop of
     /// order 2 nx. The JSON carries "controller" {A_k, B_k, C_k, D_k}, γ, γ_a and the
@@ -172,6 +185,7 @@ impl SynthArgs {
             o.settings.solver.threads = t;
         }
         o.settings.discrete_method = self.discrete_method.into();
+        o.settings.method = self.method.into();
         o.validate()?;
         Ok(o)
     }
@@ -191,6 +205,27 @@ impl From<DiscreteMethodArg> for DiscreteMethod {
         match a {
             DiscreteMethodArg::Native => DiscreteMethod::Native,
             DiscreteMethodArg::Tustin => DiscreteMethod::Tustin,
+        }
+    }
+}
+
+/// `--method` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum MethodArg {
+    /// The Riccati path where it applies, the LMI otherwise.
+    Auto,
+    /// The γ-iteration on the H∞ Riccati equation.
+    Riccati,
+    /// The bounded-real-lemma LMI.
+    Lmi,
+}
+
+impl From<MethodArg> for SynthesisMethod {
+    fn from(a: MethodArg) -> Self {
+        match a {
+            MethodArg::Auto => SynthesisMethod::Auto,
+            MethodArg::Riccati => SynthesisMethod::Riccati,
+            MethodArg::Lmi => SynthesisMethod::Lmi,
         }
     }
 }
@@ -289,6 +324,12 @@ struct Resolves {
 struct SynthJson {
     plant: String,
     status: s2c_lmi::SolveStatus,
+    /// The method asked (`auto`, `riccati`, `lmi`).
+    method_requested: SynthesisMethod,
+    /// The path that produced the design (`riccati` or `lmi`; null without a design).
+    method: Option<SynthesisMethod>,
+    /// Why `auto` chose the LMI, or a note on a conservative Riccati point.
+    method_note: Option<String>,
     /// α imposed (from `--settling-time` or `--decay-rate`).
     #[serde(with = "s2c_json::float_opt")]
     decay_rate: Option<f64>,
@@ -387,6 +428,9 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
         output::json(&SynthJson {
             plant: plant.name().to_string(),
             status: info.status,
+            method_requested: opts.settings.method,
+            method: design.as_ref().map(|(d, _)| d.method),
+            method_note: design.as_ref().and_then(|(d, _)| d.method_note.clone()),
             decay_rate: opts.constraints.decay_rate,
             gamma: design.as_ref().map(|(d, _)| d.gamma),
             k: design.as_ref().map(|(d, _)| rows(d.k.as_ref())),
@@ -588,15 +632,28 @@ fn text(
             }
         }
     }
+    let what = match design {
+        Some((d, _)) if d.method == SynthesisMethod::Riccati => "Riccati solves",
+        _ => "iterations",
+    };
     let _ = writeln!(
         s,
-        "  status: {} ({} iterations, {:.3} s)",
+        "  status: {} ({} {what}, {:.3} s)",
         info.status, info.iterations, info.seconds
     );
     let Some((d, r)) = design else {
         let _ = writeln!(s, "  no design: the LMI is infeasible or the solver failed");
         return s;
     };
+    let _ = writeln!(
+        s,
+        "  method: {} (requested {}){}",
+        d.method.as_str(),
+        opts.settings.method.as_str(),
+        d.method_note
+            .as_ref()
+            .map_or_else(String::new, |n| format!("; {n}"))
+    );
     if d.refinements > 0 || d.recentrings > 0 {
         let _ = writeln!(
             s,

@@ -78,7 +78,7 @@ pub enum LmiError {
     /// The problem would need more memory than [`crate::SolverSettings::memory_limit`]
     /// allows, by the estimate of [`crate::problem::kkt_memory_estimate`]; refused before
     /// anything large is allocated.
-    #[error("the LMI problem is too large: about {} GiB estimated ({largest}), above the memory_limit of {} GiB; reduce the plant's order (nx, nw, nz) or raise SolverSettings::memory_limit", gib(*estimate_bytes), gib(*limit_bytes))]
+    #[error("the LMI problem is too large: about {} GiB estimated ({largest}), above the memory_limit of {} GiB; reduce the plant's order (nx, nw, nz) or raise SolverSettings::memory_limit, {alternative}", gib(*estimate_bytes), gib(*limit_bytes))]
     TooLarge {
         /// The estimated peak memory in bytes.
         estimate_bytes: u64,
@@ -86,7 +86,13 @@ pub enum LmiError {
         limit_bytes: u64,
         /// What dominates the estimate (the largest LMI and its order).
         largest: String,
+        /// The alternative that avoids the LMI (the Riccati path, or why it does not
+        /// apply).
+        alternative: String,
     },
+    /// A forced Riccati path ([`crate::SynthesisMethod::Riccati`]) does not apply.
+    #[error("the Riccati path does not apply: {0}")]
+    RiccatiNotApplicable(#[from] crate::riccati::RiccatiNotApplicable),
     /// A plant could not be converted or a matrix could not be formed.
     #[error(transparent)]
     Lti(#[from] s2c_lti::LtiError),

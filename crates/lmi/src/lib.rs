@@ -7,6 +7,8 @@
 //! - [`problem`]: LMI problems, their lowering to clarabel's PSD-triangle cones, and
 //!   the typed solve status;
 //! - [`synthesis`]: the bounded-real-lemma synthesis of docs/method.md §2;
+//! - [`riccati`]: its Riccati path (γ-iteration on the H∞ Riccati equation, docs/method.md
+//!   §2a), certified by the same re-check;
 //! - [`certificate`]: the independent re-check of a returned design;
 //! - [`output_feedback`]: full-order dynamic output-feedback H∞ synthesis by the change
 //!   of variables of Scherer, Gahinet & Chilali (docs/method.md §5c), certified on the
@@ -53,6 +55,7 @@ pub use problem::{
 pub mod analysis;
 pub mod certificate;
 pub mod output_feedback;
+pub mod riccati;
 pub mod synthesis;
 
 pub use analysis::{
@@ -64,7 +67,8 @@ pub use output_feedback::{
     check_output_feedback, hinf_output_feedback, OutputFeedbackCertificate, OutputFeedbackDesign,
     OutputFeedbackOptions, OutputFeedbackSynthesis,
 };
+pub use riccati::{riccati_state_feedback, RiccatiNotApplicable, RiccatiOutcome};
 pub use synthesis::{
     hinf_state_feedback, DiscreteGain, DiscreteMethod, HinfConstraints, HinfOptions, MarginScaling,
-    StateFeedbackDesign, Synthesis, SynthesisSettings,
+    StateFeedbackDesign, Synthesis, SynthesisMethod, SynthesisSettings,
 };

@@ -513,6 +513,9 @@ impl LmiProblem {
             estimate_bytes: estimate,
             limit_bytes: limit,
             largest,
+            alternative: "or, for state-feedback synthesis, use the Riccati path \
+                          (--method riccati), which needs O(n²) memory"
+                .into(),
         })
     }
 

@@ -66,6 +66,9 @@ use crate::certificate::check_certificate;
 use crate::error::{LmiError, Result};
 use crate::expr::MatExpr;
 use crate::problem::{LmiProblem, SolveInfo, SolverSettings};
+use crate::riccati::{
+    riccati_applies, riccati_state_feedback, RiccatiNotApplicable, RiccatiOutcome,
+};
 
 /// The settling-time rule of the paper: α = 3.9 / T_s (2 % settling of e^{−αt}).
 pub const SETTLING_TIME_FACTOR: f64 = 3.9;
@@ -165,6 +168,9 @@ pub struct SynthesisSettings {
     /// (re-checked against it); see `numerical_retries` in this module. `false` keeps only
     /// the compact restart (X ⪯ 1e6 x_min I), the behaviour before these retries.
     pub numerical_retries: bool,
+    /// Which path solves the problem: the Riccati path where it applies (`auto`, the
+    /// default), or one of them forced ([`SynthesisMethod`], docs/method.md §2a).
+    pub method: SynthesisMethod,
     /// Conic solver settings.
     pub solver: SolverSettings,
 }
@@ -178,6 +184,7 @@ impl Default for SynthesisSettings {
             recentrings: 3,
             discrete_method: DiscreteMethod::Native,
             numerical_retries: true,
+            method: SynthesisMethod::Auto,
             solver: SolverSettings::default(),
         }
     }
@@ -201,6 +208,49 @@ impl DiscreteMethod {
         match self {
             DiscreteMethod::Native => "native",
             DiscreteMethod::Tustin => "tustin",
+        }
+    }
+}
+
+/// Which path [`hinf_state_feedback`] takes ([`SynthesisSettings::method`],
+/// docs/method.md §2a). Either way the point is certified by the same Cholesky re-check of
+/// Ψ ([`check_certificate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SynthesisMethod {
+    /// The Riccati path where it applies and the constraints allow (no gain bound, no
+    /// decay region unless the LMI is too large, X bounds met at its point), the LMI
+    /// otherwise; the design records which was used and why.
+    #[default]
+    Auto,
+    /// The γ-iteration on the H∞ Riccati equation ([`crate::riccati`]): O(n³) per γ
+    /// step, O(n²) memory. Where it does not apply this is an error naming why.
+    Riccati,
+    /// The bounded-real-lemma LMI of the module docs, solved by clarabel.
+    Lmi,
+}
+
+impl SynthesisMethod {
+    /// The lowercase name (`auto`, `riccati`, `lmi`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SynthesisMethod::Auto => "auto",
+            SynthesisMethod::Riccati => "riccati",
+            SynthesisMethod::Lmi => "lmi",
+        }
+    }
+}
+
+impl std::str::FromStr for SynthesisMethod {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "auto" => Ok(SynthesisMethod::Auto),
+            "riccati" => Ok(SynthesisMethod::Riccati),
+            "lmi" => Ok(SynthesisMethod::Lmi),
+            other => Err(format!(
+                "unknown synthesis method {other:?}: expected auto, riccati or lmi"
+            )),
         }
     }
 }
@@ -375,6 +425,14 @@ pub struct StateFeedbackDesign {
     /// Re-centrings that improved the point (see [`SynthesisSettings::recentrings`]); the
     /// design's X and Y are in the plant's coordinates either way.
     pub recentrings: u32,
+    /// The path that produced the point: [`SynthesisMethod::Lmi`] or
+    /// [`SynthesisMethod::Riccati`] (never `Auto`). For a Riccati point, `solve` counts
+    /// Riccati solves as iterations and `strict_margin_used` is the regularisation δ
+    /// (relative) of its strict Riccati inequality.
+    pub method: SynthesisMethod,
+    /// Why `auto` took this path when it was not the Riccati path (the Riccati path's reason
+    /// for not applying), or a note on a conservative Riccati point.
+    pub method_note: Option<String>,
 }
 
 impl StateFeedbackDesign {
@@ -599,7 +657,79 @@ pub fn disk_radius(alpha: f64, ts: f64) -> f64 {
 pub fn hinf_state_feedback(plant: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
     opts.validate()?;
     let sp = synthesis_plant_for(plant, opts.settings.discrete_method)?;
-    check_synthesis_size(&sp, opts)?;
+    match opts.settings.method {
+        SynthesisMethod::Lmi => lmi_path(plant, &sp, opts, None),
+        SynthesisMethod::Riccati => match riccati_state_feedback(&sp, opts, true)? {
+            RiccatiOutcome::Design(d) => finish(plant, d),
+            RiccatiOutcome::Infeasible(info) => Ok(Synthesis::NoDesign(info)),
+            RiccatiOutcome::NotApplicable(why) => Err(LmiError::RiccatiNotApplicable(why)),
+        },
+        SynthesisMethod::Auto => {
+            let fits = check_synthesis_size(&sp, opts).is_ok();
+            let skip = match riccati_applies(&sp, opts) {
+                Some(why) => Some(why),
+                None if fits && opts.constraints.decay_rate.is_some() => {
+                    Some(RiccatiNotApplicable::DecayRegionConservative)
+                }
+                None => None,
+            };
+            let why = match skip {
+                Some(why) => why,
+                // With the LMI out of reach a conservative Riccati point is the answer.
+                None => match riccati_state_feedback(&sp, opts, !fits)? {
+                    RiccatiOutcome::Design(d) => return finish(plant, d),
+                    RiccatiOutcome::Infeasible(info) => return Ok(Synthesis::NoDesign(info)),
+                    RiccatiOutcome::NotApplicable(why) => why,
+                },
+            };
+            lmi_path(plant, &sp, opts, Some(why))
+        }
+    }
+}
+
+/// The LMI path on the synthesis plant `sp`; `riccati` is why `auto` did not take the
+/// Riccati path (recorded in the design, and named in a [`LmiError::TooLarge`]).
+fn lmi_path(
+    plant: &Plant,
+    sp: &Plant,
+    opts: &HinfOptions,
+    riccati: Option<RiccatiNotApplicable>,
+) -> Result<Synthesis> {
+    if let Err(e) = check_synthesis_size(sp, opts) {
+        return Err(match (e, &riccati) {
+            (
+                LmiError::TooLarge {
+                    estimate_bytes,
+                    limit_bytes,
+                    largest,
+                    ..
+                },
+                Some(why),
+            ) => LmiError::TooLarge {
+                estimate_bytes,
+                limit_bytes,
+                largest,
+                alternative: format!(
+                    "the Riccati path (O(n²) memory) was tried and does not apply: {why}"
+                ),
+            },
+            (e, _) => e,
+        });
+    }
+    let note = riccati.map(|why| format!("auto chose the LMI: {why}"));
+    let out = lmi_synthesis(plant, sp, opts)?;
+    Ok(match out {
+        Synthesis::Design(mut d) => {
+            d.method_note = note;
+            Synthesis::Design(d)
+        }
+        other => other,
+    })
+}
+
+/// The LMI path proper (module docs), the size already checked.
+fn lmi_synthesis(plant: &Plant, sp: &Plant, opts: &HinfOptions) -> Result<Synthesis> {
+    let sp = sp.clone();
     let (mut best, opts) = match attempt(&sp, opts, None)? {
         Ok(a) => (a, opts.clone()),
         // A numerical failure is not a verdict on feasibility: see `numerical_retries`.
@@ -740,6 +870,9 @@ pub fn check_synthesis_size(sp: &Plant, opts: &HinfOptions) -> Result<()> {
                 "bounded-real lemma of order {psi} for nx = {}, nw = {}, nz = {}",
                 d.nx, d.nw, d.nz
             ),
+            alternative: "or use the Riccati path (--method riccati, SynthesisMethod::Riccati), \
+                          which needs O(n²) memory and O(n³) time per γ step where it applies"
+                .into(),
         });
     }
     Ok(())
@@ -860,6 +993,8 @@ fn attempt(
             strict_margin_used: eps,
             refinements,
             recentrings: 0,
+            method: SynthesisMethod::Lmi,
+            method_note: None,
         };
         let cert = check_certificate(&design)?;
         let passes = cert.lmi_checks_passed;
@@ -1176,6 +1311,8 @@ mod tests {
             strict_margin_used: 1e-7,
             refinements: 0,
             recentrings: 0,
+            method: SynthesisMethod::Lmi,
+            method_note: None,
         };
         let cert = check_certificate(&design).unwrap();
         assert!(cert.lmi_checks_passed, "{:?}", cert.reason);

@@ -456,3 +456,59 @@ fn verify_uses_the_settling_requirement_and_writes_inf() {
     assert!((f(&d["spectral_radius"]) - f(&m["discrete_spectral_radius"])).abs() < 1e-14);
     assert!(((f(&d["hinf_tzw"]) - f(&m["discrete_hinf_norm"])) / f(&d["hinf_tzw"])).abs() < 1e-12);
 }
+
+/// `--method` (issue 17 part 2): the Riccati and the LMI path on NN4 with X free reach the
+/// same certified level (to 1e-6 relative, the tolerance of the library's comparison), the
+/// JSON and the text say which path ran, and a forced Riccati path that does not apply
+/// (NN3: D12 = 0) is a usage error naming why.
+#[test]
+fn method_riccati_and_lmi_agree_and_the_report_says_which_ran() {
+    let run = |method: &str| {
+        ok_json(&[
+            "synth",
+            "--compleib",
+            "NN4",
+            "--x-min-eig",
+            "1e-9",
+            "--method",
+            method,
+            "--json",
+        ])
+    };
+    let ric = run("riccati");
+    let lmi = run("lmi");
+    assert_eq!(ric["method"], "riccati");
+    assert_eq!(ric["method_requested"], "riccati");
+    assert_eq!(lmi["method"], "lmi");
+    for m in [&ric, &lmi] {
+        assert_eq!(m["certificate"]["certified"], true, "{}", m["certificate"]);
+    }
+    let (gr, gl) = (
+        f(&ric["certificate"]["gamma_certified"]),
+        f(&lmi["certificate"]["gamma_certified"]),
+    );
+    assert!(((gr - gl) / gl).abs() < 1e-6, "riccati {gr} vs lmi {gl}");
+    // auto with X free takes the Riccati path; the text names it.
+    let auto = run("auto");
+    assert_eq!(auto["method"], "riccati");
+    assert_eq!(auto["method_requested"], "auto");
+    let o = s2c(&["synth", "--compleib", "NN4", "--x-min-eig", "1e-9"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("method: riccati (requested auto)"),
+        "{}",
+        stdout(&o)
+    );
+    // With a gain bound auto solves the LMI and says why.
+    let m = ok_json(&["synth", "--compleib", "NN4", "--gain-max", "100", "--json"]);
+    assert_eq!(m["method"], "lmi");
+    assert!(
+        m["method_note"].as_str().unwrap().contains("gain bound"),
+        "{}",
+        m["method_note"]
+    );
+    // NN3 has D12 = 0.
+    let o = s2c(&["synth", "--compleib", "NN3", "--method", "riccati"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("D12ᵀD12 is singular"), "{}", stderr(&o));
+}

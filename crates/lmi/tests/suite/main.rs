@@ -14,3 +14,4 @@ mod native_discrete;
 mod output_feedback;
 mod recentring;
 mod retries;
+mod riccati;

@@ -1,12 +1,23 @@
 //! Memory estimate before allocation (issue 18, "allocation aborts on large plants"): a
 //! plant too large for the LMI path is refused with [`LmiError::TooLarge`], naming the
 //! estimate and the limit, before the expression layer or clarabel allocate; the limit is
-//! [`SolverSettings::memory_limit`].
+//! [`SolverSettings::memory_limit`]. The error names the Riccati path (issue 17 part 2),
+//! and `auto` takes that path where it applies.
+
+/// The LMI path forced.
+fn lmi() -> HinfOptions {
+    let mut o = HinfOptions::default();
+    o.settings.method = SynthesisMethod::Lmi;
+    o
+}
 
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use s2c_lmi::{hinf_state_feedback, HinfOptions, LmiError, LmiProblem, MatExpr, SolverSettings};
+use s2c_lmi::{
+    hinf_state_feedback, HinfOptions, LmiError, LmiProblem, MatExpr, SolverSettings,
+    SynthesisMethod,
+};
 use s2c_lti::{Plant, PlantMatrices, TimeDomain};
 
 fn random_plant(nx: usize, nw: usize, nu: usize, nz: usize, seed: u64) -> Plant {
@@ -30,7 +41,7 @@ fn random_plant(nx: usize, nw: usize, nu: usize, nz: usize, seed: u64) -> Plant 
 fn a_400_state_plant_is_refused_with_the_estimate_before_any_large_allocation() {
     // Before: clarabel aborted the process allocating 52 GB in its PSD cone.
     let plant = random_plant(400, 2, 2, 2, 1);
-    let err = hinf_state_feedback(&plant, &HinfOptions::default()).unwrap_err();
+    let err = hinf_state_feedback(&plant, &lmi()).unwrap_err();
     match &err {
         LmiError::TooLarge {
             estimate_bytes,
@@ -44,13 +55,49 @@ fn a_400_state_plant_is_refused_with_the_estimate_before_any_large_allocation() 
     }
     let msg = err.to_string();
     assert!(msg.contains("GiB") && msg.contains("memory_limit"), "{msg}");
+    assert!(
+        msg.contains("--method riccati") && msg.contains("O(n²) memory"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn auto_names_why_the_riccati_path_did_not_apply_when_the_lmi_is_too_large() {
+    // A gain bound is LMI-only: auto goes to the LMI, which is too large, and says both.
+    let plant = random_plant(400, 2, 2, 2, 1);
+    let mut o = HinfOptions::default();
+    o.constraints.gain_max = Some(10.0);
+    let err = hinf_state_feedback(&plant, &o).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, LmiError::TooLarge { .. }), "{msg}");
+    assert!(
+        msg.contains("Riccati path") && msg.contains("gain bound"),
+        "{msg}"
+    );
+}
+
+/// Release only (`cargo test --release -p s2c-lmi --test suite -- --ignored`): in debug the
+/// 800 × 800 sign iterations take minutes.
+#[test]
+#[ignore = "release only: nx = 400 Riccati solves"]
+fn auto_designs_a_400_state_plant_by_the_riccati_path() {
+    let plant = random_plant(400, 2, 2, 2, 1);
+    let mut o = HinfOptions::default();
+    o.constraints.x_min_eig = 1e-9;
+    let d = hinf_state_feedback(&plant, &o)
+        .unwrap()
+        .into_design()
+        .expect("a Riccati design");
+    assert_eq!(d.method, SynthesisMethod::Riccati);
+    let cert = s2c_lmi::check_certificate(&d).unwrap();
+    assert!(cert.lmi_checks_passed, "{:?}", cert.reason);
 }
 
 #[test]
 fn a_wide_disturbance_channel_is_refused_too() {
     // nx = 100 with nw = 100: before, 1.3 GB in clarabel's AMD ordering and an abort.
     let plant = random_plant(100, 100, 2, 2, 2);
-    let err = hinf_state_feedback(&plant, &HinfOptions::default()).unwrap_err();
+    let err = hinf_state_feedback(&plant, &lmi()).unwrap_err();
     assert!(matches!(err, LmiError::TooLarge { .. }), "{err}");
 }
 

@@ -118,6 +118,8 @@ fn the_check_refuses_a_point_below_the_rounding_floor() {
         strict_margin_used: 1e-7,
         refinements: 0,
         recentrings: 0,
+        method: s2c_lmi::SynthesisMethod::Lmi,
+        method_note: None,
     };
     let near = check_certificate(&design(1e9, 5e8 - 1e-7, 1e12)).unwrap();
     assert!(!near.lmi_checks_passed);
