@@ -16,7 +16,10 @@
 //! The groups above force the LMI path (`SynthesisMethod::Lmi`), which is what they have
 //! always measured. `riccati`: the Riccati path (docs/method.md §2a, forced) on the random
 //! plants with nx = 4 … 128, X free (x_min = 1e-9); `scaling_lmi`: the LMI on the same
-//! plants and options, nx = 4 … 32 (`SCALING_LMI_MAX`; nx = 64 takes minutes per solve).
+//! plants, nx = 4 … 32 (`SCALING_LMI_MAX`; nx = 64 takes minutes per solve), with the
+//! default X ⪰ 0.1 I: with X free (x_min = 1e-9) clarabel ends in `NumericalError` on
+//! random8 and random32, and a failing solve is no speed measurement. The one-shot lines
+//! give the LMI with X free, where it solves, for the γ comparison.
 //! Before timing (when the filter names `riccati` or `scaling`), each size prints one line to stderr with both paths' certified γ_c, the
 //! relative difference and a single wall time, the data of docs/benchmarks.md's
 //! "Synthesis at scale".
@@ -54,11 +57,16 @@ const SCALING_LMI_MAX: usize = 32;
 /// The sizes of the scaling groups.
 const SCALING_SIZES: [usize; 6] = [4, 8, 16, 32, 64, 128];
 
-/// One design's certified level (the LMI checks and the recomputed norm), and the wall time.
+/// One design's certified level (the LMI checks and the recomputed norm), and the wall time;
+/// NaN and `false` without a design.
 fn certified_run(p: &Plant, o: &HinfOptions) -> (f64, bool, f64) {
     let t = std::time::Instant::now();
-    let d = hinf_state_feedback(p, o).unwrap().into_design().unwrap();
+    let out = hinf_state_feedback(p, o).unwrap();
     let secs = t.elapsed().as_secs_f64();
+    let Some(d) = out.design() else {
+        eprintln!("  {}: no design ({:?})", p.name(), out.info().status);
+        return (f64::NAN, false, secs);
+    };
     let cert = s2c::lmi::check_certificate(&d).unwrap();
     let cl = d.synthesis_plant.closed_loop(d.k.as_ref()).unwrap();
     let norm = s2c::verify::hinf_norm(&cl, &Default::default()).unwrap().value;
@@ -78,8 +86,9 @@ fn bench_scaling(c: &mut Criterion) {
         let (gr, okr, tr) = certified_run(&p, &scaling_options(SynthesisMethod::Riccati));
         if nx <= SCALING_LMI_MAX {
             let (gl, okl, tl) = certified_run(&p, &scaling_options(SynthesisMethod::Lmi));
+            let (gd, okd, td) = certified_run(&p, &lmi(HinfOptions::default()));
             eprintln!(
-                "scaling nx={nx}: riccati γ_c={gr:.12e} certified={okr} {tr:.4}s | lmi γ_c={gl:.12e} certified={okl} {tl:.4}s | rel={:+.3e}",
+                "scaling nx={nx}: riccati γ_c={gr:.12e} certified={okr} {tr:.4}s | lmi free γ_c={gl:.12e} certified={okl} {tl:.4}s | rel={:+.3e} | lmi X⪰0.1I γ_c={gd:.9e} certified={okd} {td:.4}s",
                 (gr - gl) / gl
             );
         } else {
@@ -98,7 +107,7 @@ fn bench_scaling(c: &mut Criterion) {
     g.finish();
     let mut g = c.benchmark_group("scaling_lmi");
     g.sample_size(10);
-    let opts = scaling_options(SynthesisMethod::Lmi);
+    let opts = lmi(HinfOptions::default());
     for nx in SCALING_SIZES.into_iter().filter(|&n| n <= SCALING_LMI_MAX) {
         let plant = random_plant(nx, 7);
         g.bench_with_input(BenchmarkId::from_parameter(nx), &plant, |bch, p| {

@@ -60,7 +60,7 @@ pub(crate) fn fro(m: MatRef<'_, f64>) -> f64 {
     m.norm_l2()
 }
 
-pub(crate) use s2c_lti::linalg::{inverse_rcond, norm1};
+pub(crate) use s2c_lti::linalg::inverse_rcond;
 
 /// `(M + Mᵀ)/2`.
 pub(crate) fn symmetrise(m: MatRef<'_, f64>) -> Mat<f64> {

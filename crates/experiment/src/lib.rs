@@ -424,10 +424,11 @@ impl ExperimentOptions {
 
 /// The synthesis settings of the paper-faithful methods: the defaults, with a discrete
 /// plant synthesised on its Tustin image as the paper does (docs/experiment.md), not
-/// natively.
+/// natively, and the LMI path (the paper's method; docs/method.md §2a) rather than `auto`.
 pub fn paper_synthesis() -> s2c_lmi::SynthesisSettings {
     s2c_lmi::SynthesisSettings {
         discrete_method: s2c_lmi::DiscreteMethod::Tustin,
+        method: s2c_lmi::SynthesisMethod::Lmi,
         ..s2c_lmi::SynthesisSettings::default()
     }
 }
