@@ -40,7 +40,10 @@ pub(crate) struct HessenbergRealisation {
     n: usize,
     nu: usize,
     ny: usize,
-    /// H = Qᵀ A Q, column-major `n × n` (entries below the subdiagonal are zero).
+    /// H = Qᵀ A Q, **row-major** `n × n` (entries below the subdiagonal are zero): the
+    /// elimination and the back substitution of [`Self::transfer`] run along rows, which
+    /// are then contiguous (column-major made every access a new cache line: a third of
+    /// the time of a 160-state evaluation).
     h: Vec<f64>,
     /// B̃ = Qᵀ B, column-major `n × nu`.
     b: Vec<f64>,
@@ -120,8 +123,8 @@ impl HessenbergRealisation {
             }
         }
         let mut hv = Vec::with_capacity(n * n);
-        for j in 0..n {
-            for i in 0..n {
+        for i in 0..n {
+            for j in 0..n {
                 hv.push(h[(i, j)]);
             }
         }
@@ -156,12 +159,12 @@ impl HessenbergRealisation {
     fn transfer_into(&self, z: Complex64, buffers: &mut Buffers) -> bool {
         let (n, nu, ny) = (self.n, self.nu, self.ny);
         let zero = Complex64::new(0.0, 0.0);
-        // M = zI − H (column-major) and X = B̃, eliminated in place.
+        // M = zI − H (row-major) and X = B̃ (column-major), eliminated in place.
         let Buffers { m, x, g } = buffers;
         m.clear();
         m.extend(self.h.iter().map(|&x| Complex64::new(-x, 0.0)));
         for i in 0..n {
-            m[i + i * n] += z;
+            m[i * n + i] += z;
         }
         x.clear();
         x.extend(self.b.iter().map(|&x| Complex64::new(x, 0.0)));
@@ -169,24 +172,26 @@ impl HessenbergRealisation {
             // Pivot by |re| + |im| (LAPACK's cabs1): no square to overflow for entries
             // ≳ 1e154, and no hypot, which was a tenth of a small system's norm.
             let cabs1 = |z: Complex64| z.re.abs() + z.im.abs();
-            if k + 1 < n && cabs1(m[k + 1 + k * n]) > cabs1(m[k + k * n]) {
-                for j in k..n {
-                    m.swap(k + j * n, k + 1 + j * n);
-                }
+            if k + 1 < n && cabs1(m[(k + 1) * n + k]) > cabs1(m[k * n + k]) {
+                let (top, bottom) = m.split_at_mut((k + 1) * n);
+                top[k * n + k..(k + 1) * n].swap_with_slice(&mut bottom[k..n]);
                 for j in 0..nu {
                     x.swap(k + j * n, k + 1 + j * n);
                 }
             }
-            let pivot = m[k + k * n];
+            let pivot = m[k * n + k];
             if pivot == zero {
                 return false;
             }
             if k + 1 < n {
-                let l = cdiv(m[k + 1 + k * n], pivot);
+                let l = cdiv(m[(k + 1) * n + k], pivot);
                 if l != zero {
-                    for j in k + 1..n {
-                        let u = m[k + j * n];
-                        m[k + 1 + j * n] -= l * u;
+                    let (top, bottom) = m.split_at_mut((k + 1) * n);
+                    for (lower, upper) in bottom[k + 1..n]
+                        .iter_mut()
+                        .zip(&top[k * n + k + 1..(k + 1) * n])
+                    {
+                        *lower -= l * upper;
                     }
                     for j in 0..nu {
                         let u = x[k + j * n];
@@ -200,12 +205,14 @@ impl HessenbergRealisation {
             return true;
         }
         for j in 0..nu {
+            let col = &mut x[j * n..(j + 1) * n];
             for k in (0..n).rev() {
-                let mut s = x[k + j * n];
-                for i in k + 1..n {
-                    s -= m[k + i * n] * x[i + j * n];
+                let row = &m[k * n + k + 1..(k + 1) * n];
+                let mut s = col[k];
+                for (u, xi) in row.iter().zip(&col[k + 1..]) {
+                    s -= u * xi;
                 }
-                x[k + j * n] = cdiv(s, m[k + k * n]);
+                col[k] = cdiv(s, m[k * n + k]);
             }
         }
         g.clear();
@@ -235,7 +242,7 @@ impl HessenbergRealisation {
         }
         (0..n).all(|j| {
             (0..=j).all(|i| {
-                let v = m[i + j * n].re.abs().max(m[i + j * n].im.abs());
+                let v = m[i * n + j].re.abs().max(m[i * n + j].im.abs());
                 v <= hi && (v >= lo || (i != j && v == 0.0))
             })
         })
@@ -245,7 +252,7 @@ impl HessenbergRealisation {
     /// two real products (C̃ is real, so `C̃ (X_re + j X_im)` needs no complex product).
     fn finish_blocked(&self, m: &[Complex64], mut x: Vec<Complex64>) -> Vec<Complex64> {
         let (n, nu, ny) = (self.n, self.nu, self.ny);
-        let u = MatRef::from_column_major_slice(m, n, n);
+        let u = MatRef::from_row_major_slice(m, n, n);
         let xm = faer::MatMut::from_column_major_slice_mut(&mut x, n, nu);
         faer::linalg::triangular_solve::solve_upper_triangular_in_place(u, xm, faer::Par::Seq);
         let re = Mat::<f64>::from_fn(n, nu, |i, j| x[i + j * n].re);

@@ -365,10 +365,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
 /// The poles (upper half plane) whose frequencies seed the lower bound: all of them when
 /// an evaluation of σ_max is cheap, else the most resonant ones.
 ///
-/// One evaluation costs about `4n²·nu + 4n·nu·ny + 18 m³` flops (Hessenberg solve, the
-/// product with C̃, the Gram matrix and its eigenvalues; m = min(nu, ny)), one eigenvalue
-/// solve of the 2n × 2n Hamiltonian about 200 n³. The seeds are held to
-/// [`SEED_BUDGET`] Hamiltonian solves' worth of evaluations, but never fewer than
+/// The seeds are held to [`SEED_BUDGET`] Hamiltonian solves' worth of evaluations
+/// ([`evaluations_per_solve`]), but never fewer than
 /// [`MIN_SEED_POLES`] poles. They are ranked by Bruinsma and Steinbuch's resonance
 /// measure |Im p| / (|Re p|·|p|) (a mode b/(s² + 2ζωs + ω²) peaks at b/(2|Re p|·|p|)),
 /// real poles last. Any choice keeps the method exact (the level set finds every peak
@@ -376,11 +374,7 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
 /// set cost six times the rest of the computation.
 fn pole_candidates(poles: &[Complex64], nu: usize, ny: usize) -> Vec<Complex64> {
     let mut upper: Vec<Complex64> = poles.iter().copied().filter(|p| p.im >= 0.0).collect();
-    let n = poles.len() as f64;
-    let (fu, fy) = (nu as f64, ny as f64);
-    let m = fu.min(fy);
-    let eval = 4.0 * n * n * fu + 4.0 * n * fu * fy + 18.0 * m * m * m + 1.0;
-    let budget = (SEED_BUDGET * 200.0 * n * n * n / eval).floor();
+    let budget = (SEED_BUDGET * evaluations_per_solve(poles.len(), nu, ny)).floor();
     let keep = if budget >= upper.len() as f64 {
         upper.len()
     } else {
@@ -412,6 +406,18 @@ fn resonance_frequency(p: Complex64) -> f64 {
     }
     let zeta = p.re.abs() / r;
     r * (1.0 - 2.0 * zeta * zeta).max(0.25).sqrt()
+}
+
+/// How many σ_max evaluations cost as much as one eigenvalue solve of the Hamiltonian,
+/// by flop counts: an evaluation about `4n²·nu + 4n·nu·ny + 18 m³` (Hessenberg solve, the
+/// product with C̃, the Gram matrix and its eigenvalues; m = min(nu, ny)), the solve
+/// about 200 n³ (the Francis iteration on order 2n).
+fn evaluations_per_solve(n: usize, nu: usize, ny: usize) -> f64 {
+    let n = n as f64;
+    let (fu, fy) = (nu as f64, ny as f64);
+    let m = fu.min(fy);
+    let eval = 4.0 * n * n * fu + 4.0 * n * fu * fy + 18.0 * m * m * m + 1.0;
+    200.0 * n * n * n / eval
 }
 
 /// Hamiltonian solves' worth of σ_max evaluations spent on the pole seeds.
@@ -820,7 +826,10 @@ fn level_set(
     // lets the first level test end the iteration, which is most of the cost for small
     // systems. A seed on the flank of a peak outside ±10 % would only walk to the edge of
     // the bracket (DIS2: 39 evaluations), so the quick polish has a small budget.
-    let best = polish(eval, best, Polish::Quick)?;
+    let (n, nu, ny) = (ham.a.nrows(), ham.b.ncols(), ham.c.nrows());
+    let steps = (evaluations_per_solve(n, nu, ny) / 4.0)
+        .clamp(QUICK_POLISH_STEPS as f64, POLISH_STEPS as f64);
+    let best = polish(eval, best, Polish::Quick(steps as usize))?;
     let (mut value, mut peak, mut iterations) = run(best)?;
     // The level tests stop where the computed crossings stop bracketing the peak: for a
     // sharp or very slow peak (ω ≈ 5e-9 next to a mode at 1) their rounding error,
@@ -859,9 +868,13 @@ const POLISH_STEPS: usize = 60;
 /// How much of [`polish`] to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Polish {
-    /// The ±10 % interval only, at most [`QUICK_POLISH_STEPS`] evaluations: a better
-    /// start for the level set, nothing more.
-    Quick,
+    /// The ±10 % interval with the given budget of evaluations (from
+    /// [`QUICK_POLISH_STEPS`] for small systems up to [`POLISH_STEPS`], a quarter of a
+    /// Hamiltonian solve's worth), moved along and widened while the best point is on
+    /// its edge: a better start for the level set, nothing more. (A Hamiltonian solve
+    /// costs as much as hundreds of evaluations from n ≈ 20 on: a dense 160-state
+    /// system's broad low-frequency peak took four level tests from the edge.)
+    Quick(usize),
     /// All three intervals with [`POLISH_STEPS`] each: the safety net after the level set.
     Full,
 }
@@ -892,11 +905,15 @@ fn polish(eval: &Sampler<'_>, best: (f64, f64), how: Polish) -> Result<(f64, f64
         return Ok(best);
     }
     let (scales, steps): (&[f64], usize) = match how {
-        Polish::Quick => (&[1e-1], QUICK_POLISH_STEPS),
+        // Up to six intervals, each centred on the best point of the last and twice as
+        // wide, while that point is on the edge: a seed on the flank of a broad hump
+        // walks up it.
+        Polish::Quick(steps) => (&[0.1, 0.2, 0.4, 0.8, 1.6, 3.2], steps),
         Polish::Full => (&[1e-1, 1e-3, 1e-6], POLISH_STEPS),
     };
     for &half in scales {
         let centre = best.1.ln();
+        let width = half.ln_1p();
         let f = |t: f64| -> Result<(f64, f64)> {
             let w = t.exp();
             Ok(((eval.eval)(w)?, w))
@@ -911,10 +928,16 @@ fn polish(eval: &Sampler<'_>, best: (f64, f64), how: Polish) -> Result<(f64, f64
         if found.0 > best.0 {
             best = found;
         }
-        if converged {
+        let at_edge = (best.1.ln() - centre).abs() >= 0.98 * width;
+        match how {
+            // Off the edge, the interval holds its maximum: the level set takes it from
+            // there.
+            Polish::Quick(_) if !at_edge => break,
+            Polish::Quick(_) => {}
             // The bracket closed on a local maximum: a narrower search around the same
             // point would only repeat it.
-            break;
+            Polish::Full if converged => break,
+            Polish::Full => {}
         }
     }
     Ok(best)
