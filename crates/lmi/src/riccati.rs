@@ -213,6 +213,11 @@ struct AreSolution {
     k: Mat<f64>,
 }
 
+/// `a > b`, false when either is NaN.
+fn greater(a: f64, b: f64) -> bool {
+    a > b
+}
+
 fn sym(m: MatRef<'_, f64>) -> Mat<f64> {
     Mat::from_fn(m.nrows(), m.ncols(), |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
 }
@@ -273,7 +278,7 @@ impl Are {
         });
         let (rinv, rcond) =
             s2c_lti::linalg::inverse_rcond(rbar.as_ref(), "R̄(γ)").map_err(|e| e.to_string())?;
-        if !(rcond > 1e-13) {
+        if !greater(rcond, 1e-13) {
             return Err(format!(
                 "R̄(γ) is singular at γ = {gamma:.6e} (rcond {rcond:.3e})"
             ));
@@ -312,7 +317,7 @@ impl Are {
         let acl = &self.a + &b * &k;
         let abscissa = s2c_lti::spectral_abscissa(acl.as_ref()).map_err(|e| e.to_string())?;
         let tol = s2c_lti::stability_tolerance(acl.as_ref());
-        if !(abscissa < -tol) {
+        if !greater(-tol, abscissa) {
             return Err(format!(
                 "the Riccati gain leaves A + BK with spectral abscissa {abscissa:.3e} at γ = {gamma:.6e}"
             ));
@@ -343,7 +348,7 @@ pub fn riccati_applies(sp: &Plant, opts: &HinfOptions) -> Option<RiccatiNotAppli
         (Some(&hi), Some(&lo)) if hi > 0.0 && sv.len() == d.nu => lo / hi,
         _ => 0.0,
     };
-    if !(ratio > D12_RANK_TOL) {
+    if !greater(ratio, D12_RANK_TOL) {
         return Some(RiccatiNotApplicable::D12Singular {
             ratio,
             nz: d.nz,
@@ -376,7 +381,7 @@ pub fn riccati_state_feedback(
     let counter = std::cell::Cell::new(0usize);
     let test = |g: f64| -> std::result::Result<AreSolution, String> {
         counter.set(counter.get() + 1);
-        if !(g > floor * (1.0 + 1e-12)) {
+        if !greater(g, floor * (1.0 + 1e-12)) {
             return Err(format!("γ = {g:.6e} is not above σ_max(D11) = {floor:.6e}"));
         }
         are.solve(g, 0.0)
@@ -394,7 +399,7 @@ pub fn riccati_state_feedback(
                 } else {
                     0.5 * hi
                 };
-                if !(g > floor * (1.0 + 1e-12)) || g < 1e-300 {
+                if !greater(g, floor * (1.0 + 1e-12)) || g < 1e-300 {
                     lo = floor;
                     break;
                 }
@@ -442,9 +447,6 @@ pub fn riccati_state_feedback(
             }
         }
     };
-    if std::env::var_os("S2C_RICCATI_DEBUG").is_some() {
-        eprintln!("bracket [{lo:.6e}, {hi:.6e}] after {} steps", counter.get());
-    }
     // Bisection (geometric once lo > 0).
     while hi > lo * (1.0 + GAMMA_REL_TOL) {
         let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
@@ -455,12 +457,6 @@ pub fn riccati_state_feedback(
             Ok(_) => hi = mid,
             Err(_) => lo = mid,
         }
-    }
-    if std::env::var_os("S2C_RICCATI_DEBUG").is_some() {
-        eprintln!(
-            "bisection [{lo:.12e}, {hi:.12e}] after {} steps",
-            counter.get()
-        );
     }
     let mut steps = counter.get();
     let info = |status, steps: usize| SolveInfo {
@@ -534,9 +530,6 @@ pub fn riccati_state_feedback(
             let cert = check_certificate(&design)?;
             if !cert.lmi_checks_passed {
                 *last_reason = cert.reason.unwrap_or_default();
-                if std::env::var_os("S2C_RICCATI_DEBUG").is_some() {
-                    eprintln!("γ = {gt:.9e}, δ = {rel:e}: {last_reason}");
-                }
                 continue;
             }
             if let Some(xmax) = c.x_max_eig {
@@ -566,7 +559,7 @@ pub fn riccati_state_feedback(
                 .ok()
                 .and_then(|cl| s2c_verify::hinf_norm(&cl, &Default::default()).ok())
                 .map_or(f64::INFINITY, |h| h.value);
-            if !(norm <= gc * (1.0 + crate::certificate::HINF_CHECK_TOL)) {
+            if greater(norm, gc * (1.0 + crate::certificate::HINF_CHECK_TOL)) || norm.is_nan() {
                 *last_reason = format!(
                     "the recomputed ‖T_zw‖∞ = {norm:.10e} exceeds γ_c = {gc:.10e} at γ = {gt:.6e}, δ = {rel:e}"
                 );

@@ -153,7 +153,8 @@ pub fn sign_function(
         } else {
             0.0
         };
-        if !(rcond >= 1e-14) {
+        // NaN (a non-finite inverse) counts as singular.
+        if rcond.is_nan() || rcond < 1e-14 {
             return Err(StableSubspaceError::ImaginaryAxis {
                 iteration: it,
                 rcond,
@@ -220,7 +221,10 @@ pub fn graph_of_sign(w: MatRef<'_, f64>) -> Result<Mat<f64>, StableSubspaceError
         .map_err(|_| StableSubspaceError::NotAGraph { ratio: f64::NAN })?;
     let smax = sv.first().copied().unwrap_or(0.0);
     let smin = sv.last().copied().unwrap_or(0.0);
-    if !(smin > 1e-12 * smax) {
+    if !matches!(
+        smin.partial_cmp(&(1e-12 * smax)),
+        Some(std::cmp::Ordering::Greater)
+    ) {
         return Err(StableSubspaceError::NotAGraph {
             ratio: if smax > 0.0 { smin / smax } else { 0.0 },
         });

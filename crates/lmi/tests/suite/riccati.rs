@@ -349,9 +349,11 @@ fn gamma_bounds_are_kept() {
     assert!((1.0..1.0 + 1e-9).contains(&g), "γ_c = {g}");
 }
 
+/// Prints both paths' certified γ per COMPleib problem (the table behind
+/// docs/benchmarks.md): `cargo test --release -p s2c-lmi --test suite print_compleib -- --ignored --nocapture`.
 #[test]
-#[ignore = "diagnostic"]
-fn diag_compleib() {
+#[ignore = "prints a table; no assertion"]
+fn print_compleib_table() {
     for p in riccati_plants() {
         let r = hinf_state_feedback(&p, &options(SynthesisMethod::Riccati, 1e-9));
         let l = hinf_state_feedback(&p, &options(SynthesisMethod::Lmi, 1e-9));
