@@ -37,6 +37,18 @@
 //! images of the continuous ones. Its γ bounds the image only, which
 //! [`crate::certificate`] reports.
 //!
+//! # Two paths
+//!
+//! [`SynthesisSettings::method`] chooses how the problem is solved. The LMI above is the
+//! general path. For a continuous synthesis plant with `D12ᵀD12 ≻ 0` and no gain bound,
+//! [`crate::riccati`] solves the same problem by γ-iteration on the H∞ Riccati equation
+//! in O(n³) time and O(n²) memory, and hands back the same (X, Y), which the same
+//! [`check_certificate`] decides (docs/method.md §2a). [`SynthesisMethod::Auto`], the
+//! default, takes it where it applies and the constraints allow (no decay region while
+//! the LMI fits in memory; the X bounds met at its point), and the LMI otherwise; a plant
+//! too large for the LMI goes the Riccati way. [`StateFeedbackDesign::method`] and
+//! [`StateFeedbackDesign::method_note`] record which path ran and why.
+//!
 //! # Where the optimum is not attained
 //!
 //! On NN3 and AC4 (and mildly NN1, HE1, HF2D14) the infimum of γ lies at X, Y → ∞, so
