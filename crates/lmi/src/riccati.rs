@@ -26,10 +26,13 @@
 //! # The γ-iteration and the certificate
 //!
 //! The stabilising solution is found by the matrix sign function of the Hamiltonian
-//! ([`s2c_lti::hamiltonian`]). γ is bracketed by halving and doubling from
-//! `max(2σ_max(D11), 1)` and then bisected (geometrically) to a relative width of
-//! [`GAMMA_REL_TOL`]; the test at γ passes when the Hamiltonian has no eigenvalue on the
-//! imaginary axis, its stable subspace is a graph and `P ⪰ 0`.
+//! ([`s2c_lti::hamiltonian`]). γ is bracketed from `max(2σ_max(D11), 1)`, halving the
+//! distance to σ_max(D11) while the test passes or multiplying by 4 while it fails, and
+//! then bisected (geometrically) to a relative width of [`GAMMA_REL_TOL`]; the test at γ
+//! passes when γ > σ_max(D11), the Hamiltonian has no eigenvalue on the imaginary axis,
+//! its stable subspace is a graph, `P ⪰ 0` and `A + BK` is Hurwitz (the last because the
+//! Hamiltonian's own loop includes the worst-case w: on NN8 a `P ⪰ 0` exists below the
+//! true optimum with `A + BK` unstable).
 //!
 //! The point is then certified as the LMI's is. `P` above solves the Riccati *equation*,
 //! so Ψ would be singular (nullity n_x); the returned point instead solves the ARE with
@@ -39,10 +42,10 @@
 //! [`check_certificate`] decides it by Cholesky with its rounding floor; the recomputed
 //! ‖T_zw‖∞ (s2c-verify) must be below the certified level too, as for any certified design
 //! (docs/method.md §4), or the point is not taken. A ladder of
-//! `γ_t = γ_hi (1 + τ)`, τ from 1e-10 up, and δ from 1e-3 down (relative to the size of the
-//! ARE's terms) is walked, and the first point that passes is returned: the least γ that
-//! passes the check on the ladder, refined by a few geometric bisection steps between it
-//! and the last level that failed.
+//! `γ_t = γ_hi (1 + τ)`, τ = 1e-10, 1e-9, …, 10, and at each level δ = 1e-3 … 1e-13
+//! relative to ‖C1ᵀC1‖_F (largest first: the most room in Ψ) is walked; the first level
+//! with a passing point is refined by a few geometric bisection steps between it and the
+//! last level that failed, and the point with the least certified γ_c is returned.
 //!
 //! # Constraints
 //!
