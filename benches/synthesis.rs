@@ -67,9 +67,11 @@ fn certified_run(p: &Plant, o: &HinfOptions) -> (f64, bool, f64) {
         eprintln!("  {}: no design ({:?})", p.name(), out.info().status);
         return (f64::NAN, false, secs);
     };
-    let cert = s2c::lmi::check_certificate(&d).unwrap();
+    let cert = s2c::lmi::check_certificate(d).unwrap();
     let cl = d.synthesis_plant.closed_loop(d.k.as_ref()).unwrap();
-    let norm = s2c::verify::hinf_norm(&cl, &Default::default()).unwrap().value;
+    let norm = s2c::verify::hinf_norm(&cl, &Default::default())
+        .unwrap()
+        .value;
     let cert = cert.with_hinf_norm(norm, false);
     (
         cert.gamma_certified.unwrap_or(f64::NAN),
@@ -180,7 +182,10 @@ fn bench_native_discrete(c: &mut Criterion) {
 fn bench_compleib(c: &mut Criterion) {
     for (group, opts) in [
         ("brl", lmi(HinfOptions::default())),
-        ("brl_alpha", lmi(HinfOptions::from_settling_time(10.0).unwrap())),
+        (
+            "brl_alpha",
+            lmi(HinfOptions::from_settling_time(10.0).unwrap()),
+        ),
     ] {
         let mut g = c.benchmark_group(group);
         g.sample_size(20);

@@ -106,3 +106,42 @@ fn auto_designs_a_400_state_plant_by_the_riccati_path() {
     let cert = s2c_lmi::check_certificate(&d).unwrap();
     assert!(cert.lmi_checks_passed, "{:?}", cert.reason);
 }
+
+#[test]
+fn a_wide_disturbance_channel_is_refused_too() {
+    // nx = 100 with nw = 100: before, 1.3 GB in clarabel's AMD ordering and an abort.
+    let plant = random_plant(100, 100, 2, 2, 2);
+    let err = hinf_state_feedback(&plant, &lmi()).unwrap_err();
+    assert!(matches!(err, LmiError::TooLarge { .. }), "{err}");
+}
+
+#[test]
+fn lmi_problem_solve_checks_the_limit_for_every_lmi_path() {
+    // One PSD cone of order 300: (300·301/2)² KKT entries, about 16 GiB by the estimate.
+    let mut p = LmiProblem::new();
+    let t = p.scalar();
+    p.psd("t I", &t.times_identity(300), 0.0).unwrap();
+    p.minimize(&t.expr()).unwrap();
+    assert!(p.memory_estimate() > 8 << 30);
+    let err = p.solve(&SolverSettings::default()).unwrap_err();
+    assert!(
+        matches!(err, LmiError::TooLarge { ref largest, .. } if largest.contains("t I")),
+        "{err}"
+    );
+    // A raised limit lets a small problem through, and a small problem is far below it.
+    let mut small = LmiProblem::new();
+    let s = small.scalar();
+    let f = s.times_identity(2).sub(&MatExpr::identity(2, 1.0)).unwrap();
+    small.psd("s I - I", &f, 0.0).unwrap();
+    small.minimize(&s.expr()).unwrap();
+    assert!(small.memory_estimate() < 1 << 20);
+    let tight = SolverSettings {
+        memory_limit: 16,
+        ..SolverSettings::default()
+    };
+    assert!(matches!(
+        small.solve(&tight),
+        Err(LmiError::TooLarge { .. })
+    ));
+    assert!(small.solve(&SolverSettings::default()).is_ok());
+}
