@@ -67,7 +67,7 @@ fn certified_run(p: &Plant, o: &HinfOptions) -> (f64, bool, f64) {
         eprintln!("  {}: no design ({:?})", p.name(), out.info().status);
         return (f64::NAN, false, secs);
     };
-    let cert = s2c::lmi::check_certificate(&d).unwrap();
+    let cert = s2c::lmi::check_certificate(d).unwrap();
     let cl = d.synthesis_plant.closed_loop(d.k.as_ref()).unwrap();
     let norm = s2c::verify::hinf_norm(&cl, &Default::default())
         .unwrap()
