@@ -268,6 +268,31 @@ impl HessenbergRealisation {
         g
     }
 
+    /// The eigenvalues of A from H by the Francis iteration of `crate::schur` (no second
+    /// Hessenberg reduction), for orders up to `crate::hinf`'s small-matrix limit and
+    /// entries in [2⁻⁵⁰⁰, 2⁵⁰⁰] (the range in which that iteration needs no rescaling);
+    /// `None` outside them, when it does not converge, or when an eigenvalue is not
+    /// finite.
+    pub(crate) fn eigenvalues(&self) -> Option<Vec<Complex64>> {
+        let n = self.n;
+        let big = self.h.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let safe = big == 0.0 || (2f64.powi(-500)..=2f64.powi(500)).contains(&big);
+        if n > crate::hinf::SMALL_EIG_MAX || !safe || !big.is_finite() {
+            return None;
+        }
+        // Column-major, as the iteration wants it.
+        let mut h = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                h[i + j * n] = self.h[i * n + j];
+            }
+        }
+        let ev = crate::schur::francis(&mut h, n, crate::schur::Want::Eigenvalues).ok()?;
+        ev.iter()
+            .all(|l| l.re.is_finite() && l.im.is_finite())
+            .then_some(ev)
+    }
+
     /// σ_max(G(z)); +∞ at an exact pole.
     pub(crate) fn sigma_max(&self, z: Complex64) -> Result<f64> {
         BUFFERS.with(|b| {

@@ -244,14 +244,19 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
             method,
         });
     }
-    let poles = eigenvalues(sys.a(), "eigenvalues of A")?;
+    let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+    // The poles from the Hessenberg form just computed (one reduction instead of two);
+    // `eigenvalues` (with its rescaling and faer's solver) where that does not apply.
+    let poles = match original.eigenvalues() {
+        Some(p) => p,
+        None => eigenvalues(sys.a(), "eigenvalues of A")?,
+    };
     let unstable = HinfNorm {
         value: f64::INFINITY,
         peak_frequency: f64::NAN,
         iterations: 0,
         method,
     };
-    let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
     match sys.time() {
         TimeDomain::Continuous => {
             // A NaN pole counts as unstable, never as stable; a pole within rounding of
@@ -493,7 +498,7 @@ const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 /// Householder kernel). Measured on the 2-vCPU machine of docs/benchmarks.md: the
 /// Francis iteration is faster up to order 128 (a 64-state loop's Hamiltonian: its norm
 /// in 3.8 ms against 5.4 ms), faer's from order 320 (0.25 s against 0.33 s at 316 states).
-const SMALL_EIG_MAX: usize = 160;
+pub(crate) const SMALL_EIG_MAX: usize = 160;
 
 /// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
 /// `s = (z − 1)/(z + 1)`.
