@@ -515,6 +515,45 @@ mod tests {
         &c * &x + &d
     }
 
+    /// The blocked path (nu ≥ 8: faer's triangular solve and the real products with C̃)
+    /// and the scalar one against a dense LU solve of (zI − A) X = B, on a random stable
+    /// system with 20 states, 9 inputs and 11 outputs, and σ_max against faer's SVD.
+    #[test]
+    fn blocked_evaluation_matches_dense_lu() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (n, nu, ny) = (20, 9, 11);
+        let mut r = |rows: usize, cols: usize| {
+            Mat::<f64>::from_fn(rows, cols, |_, _| rng.gen_range(-1.0..1.0))
+        };
+        let mut a = r(n, n);
+        for i in 0..n {
+            a[(i, i)] -= 4.0;
+        }
+        let sys =
+            StateSpace::new(a, r(n, nu), r(ny, n), r(ny, nu), TimeDomain::Continuous).unwrap();
+        let real = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+        for &w in &[0.0, 0.7, 3.0, 40.0] {
+            let z = Complex64::new(0.0, w);
+            let mut buffers = Buffers::default();
+            assert!(real.transfer_into(z, &mut buffers));
+            assert!(
+                real.blocked(&buffers.m),
+                "the blocked path is the one tested"
+            );
+            let m = &buffers.g;
+            let e = direct(&sys, z);
+            let scale = e.norm_max();
+            for j in 0..nu {
+                for i in 0..ny {
+                    assert!((m[i + j * ny] - e[(i, j)]).norm() <= 1e-12 * scale, "ω {w}");
+                }
+            }
+            let s = e.singular_values().unwrap()[0];
+            assert_relative_eq!(real.sigma_max(z).unwrap(), s, max_relative = 1e-12);
+        }
+    }
+
     #[test]
     fn hessenberg_matches_dense_lu() {
         let sys = StateSpace::new(
