@@ -475,7 +475,7 @@ pub(crate) fn eigenvalues(a: MatRef<'_, f64>, operation: &'static str) -> Result
             }
         }
     }
-    let ev = unscale(a.eigenvalues().map_err(|e| VerifyError::Numerical {
+    let ev = unscale(faer_eigenvalues(a).map_err(|e| VerifyError::Numerical {
         operation,
         reason: format!("{e:?}"),
     })?);
@@ -486,6 +486,46 @@ pub(crate) fn eigenvalues(a: MatRef<'_, f64>, operation: &'static str) -> Result
         });
     }
     Ok(ev)
+}
+
+/// faer's eigenvalues (Hessenberg reduction, multishift QR with aggressive early
+/// deflation), sequential, with the AED "nibble" threshold at 80 % instead of faer's 50 %:
+/// a sweep is skipped when the deflation window deflated that share. On Hamiltonians of
+/// order 320 and 632 (lightly damped loops) that was 6–9 % faster, on dense random
+/// matrices 2–6 %, measured on the machine of docs/benchmarks.md.
+fn faer_eigenvalues(
+    a: MatRef<'_, f64>,
+) -> std::result::Result<Vec<Complex64>, faer::linalg::evd::EvdError> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
+    let n = a.nrows();
+    let mut params: EvdParams = faer::Auto::<f64>::auto();
+    params.schur.nibble_threshold = 80;
+    let mut re = faer::diag::Diag::<f64>::zeros(n);
+    let mut im = faer::diag::Diag::<f64>::zeros(n);
+    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::No,
+        faer::Par::Seq,
+        params.into(),
+    ));
+    evd::evd_real(
+        a,
+        re.as_mut(),
+        im.as_mut(),
+        None,
+        None,
+        faer::Par::Seq,
+        MemStack::new(&mut mem),
+        params.into(),
+    )?;
+    Ok(re
+        .column_vector()
+        .iter()
+        .zip(im.column_vector().iter())
+        .map(|(&r, &i)| Complex64::new(r, i))
+        .collect())
 }
 
 /// Outside this range of the largest entry, [`eigenvalues`] rescales the matrix first.
