@@ -564,6 +564,9 @@ fn summary(r: &DesignReport) -> String {
         r.iterations.len(),
         r.lmi_solves
     ));
+    if let Some(line) = r.synthesis_paths_text() {
+        s.push_str(&format!("  {line}\n"));
+    }
     for q in &r.requirements_met {
         s.push_str(&format!(
             "  {:<16} target {:<10} slack {:<8} measured {:<12} certified {:<12} {}\n",

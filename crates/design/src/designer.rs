@@ -898,6 +898,8 @@ fn iteration_row(
         verification_seconds: 0.0,
         lmi_solves: 0,
         probes: Vec::new(),
+        synthesis_method: v.map(|v| v.design.method),
+        synthesis_method_note: v.and_then(|v| v.design.method_note.clone()),
     }
 }
 

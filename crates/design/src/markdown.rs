@@ -40,6 +40,58 @@ fn mat_text(m: &[Vec<f64>]) -> String {
 }
 
 impl DesignReport {
+    /// Which synthesis path designed which iterations ("Synthesis path: the LMI
+    /// (iterations 0–2), the Riccati path (iteration 3)."), with `auto`'s reasons; `None`
+    /// when no iteration produced a design.
+    pub fn synthesis_paths_text(&self) -> Option<String> {
+        let mut groups: Vec<(s2c_lmi::SynthesisMethod, Vec<u32>)> = Vec::new();
+        for it in &self.iterations {
+            let Some(m) = it.synthesis_method else {
+                continue;
+            };
+            match groups.iter_mut().find(|(g, _)| *g == m) {
+                Some((_, its)) => its.push(it.iteration),
+                None => groups.push((m, vec![it.iteration])),
+            }
+        }
+        if groups.is_empty() {
+            return None;
+        }
+        let parts: Vec<String> = groups
+            .iter()
+            .map(|(m, its)| {
+                let name = match m {
+                    s2c_lmi::SynthesisMethod::Riccati => "the Riccati path",
+                    s2c_lmi::SynthesisMethod::Lmi => "the LMI",
+                    s2c_lmi::SynthesisMethod::Auto => "auto",
+                };
+                let list = its
+                    .iter()
+                    .map(u32::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let word = if its.len() == 1 {
+                    "iteration"
+                } else {
+                    "iterations"
+                };
+                format!("{name} ({word} {list})")
+            })
+            .collect();
+        let mut notes: Vec<&str> = self
+            .iterations
+            .iter()
+            .filter_map(|it| it.synthesis_method_note.as_deref())
+            .collect();
+        notes.dedup();
+        let why = if notes.is_empty() {
+            String::new()
+        } else {
+            format!(" Why: {}.", notes.join("; "))
+        };
+        Some(format!("Synthesis path: {}.{why}", parts.join(", ")))
+    }
+
     /// The report as Markdown: inputs, the iteration table, the outcome, the gain and its
     /// certificate.
     pub fn to_markdown(&self) -> String {
@@ -158,6 +210,9 @@ impl DesignReport {
                     changes
                 },
             );
+        }
+        if let Some(line) = self.synthesis_paths_text() {
+            let _ = writeln!(s, "\n{line}");
         }
         let _ = writeln!(s, "\n## Outcome: {}\n", self.outcome.as_str());
         let _ = writeln!(s, "{}\n", self.outcome_reason);

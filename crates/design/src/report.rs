@@ -199,6 +199,14 @@ pub struct IterationRecord {
     /// advisor's; empty for the rule-based and LLM advisors).
     #[serde(default)]
     pub probes: Vec<Probe>,
+    /// The synthesis path that produced this iteration's design, `lmi` or `riccati`
+    /// (`SynthesisSettings::method`, issue 17); `None` when no design came out.
+    #[serde(default)]
+    pub synthesis_method: Option<s2c_lmi::SynthesisMethod>,
+    /// Why `auto` took the LMI (the Riccati path's reason for not applying), or a note on
+    /// a conservative Riccati point.
+    #[serde(default)]
+    pub synthesis_method_note: Option<String>,
 }
 
 /// The delivered gain.

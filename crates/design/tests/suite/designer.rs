@@ -293,3 +293,46 @@ fn builder_setters_are_independent() {
     assert!(r.iterations.len() <= 2);
     assert_eq!(r.verification.unwrap().monte_carlo.trials, 7);
 }
+
+/// The report says which synthesis path designed each iteration (issue 17): the LMI under
+/// `auto` with the paper's X ⪰ 0.1 I on NN1, with the Riccati path's reason for not
+/// applying; the Riccati path where it is asked for (AC15: D12ᵀD12 ≻ 0, no gain bound).
+#[test]
+fn the_report_names_the_synthesis_path() {
+    let run = |name: &str, method: s2c_lmi::SynthesisMethod| {
+        Designer::builder()
+            .compleib(name)
+            .requirements_text("H-infinity norm below 40, decay rate at least 0.1")
+            .max_iterations(2)
+            .synthesis(s2c_lmi::SynthesisSettings {
+                method,
+                ..Default::default()
+            })
+            .build()
+            .unwrap()
+            .run()
+            .unwrap()
+    };
+    let auto = run("NN1", s2c_lmi::SynthesisMethod::Auto);
+    let designed: Vec<_> = auto
+        .iterations
+        .iter()
+        .filter(|it| it.gamma.is_some())
+        .collect();
+    assert!(!designed.is_empty());
+    for it in &designed {
+        assert_eq!(it.synthesis_method, Some(s2c_lmi::SynthesisMethod::Lmi));
+    }
+    let line = auto.synthesis_paths_text().unwrap();
+    assert!(
+        line.starts_with("Synthesis path: the LMI (iteration"),
+        "{line}"
+    );
+    assert!(auto.to_markdown().contains(&line));
+    let forced = run("AC15", s2c_lmi::SynthesisMethod::Riccati);
+    let line = forced.synthesis_paths_text().unwrap();
+    assert!(line.contains("the Riccati path (iteration"), "{line}");
+    for it in forced.iterations.iter().filter(|it| it.gamma.is_some()) {
+        assert_eq!(it.synthesis_method, Some(s2c_lmi::SynthesisMethod::Riccati));
+    }
+}
