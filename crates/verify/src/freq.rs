@@ -201,7 +201,7 @@ impl HessenbergRealisation {
             }
         }
         if self.blocked(m) {
-            *g = self.finish_blocked(m, std::mem::take(x));
+            self.finish_blocked(m, x, g);
             return true;
         }
         for j in 0..nu {
@@ -250,22 +250,21 @@ impl HessenbergRealisation {
 
     /// The back substitution `U X = X` and `G = C̃ X + D` by faer's triangular solve and
     /// two real products (C̃ is real, so `C̃ (X_re + j X_im)` needs no complex product).
-    fn finish_blocked(&self, m: &[Complex64], mut x: Vec<Complex64>) -> Vec<Complex64> {
+    fn finish_blocked(&self, m: &[Complex64], x: &mut [Complex64], g: &mut Vec<Complex64>) {
         let (n, nu, ny) = (self.n, self.nu, self.ny);
         let u = MatRef::from_row_major_slice(m, n, n);
-        let xm = faer::MatMut::from_column_major_slice_mut(&mut x, n, nu);
+        let xm = faer::MatMut::from_column_major_slice_mut(x, n, nu);
         faer::linalg::triangular_solve::solve_upper_triangular_in_place(u, xm, faer::Par::Seq);
         let re = Mat::<f64>::from_fn(n, nu, |i, j| x[i + j * n].re);
         let im = Mat::<f64>::from_fn(n, nu, |i, j| x[i + j * n].im);
         let g_re = &self.c * &re + &self.d;
         let g_im = &self.c * &im;
-        let mut g = Vec::with_capacity(ny * nu);
+        g.clear();
         for j in 0..nu {
             for i in 0..ny {
                 g.push(Complex64::new(g_re[(i, j)], g_im[(i, j)]));
             }
         }
-        g
     }
 
     /// The eigenvalues of A from H by the Francis iteration of `crate::schur` (no second
@@ -276,7 +275,8 @@ impl HessenbergRealisation {
     pub(crate) fn eigenvalues(&self) -> Option<Vec<Complex64>> {
         let n = self.n;
         let big = self.h.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let safe = big == 0.0 || (2f64.powi(-500)..=2f64.powi(500)).contains(&big);
+        let safe =
+            big == 0.0 || (crate::hinf::EIG_SAFE_MIN..=crate::hinf::EIG_SAFE_MAX).contains(&big);
         if n > crate::hinf::SMALL_EIG_MAX || !safe || !big.is_finite() {
             return None;
         }

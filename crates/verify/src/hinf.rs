@@ -529,8 +529,8 @@ fn faer_eigenvalues(
 }
 
 /// Outside this range of the largest entry, [`eigenvalues`] rescales the matrix first.
-const EIG_SAFE_MIN: f64 = 3.054936363499605e-151; // 2^-500
-const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
+pub(crate) const EIG_SAFE_MIN: f64 = 3.054936363499605e-151; // 2^-500
+pub(crate) const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 
 /// Above this order [`eigenvalues`] hands the matrix to faer's multishift QR; at or below
 /// it the unblocked Francis iteration of [`eigenvalues_only`] is used, whose fixed costs
