@@ -372,7 +372,10 @@ pub fn run(a: SynthArgs) -> Result<(), CliError> {
             strictly_proper: a.strictly_proper,
             ..Default::default()
         };
-        o.solver = opts.settings.solver.clone();
+        // The output-feedback tolerances stay its own; the factorisation and threads are
+        // the user's.
+        o.solver.kkt_solver = opts.settings.solver.kkt_solver;
+        o.solver.threads = opts.settings.solver.threads;
         o.validate()?;
         let emit = match (&a.emit, &a.out) {
             (Some(lang), Some(dir)) => Some(crate::controller::Emit {

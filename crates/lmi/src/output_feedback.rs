@@ -131,7 +131,8 @@ pub struct OutputFeedbackOptions {
     /// is approached only as X, Y → ∞ (AC4, NN3) the solver stalls early; in the new
     /// coordinates it goes on.
     pub recentrings: u32,
-    /// Conic solver settings.
+    /// Conic solver settings (default: [`SolverSettings::default`] with the three
+    /// tolerances at 1e-9).
     pub solver: SolverSettings,
 }
 
@@ -146,7 +147,15 @@ impl Default for OutputFeedbackOptions {
             level_slack: 2e-4,
             size_factor: 10.0,
             recentrings: 3,
-            solver: SolverSettings::default(),
+            // Tighter than the state-feedback default: the output-feedback infimum is often
+            // approached only as X, Y grow (AC4, NN3), and at a relative gap of 1e-8 clarabel
+            // stops early (AC4: γ* 0.557681 at 1e-8, 0.557334 at 1e-9; hinfsyn 0.557291).
+            solver: SolverSettings {
+                tol_gap_abs: 1e-9,
+                tol_gap_rel: 1e-9,
+                tol_feas: 1e-9,
+                ..SolverSettings::default()
+            },
         }
     }
 }
@@ -787,10 +796,14 @@ pub fn hinf_output_feedback(
         ..AnalysisOptions::default()
     };
     let mut best: Option<(f64, Point, Built)> = None;
+    let mut retry = HintedRetry {
+        left: 1,
+        best: f64::INFINITY,
+    };
     // The least-γ point itself is a candidate: where no central point certifies better
     // (HF2D13), it is the design.
     if let Some(mut built) = reconstruct(&dat, &first, plant.time())? {
-        let level = closed_loop_level(plant, &mut built, gamma_star, &analysis)?;
+        let level = closed_loop_level(plant, &mut built, gamma_star, &analysis, &mut retry)?;
         if level.is_finite() {
             best = Some((level, first.clone(), built));
         }
@@ -827,7 +840,7 @@ pub fn hinf_output_feedback(
                 let Some(mut built) = reconstruct(&dat, &p, plant.time())? else {
                     continue;
                 };
-                let level = closed_loop_level(plant, &mut built, gamma_t, &analysis)?;
+                let level = closed_loop_level(plant, &mut built, gamma_t, &analysis, &mut retry)?;
                 done = level <= gamma_t * (1.0 + 1e-6);
                 if best.as_ref().is_none_or(|(l, ..)| level < *l) {
                     best = Some((level, p, built));
@@ -911,6 +924,17 @@ fn recentre(
     Ok((dat, first))
 }
 
+/// The relative distance of a loop's certified level above its recomputed norm beyond
+/// which the analysis is tried once more, centred on the norm.
+const HINTED_RETRY: f64 = 1e-4;
+
+/// What is left of the hinted second analysis ([`closed_loop_level`]): tries, and the
+/// best level certified so far.
+struct HintedRetry {
+    left: u32,
+    best: f64,
+}
+
 /// β of the compact central point.
 const COMPACT_BETA: f64 = 1.1;
 
@@ -931,6 +955,7 @@ fn closed_loop_level(
     built: &mut Built,
     gamma_t: f64,
     analysis: &AnalysisOptions,
+    retry: &mut HintedRetry,
 ) -> Result<f64> {
     let k = if plant.d22().norm_max() > 0.0 {
         undo_d22(&built.controller, plant.d22())?
@@ -955,14 +980,40 @@ fn closed_loop_level(
             return Ok(level);
         }
     }
-    let cert = hinf_certificate_with(&cl, None, Some(&built.lyapunov), hi, analysis)?;
+    let mut cert = hinf_certificate_with(&cl, None, Some(&built.lyapunov), hi, analysis)?;
+    // Centred on the loop's recomputed norm, the analysis SDPs can land much closer to it
+    // on an ill-conditioned loop (AC4: 0.55918 → 0.55758 at a norm of 0.55753), and
+    // sometimes farther, so the hinted search is a second try, kept only when lower. It
+    // costs as much as the first (seconds on HF2D14, where it never helped), hence the
+    // budget: once per synthesis, on a loose loop whose norm beats the best level so far.
+    if retry.left > 0 {
+        let h = s2c_verify::hinf_norm(&cl, &Default::default())
+            .ok()
+            .map(|h| h.value)
+            .filter(|h| h.is_finite() && *h < retry.best);
+        if let Some(h) = h {
+            if cert.gamma_a.is_none_or(|g| g > h * (1.0 + HINTED_RETRY)) {
+                retry.left -= 1;
+                let hinted =
+                    hinf_certificate_with(&cl, Some(h), Some(&built.lyapunov), hi, analysis)?;
+                if hinted
+                    .gamma_a
+                    .is_some_and(|g| cert.gamma_a.is_none_or(|c| g < c))
+                {
+                    cert = hinted;
+                }
+            }
+        }
+    }
     let n = cl.nx();
     if let Some(level) = cert.gamma_a {
         if own.is_none_or(|o| level < o) && cert.x.len() == n {
             built.lyapunov = Mat::from_fn(n, n, |i, j| cert.x[i][j]);
         }
     }
-    Ok(cert.gamma_a.unwrap_or(f64::INFINITY))
+    let level = cert.gamma_a.unwrap_or(f64::INFINITY);
+    retry.best = retry.best.min(level);
+    Ok(level)
 }
 
 /// `T` with `Tᵀ X T = T⁻¹ Y T⁻ᵀ = Σ` diagonal (`Y = L Lᵀ`, `Lᵀ X L = U Σ² Uᵀ`,

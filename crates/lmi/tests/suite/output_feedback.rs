@@ -12,10 +12,9 @@
 //! - where the peer's reconstruction reached its own γ (`consistent`), s2c's certified
 //!   γ_a ≤ γ_peer (1 + 1e-3);
 //! - where it did not, s2c certifies a controller (all 18 problems are certified);
-//! - where hinfsyn returned a controller (AC4 only among the bundled problems), γ_a is
-//!   compared with its γ: the issue asks ≤ γ (1 + 1e-3); s2c reaches 0.557937 against
-//!   0.557291 (1.16e-3; its recomputed ‖T_zw‖∞ is 0.557788, within 1e-3, so the gap is the
-//!   certificate's), so the test holds it at 2e-3 and says so.
+//! - where hinfsyn returned a controller (AC4 only among the bundled problems), γ_a ≤ its
+//!   γ (1 + 1e-3): s2c certifies 0.557583 (‖T_zw‖∞ 0.557529) against hinfsyn's 0.557291,
+//!   5.2e-4 above.
 
 use faer::{mat, Mat};
 use s2c_lmi::{
@@ -77,8 +76,8 @@ fn bundled_problems_against_hinfsyn_and_an_lmi_peer() {
         }
         if row["hinfsyn"]["status"].as_str() == Some("ok") {
             let g = row["hinfsyn"]["gamma"].as_f64().unwrap();
-            if ga > g * (1.0 + 2e-3) {
-                failures.push(format!("{name}: γ_a {ga} above hinfsyn's {g} (1 + 2e-3)"));
+            if ga > g * (1.0 + 1e-3) {
+                failures.push(format!("{name}: γ_a {ga} above hinfsyn's {g} (1 + 1e-3)"));
             }
         }
     }
