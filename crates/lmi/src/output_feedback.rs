@@ -131,8 +131,14 @@ pub struct OutputFeedbackOptions {
     /// is approached only as X, Y → ∞ (AC4, NN3) the solver stalls early; in the new
     /// coordinates it goes on.
     pub recentrings: u32,
-    /// Conic solver settings (default: [`SolverSettings::default`] with the three
-    /// tolerances at 1e-9).
+    /// clarabel's three tolerances in the least-γ solves, when tighter than `solver`'s
+    /// (default 1e-9). The infimum is often approached only as X and Y grow (AC4, NN3),
+    /// and at a relative gap of 1e-8 clarabel stops early (AC4: γ* 0.557681 at 1e-8,
+    /// 0.557334 at 1e-9, hinfsyn 0.557291). The central solves and the closed-loop
+    /// analysis keep `solver`'s, which costs half the time.
+    #[serde(with = "s2c_json::float")]
+    pub least_gamma_tol: f64,
+    /// Conic solver settings.
     pub solver: SolverSettings,
 }
 
@@ -147,15 +153,8 @@ impl Default for OutputFeedbackOptions {
             level_slack: 2e-4,
             size_factor: 10.0,
             recentrings: 3,
-            // Tighter than the state-feedback default: the output-feedback infimum is often
-            // approached only as X, Y grow (AC4, NN3), and at a relative gap of 1e-8 clarabel
-            // stops early (AC4: γ* 0.557681 at 1e-8, 0.557334 at 1e-9; hinfsyn 0.557291).
-            solver: SolverSettings {
-                tol_gap_abs: 1e-9,
-                tol_gap_rel: 1e-9,
-                tol_feas: 1e-9,
-                ..SolverSettings::default()
-            },
+            least_gamma_tol: 1e-9,
+            solver: SolverSettings::default(),
         }
     }
 }
@@ -189,6 +188,7 @@ impl OutputFeedbackOptions {
             ("strict_margin", self.strict_margin, 0.0, 1e-2),
             ("level_slack", self.level_slack, 1e-9, 1.0),
             ("size_factor", self.size_factor, 1.0, 1e6),
+            ("least_gamma_tol", self.least_gamma_tol, 1e-12, 1e-4),
         ] {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
                 return bad(
@@ -596,7 +596,17 @@ fn solve(
     central: Option<&Central>,
 ) -> Result<std::result::Result<Point, SolveInfo>> {
     let posed = pose(dat, opts, central)?;
-    let sol = posed.problem.solve(&opts.solver)?;
+    let sol = if central.is_none() {
+        let t = opts.least_gamma_tol;
+        posed.problem.solve(&SolverSettings {
+            tol_gap_abs: opts.solver.tol_gap_abs.min(t),
+            tol_gap_rel: opts.solver.tol_gap_rel.min(t),
+            tol_feas: opts.solver.tol_feas.min(t),
+            ..opts.solver.clone()
+        })?
+    } else {
+        posed.problem.solve(&opts.solver)?
+    };
     if !sol.info.status.has_solution() {
         return Ok(Err(sol.info));
     }
