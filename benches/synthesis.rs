@@ -10,8 +10,8 @@
 //! discrete (T = 0.1 s, A scaled to spectral radius 1.2) with nx = 4, 8, 16.
 //! `output_feedback`: full-order dynamic output-feedback synthesis (docs/method.md §5c:
 //! both scalings, re-centring, the central solve and its closed-loop check, as
-//! `hinf_output_feedback` runs them) on NN1, AC15 and the random plants (ny = 1) with
-//! nx = 4, 8, 16.
+//! `hinf_output_feedback` runs them) on NN1, AC15 and the random plants with as many
+//! sensors as actuators (ny = nu, D21 = 0), nx = 4, 8, 16.
 //!
 //! The groups above force the LMI path (`SynthesisMethod::Lmi`), which is what they have
 //! always measured. `riccati`: the Riccati path (docs/method.md §2a, forced) on the random
@@ -124,6 +124,12 @@ fn random_plant(nx: usize, seed: u64) -> Plant {
 }
 
 fn random_plant_in(nx: usize, seed: u64, time: TimeDomain) -> Plant {
+    random_plant_with(nx, seed, time, 1)
+}
+
+/// The random plant with `ny` measured outputs (y = C x, D21 = 0; the state-feedback
+/// groups ignore y, so their plants do not depend on it beyond the draw of C).
+fn random_plant_with(nx: usize, seed: u64, time: TimeDomain, ny: usize) -> Plant {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (nu, nw) = ((nx / 4).max(2), 2);
     let mut r =
@@ -131,7 +137,7 @@ fn random_plant_in(nx: usize, seed: u64, time: TimeDomain) -> Plant {
     let a = r(nx, nx);
     let b = r(nx, nu);
     let b1 = r(nx, nw);
-    let c = r(1, nx);
+    let c = r(ny, nx);
     let nz = nx + nu;
     let c1 = Mat::from_fn(nz, nx, |i, j| if i == j { 1.0 } else { 0.0 });
     let d12 = Mat::from_fn(nz, nu, |i, j| if i == nx + j { 1.0 } else { 0.0 });
@@ -145,8 +151,8 @@ fn random_plant_in(nx: usize, seed: u64, time: TimeDomain) -> Plant {
             c,
             d11: Mat::zeros(nz, nw),
             d12,
-            d21: Mat::zeros(1, nw),
-            d22: Mat::zeros(1, nu),
+            d21: Mat::zeros(ny, nw),
+            d22: Mat::zeros(ny, nu),
         },
         time,
     )
@@ -220,8 +226,14 @@ fn bench_output_feedback(c: &mut Criterion) {
         .iter()
         .map(|n| (n.to_string(), compleib::plant(n).unwrap()))
         .collect();
+    // As many sensors as actuators (ny = nu = max(2, nx/4)): with one sensor, random16
+    // drives γ past 1.2e4 and clarabel ends in NumericalError (docs/benchmarks.md).
     for nx in [4, 8, 16] {
-        plants.push((format!("random{nx}"), random_plant(nx, 7)));
+        let ny = (nx / 4).max(2);
+        plants.push((
+            format!("random{nx}"),
+            random_plant_with(nx, 7, TimeDomain::Continuous, ny),
+        ));
     }
     for (name, plant) in &plants {
         g.bench_with_input(BenchmarkId::from_parameter(name), plant, |bch, p| {

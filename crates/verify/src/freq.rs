@@ -395,6 +395,25 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation.
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
         0.5 * (a + d) + (0.5 * (a - d)).hypot(b.norm())
+    } else if m <= JACOBI_MAX {
+        // A small Gram matrix on the stack, its largest eigenvalue by cyclic Jacobi: no
+        // allocation and no tridiagonal reduction, which were half the time of a norm
+        // with three to five outputs and inputs.
+        let inv = 1.0 / scale;
+        let at = |i: usize, j: usize| g[i + j * ny] * inv;
+        let mut k = [Complex64::new(0.0, 0.0); JACOBI_MAX * JACOBI_MAX];
+        for q in 0..m {
+            for p in 0..=q {
+                let v: Complex64 = if nu <= ny {
+                    (0..ny).map(|r| at(r, p).conj() * at(r, q)).sum()
+                } else {
+                    (0..nu).map(|r| at(p, r) * at(q, r).conj()).sum()
+                };
+                k[p + q * m] = v;
+                k[q + p * m] = v.conj();
+            }
+        }
+        hermitian_lambda_max(&mut k[..m * m], m)
     } else {
         // The Gram matrix by one (blocked) product of the scaled G.
         let inv = 1.0 / scale;
@@ -413,6 +432,70 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         eig.last().copied().unwrap_or(0.0)
     };
     Ok(scale * lambda.max(0.0).sqrt())
+}
+
+/// Up to this order the Gram matrix of [`sigma_max_of`] is diagonalised by cyclic Jacobi.
+const JACOBI_MAX: usize = 8;
+
+/// The largest eigenvalue of the Hermitian `m × m` column-major matrix `a` (overwritten),
+/// by cyclic Jacobi rotations (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.5;
+/// the complex rotation first turns `a_pq` real by a phase on column q). Each rotation
+/// is orthogonal, so the eigenvalues keep an absolute error of a few ε‖A‖.
+fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
+    let idx = |i: usize, j: usize| i + j * m;
+    let total: f64 = a.iter().map(|x| x.norm_sqr()).sum();
+    for _ in 0..30 {
+        let off: f64 = (0..m)
+            .flat_map(|j| (0..m).filter(move |&i| i != j).map(move |i| (i, j)))
+            .map(|(i, j)| a[idx(i, j)].norm_sqr())
+            .sum();
+        if off <= (f64::EPSILON * f64::EPSILON) * total {
+            break;
+        }
+        for p in 0..m {
+            for q in p + 1..m {
+                let apq = a[idx(p, q)];
+                // The scaled Gram matrix has entries of order one: no hypot needed.
+                let r2 = apq.norm_sqr();
+                let (app, aqq) = (a[idx(p, p)].re, a[idx(q, q)].re);
+                // Below rounding against both diagonal entries: the rotation would not
+                // change them (the threshold of the cyclic method, GVL §8.5.3).
+                if r2 <= (0.25 * f64::EPSILON * f64::EPSILON) * (app * aqq).abs() || r2 == 0.0 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                // e^{-iφ} with a_pq = r e^{iφ}.
+                let ph = apq.conj() / r;
+                let tau = (aqq - app) / (2.0 * r);
+                let t = if tau >= 0.0 {
+                    1.0 / (tau + (1.0 + tau * tau).sqrt())
+                } else {
+                    -1.0 / (-tau + (1.0 + tau * tau).sqrt())
+                };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = t * c;
+                for k in 0..m {
+                    if k == p || k == q {
+                        continue;
+                    }
+                    let (akp, akq) = (a[idx(k, p)], a[idx(k, q)]);
+                    let new_p = akp * c - ph * akq * s;
+                    let new_q = akp * s + ph * akq * c;
+                    a[idx(k, p)] = new_p;
+                    a[idx(p, k)] = new_p.conj();
+                    a[idx(k, q)] = new_q;
+                    a[idx(q, k)] = new_q.conj();
+                }
+                a[idx(p, p)] = Complex64::new(app - t * r, 0.0);
+                a[idx(q, q)] = Complex64::new(aqq + t * r, 0.0);
+                a[idx(p, q)] = Complex64::new(0.0, 0.0);
+                a[idx(q, p)] = Complex64::new(0.0, 0.0);
+            }
+        }
+    }
+    (0..m)
+        .map(|i| a[idx(i, i)].re)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Below this many inputs (or states), [`HessenbergRealisation::transfer`] stays with its
@@ -513,6 +596,49 @@ mod tests {
             Complex64::new(sys.d()[(i, j)], 0.0)
         });
         &c * &x + &d
+    }
+
+    /// σ_max by the Jacobi path (Gram order 3 … 8) against faer's SVD of the same complex
+    /// matrix, on seeded random shapes, some with a dominant entry and some nearly rank
+    /// one (a second algorithm; relative tolerance 1e-13).
+    #[test]
+    fn jacobi_sigma_max_matches_faer_svd() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let shapes = [
+            (3, 3),
+            (3, 5),
+            (5, 3),
+            (4, 7),
+            (6, 6),
+            (8, 8),
+            (8, 12),
+            (11, 8),
+        ];
+        for (trial, &(ny, nu)) in shapes.iter().cycle().take(48).enumerate() {
+            let mut g: Vec<Complex64> = (0..ny * nu)
+                .map(|_| Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
+                .collect();
+            match trial % 3 {
+                1 => g[0] *= 1e6,
+                2 => {
+                    // u vᴴ plus a 1e-9 perturbation: nearly rank one.
+                    let u: Vec<Complex64> = (0..ny).map(|i| g[i]).collect();
+                    let v: Vec<Complex64> = (0..nu).map(|j| g[j * ny]).collect();
+                    for j in 0..nu {
+                        for i in 0..ny {
+                            g[i + j * ny] = u[i] * v[j].conj() + g[i + j * ny] * 1e-9;
+                        }
+                    }
+                }
+                _ => {}
+            }
+            let ours = sigma_max_of(&g, ny, nu).unwrap();
+            let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
+            let svd = m.singular_values().unwrap();
+            let reference = svd.iter().copied().fold(0.0, f64::max);
+            assert_relative_eq!(ours, reference, max_relative = 1e-13);
+        }
     }
 
     /// The blocked path (nu ≥ 8: faer's triangular solve and the real products with C̃)
