@@ -11,7 +11,8 @@
 //! `output_feedback`: full-order dynamic output-feedback synthesis (docs/method.md §5c:
 //! both scalings, re-centring, the central solve and its closed-loop check, as
 //! `hinf_output_feedback` runs them) on NN1, AC15 and the random plants with as many
-//! sensors as actuators (ny = nu, D21 = 0), nx = 4, 8, 16.
+//! sensors as actuators (ny = nu, D21 = 0), nx = 4, 8 and, with `S2C_BENCH_OF16=1`
+//! (about 45 minutes), 16.
 //!
 //! The groups above force the LMI path (`SynthesisMethod::Lmi`), which is what they have
 //! always measured. `riccati`: the Riccati path (docs/method.md §2a, forced) on the random
@@ -228,7 +229,13 @@ fn bench_output_feedback(c: &mut Criterion) {
         .collect();
     // As many sensors as actuators (ny = nu = max(2, nx/4)): with one sensor, random16
     // drives γ past 1.2e4 and clarabel ends in NumericalError (docs/benchmarks.md).
-    for nx in [4, 8, 16] {
+    // random16 takes about 250 s per design, so it joins only when asked for.
+    let sizes: &[usize] = if std::env::var_os("S2C_BENCH_OF16").is_some() {
+        &[4, 8, 16]
+    } else {
+        &[4, 8]
+    };
+    for &nx in sizes {
         let ny = (nx / 4).max(2);
         plants.push((
             format!("random{nx}"),

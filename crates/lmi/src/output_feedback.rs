@@ -62,6 +62,13 @@
 //! least-γ point itself is a candidate; the slack grows (1e-3, 1e-2, 0.1, 1) until a
 //! candidate certifies within its level, and the best-certified one is delivered, with
 //! the Lyapunov matrix that proves its level. `cond(I − X Y)` and β are reported.
+//! The least-γ solves run at clarabel tolerances of
+//! [`OutputFeedbackOptions::least_gamma_tol`] (1e-9), tighter than the rest, because
+//! where the infimum is approached only as X and Y grow the default relative gap ends the
+//! solve early (AC4: γ* 0.557681 at 1e-8, 0.557334 at 1e-9). A candidate's level is the
+//! Cholesky bisection of the synthesis's closed-loop Lyapunov matrix, else the analysis
+//! SDPs of its loop; once per synthesis, where those land more than 1e-4 above the loop's
+//! recomputed ‖T_zw‖∞, they are run again centred on that norm and kept if lower.
 //! Whatever the point, the design is *certified* only by the closed loop it builds
 //! ([`check_output_feedback`]): the analysis bounded-real lemma of that loop of order
 //! 2 n_x, re-checked by Cholesky, and its stability.
@@ -135,7 +142,8 @@ pub struct OutputFeedbackOptions {
     /// (default 1e-9). The infimum is often approached only as X and Y grow (AC4, NN3),
     /// and at a relative gap of 1e-8 clarabel stops early (AC4: γ* 0.557681 at 1e-8,
     /// 0.557334 at 1e-9, hinfsyn 0.557291). The central solves and the closed-loop
-    /// analysis keep `solver`'s, which costs half the time.
+    /// analysis keep `solver`'s, which costs half the time. It only ever tightens: each
+    /// tolerance is the smaller of this and `solver`'s.
     #[serde(with = "s2c_json::float")]
     pub least_gamma_tol: f64,
     /// Conic solver settings.
@@ -987,6 +995,7 @@ fn closed_loop_level(
     let own = certified_level_at(&cl, &built.lyapunov, hi);
     if let Some(level) = own {
         if level <= gamma_t * (1.0 + 1e-6) {
+            retry.best = retry.best.min(level);
             return Ok(level);
         }
     }
@@ -1004,13 +1013,16 @@ fn closed_loop_level(
         if let Some(h) = h {
             if cert.gamma_a.is_none_or(|g| g > h * (1.0 + HINTED_RETRY)) {
                 retry.left -= 1;
+                // An optional second try: its failure keeps the first certificate.
                 let hinted =
-                    hinf_certificate_with(&cl, Some(h), Some(&built.lyapunov), hi, analysis)?;
-                if hinted
-                    .gamma_a
-                    .is_some_and(|g| cert.gamma_a.is_none_or(|c| g < c))
-                {
-                    cert = hinted;
+                    hinf_certificate_with(&cl, Some(h), Some(&built.lyapunov), hi, analysis);
+                if let Ok(hinted) = hinted {
+                    if hinted
+                        .gamma_a
+                        .is_some_and(|g| cert.gamma_a.is_none_or(|c| g < c))
+                    {
+                        cert = hinted;
+                    }
                 }
             }
         }
@@ -1086,8 +1098,9 @@ pub fn check_output_feedback(
             .gamma
             .max(hinf_hint.filter(|h| h.is_finite()).unwrap_or(0.0));
     let mut hinf = hinf_certificate_with(&cl, hinf_hint, Some(&design.lyapunov), hi, opts)?;
-    // The search without the hint is the one the synthesis ran (its ladder has no
-    // independent norm); where the hinted search lands higher, that one is re-run.
+    // The synthesis ran the search without the hint (and, once, with it), and the design
+    // carries the Lyapunov matrix that proved its level, a candidate of both searches;
+    // where the hinted search lands higher, the plain one is run too.
     let loose = hinf.gamma_a.is_none_or(|g| g > design.gamma * (1.0 + 1e-6));
     if loose && hinf_hint.is_some() {
         let plain = hinf_certificate_with(&cl, None, Some(&design.lyapunov), hi, opts)?;

@@ -11,8 +11,10 @@
 //! reflections (B̃ = QᵀB, C̃ = CQ), so that each frequency costs one Hessenberg solve,
 //! `O(n² · nu)` operations (Gaussian elimination with partial pivoting only ever swaps
 //! adjacent rows of a Hessenberg matrix), instead of an `O(n³)` LU factorisation.
-//! σ_max is the 2-norm of the vector when G has one row or one column, and the largest
-//! singular value from faer's SVD otherwise.
+//! σ_max is the 2-norm of the vector when G has one row or one column; otherwise the
+//! square root of the largest eigenvalue of the smaller Gram matrix (GᴴG or GGᴴ, of G
+//! scaled by its largest entry): in closed form for order 2, by cyclic Jacobi on the stack
+//! for orders 3 to 8, by faer's Hermitian eigensolver above.
 //!
 //! A point that is exactly a pole (the shifted Hessenberg matrix has a zero pivot) gives
 //! σ_max = +∞, the limit of |G| there. The reflectors are scaled by the largest entry of
@@ -399,8 +401,8 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         // A small Gram matrix on the stack, its largest eigenvalue by cyclic Jacobi: no
         // allocation and no tridiagonal reduction, which were half the time of a norm
         // with three to five outputs and inputs.
-        let inv = 1.0 / scale;
-        let at = |i: usize, j: usize| g[i + j * ny] * inv;
+        // Divided, not multiplied by 1/scale: a subnormal scale has an infinite inverse.
+        let at = |i: usize, j: usize| g[i + j * ny] / scale;
         let mut k = [Complex64::new(0.0, 0.0); JACOBI_MAX * JACOBI_MAX];
         for q in 0..m {
             for p in 0..=q {
@@ -416,8 +418,7 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         hermitian_lambda_max(&mut k[..m * m], m)
     } else {
         // The Gram matrix by one (blocked) product of the scaled G.
-        let inv = 1.0 / scale;
-        let gs = Mat::<faer::c64>::from_fn(ny, nu, |i, j| gs[(i, j)] * inv);
+        let gs = Mat::<faer::c64>::from_fn(ny, nu, |i, j| gs[(i, j)] / scale);
         let k = if nu <= ny {
             gs.adjoint() * &gs
         } else {
@@ -431,6 +432,12 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
                 })?;
         eig.last().copied().unwrap_or(0.0)
     };
+    if lambda.is_nan() {
+        return Err(VerifyError::Numerical {
+            operation: "largest eigenvalue of the Gram matrix of G",
+            reason: "the eigenvalue is NaN".into(),
+        });
+    }
     Ok(scale * lambda.max(0.0).sqrt())
 }
 
@@ -440,7 +447,8 @@ const JACOBI_MAX: usize = 8;
 /// The largest eigenvalue of the Hermitian `m × m` column-major matrix `a` (overwritten),
 /// by cyclic Jacobi rotations (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.5;
 /// the complex rotation first turns `a_pq` real by a phase on column q). Each rotation
-/// is orthogonal, so the eigenvalues keep an absolute error of a few ε‖A‖.
+/// is unitary, so the eigenvalues keep an absolute error of a few ε‖A‖. NaN in, NaN out.
+/// The sweeps end when the off-diagonal part is below ε‖A‖_F or a sweep rotates nothing.
 fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     let idx = |i: usize, j: usize| i + j * m;
     let total: f64 = a.iter().map(|x| x.norm_sqr()).sum();
@@ -452,10 +460,13 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
         if off <= (f64::EPSILON * f64::EPSILON) * total {
             break;
         }
+        let mut rotated = false;
         for p in 0..m {
             for q in p + 1..m {
                 let apq = a[idx(p, q)];
-                // The scaled Gram matrix has entries of order one: no hypot needed.
+                // The Gram matrix of G scaled by its largest entry has its largest entry of
+                // order one, and |a_pq|² ≤ a_pp a_qq: no hypot needed (an off-diagonal
+                // entry so small that its square is subnormal is skipped below anyway).
                 let r2 = apq.norm_sqr();
                 let (app, aqq) = (a[idx(p, p)].re, a[idx(q, q)].re);
                 // Below rounding against both diagonal entries: the rotation would not
@@ -464,6 +475,7 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
                     continue;
                 }
                 let r = r2.sqrt();
+                rotated = true;
                 // e^{-iφ} with a_pq = r e^{iφ}.
                 let ph = apq.conj() / r;
                 let tau = (aqq - app) / (2.0 * r);
@@ -492,6 +504,12 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
                 a[idx(q, p)] = Complex64::new(0.0, 0.0);
             }
         }
+        if !rotated {
+            break;
+        }
+    }
+    if total.is_nan() {
+        return f64::NAN;
     }
     (0..m)
         .map(|i| a[idx(i, i)].re)
@@ -610,12 +628,14 @@ mod tests {
             (3, 5),
             (5, 3),
             (4, 7),
+            (5, 9),
             (6, 6),
+            (7, 7),
             (8, 8),
             (8, 12),
             (11, 8),
         ];
-        for (trial, &(ny, nu)) in shapes.iter().cycle().take(48).enumerate() {
+        for (trial, &(ny, nu)) in shapes.iter().cycle().take(60).enumerate() {
             let mut g: Vec<Complex64> = (0..ny * nu)
                 .map(|_| Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
                 .collect();
@@ -639,6 +659,23 @@ mod tests {
             let reference = svd.iter().copied().fold(0.0, f64::max);
             assert_relative_eq!(ours, reference, max_relative = 1e-13);
         }
+    }
+
+    /// A G whose largest entry is subnormal (its inverse overflows): σ_max is that of the
+    /// unscaled matrix times the factor, to the precision subnormals keep, never 0 or NaN;
+    /// a NaN entry is an error.
+    #[test]
+    fn sigma_max_of_a_subnormal_matrix() {
+        let base: Vec<Complex64> = (0..9)
+            .map(|k| Complex64::new(1.0 + k as f64, (k % 3) as f64 - 1.0))
+            .collect();
+        let reference = sigma_max_of(&base, 3, 3).unwrap();
+        let tiny: Vec<Complex64> = base.iter().map(|x| x * 1e-310).collect();
+        let ours = sigma_max_of(&tiny, 3, 3).unwrap();
+        assert_relative_eq!(ours / 1e-310, reference, max_relative = 1e-3);
+        let mut bad = base.clone();
+        bad[4] = Complex64::new(f64::NAN, 0.0);
+        assert!(sigma_max_of(&bad, 3, 3).is_err());
     }
 
     /// The blocked path (nu ≥ 8: faer's triangular solve and the real products with C̃)

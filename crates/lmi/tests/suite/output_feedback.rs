@@ -303,6 +303,13 @@ fn bad_options_are_refused_naming_the_option() {
             },
             "level_slack",
         ),
+        (
+            OutputFeedbackOptions {
+                least_gamma_tol: 0.0,
+                ..Default::default()
+            },
+            "least_gamma_tol",
+        ),
     ] {
         match hinf_output_feedback(&p, &o) {
             Err(LmiError::InvalidOption { option, .. }) => assert_eq!(option, name),
