@@ -441,6 +441,102 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     Ok(scale * lambda.max(0.0).sqrt())
 }
 
+/// Whether `crate::hinf` re-evaluates its reported peak by [`refined_sigma_max`]: always
+/// up to 8 states (a fraction of a microsecond), and up to 32 while the solves and
+/// products, about n²(3 nu) + n nu ny operations, stay below n³ (a few per cent of the
+/// Hamiltonian eigenvalue problem, about 80 n³). Larger systems keep the Hessenberg value.
+pub(crate) fn refine_pays(n: usize, nu: usize, ny: usize) -> bool {
+    n <= 8 || (n <= 32 && nu * (3 * n + ny) <= n * n)
+}
+
+/// σ_max(G(z)) from a dense LU solve of `(zI − A) X = B` with partial pivoting (by
+/// |re| + |im|) on the matrices as given, and one step of iterative refinement with the residual in f64
+/// (Skeel 1980), for the single frequency a norm reports. The Hessenberg path's error
+/// grows with ‖A‖ ‖(zI − A)⁻¹‖ through the orthogonal reduction; on a graded A (the HF2D14
+/// loop: entries of 1e7, eigenvalues −2 to −29) it is 2e-9 relative, this 2e-10.
+/// `None` when the LU has a zero or non-finite pivot, or G is not finite.
+pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option<f64>> {
+    let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
+    let (n, nu, ny) = (a.nrows(), b.ncols(), c.nrows());
+    let zero = Complex64::new(0.0, 0.0);
+    let cabs1 = |v: Complex64| v.re.abs() + v.im.abs();
+    // M = zI − A, row-major, factorised in place as P M = L U (unit L below the diagonal).
+    let entry = |i: usize, j: usize| (if i == j { z } else { zero }) - a[(i, j)];
+    let mut lu: Vec<Complex64> = (0..n * n).map(|k| entry(k / n, k % n)).collect();
+    let mut perm: Vec<usize> = (0..n).collect();
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| cabs1(lu[i * n + k]).total_cmp(&cabs1(lu[j * n + k])))
+            .unwrap_or(k);
+        if !(cabs1(lu[p * n + k]) > 0.0 && cabs1(lu[p * n + k]).is_finite()) {
+            return Ok(None);
+        }
+        if p != k {
+            for j in 0..n {
+                lu.swap(k * n + j, p * n + j);
+            }
+            perm.swap(k, p);
+        }
+        let pivot = lu[k * n + k];
+        for i in k + 1..n {
+            let l = lu[i * n + k] / pivot;
+            lu[i * n + k] = l;
+            for j in k + 1..n {
+                let u = lu[k * n + j];
+                lu[i * n + j] -= l * u;
+            }
+        }
+    }
+    // Solves M y = r in place (r of length n).
+    let solve = |r: &mut [Complex64]| {
+        let mut y: Vec<Complex64> = perm.iter().map(|&p| r[p]).collect();
+        for i in 0..n {
+            for k in 0..i {
+                let l = lu[i * n + k];
+                let yk = y[k];
+                y[i] -= l * yk;
+            }
+        }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                let u = lu[i * n + k];
+                let yk = y[k];
+                y[i] -= u * yk;
+            }
+            y[i] /= lu[i * n + i];
+        }
+        r.copy_from_slice(&y);
+    };
+    let mut g = Vec::with_capacity(ny * nu);
+    let mut x = vec![zero; n];
+    let mut r = vec![zero; n];
+    let mut gcol = vec![zero; ny];
+    for j in 0..nu {
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = Complex64::new(b[(i, j)], 0.0);
+        }
+        solve(&mut x);
+        // One refinement step: r = b − M x with the matrices as given.
+        for (i, ri) in r.iter_mut().enumerate() {
+            let mx: Complex64 = x.iter().enumerate().map(|(k, xk)| entry(i, k) * xk).sum();
+            *ri = Complex64::new(b[(i, j)], 0.0) - mx;
+        }
+        solve(&mut r);
+        for (xi, ri) in x.iter_mut().zip(&r) {
+            *xi += ri;
+        }
+        for (i, gi) in gcol.iter_mut().enumerate() {
+            let cx: Complex64 = x.iter().enumerate().map(|(k, xk)| xk * c[(i, k)]).sum();
+            *gi = Complex64::new(d[(i, j)], 0.0) + cx;
+        }
+        if gcol.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+            return Ok(None);
+        }
+        g.extend_from_slice(&gcol);
+    }
+    sigma_max_of(&g, ny, nu).map(Some)
+}
+
 /// Up to this order the Gram matrix of [`sigma_max_of`] is diagonalised by cyclic Jacobi.
 const JACOBI_MAX: usize = 8;
 

@@ -105,3 +105,53 @@ fn a_pole_within_rounding_of_the_axis_gives_an_infinite_norm() {
     let h = hinf_norm(&sys, &HinfNormOptions::default()).unwrap();
     assert!(h.value.is_infinite(), "{}", h.value);
 }
+
+/// A graded loop (HF2D14's BRL loop: A_cl entries of 1e7, eigenvalues −2 to −29, peak at
+/// ω = 0) against its H∞ norm in 60-digit arithmetic (tests/data/hf2d14_loop.json): the
+/// Hessenberg evaluation alone was 2.1e-9 high there; the refined re-evaluation of the
+/// reported peak brings both methods within 5e-10, and within 1e-9 of AB13DD.
+#[test]
+fn a_graded_loop_matches_its_high_precision_norm() {
+    let doc: serde_json::Value =
+        serde_json::from_str(include_str!("../data/hf2d14_loop.json")).unwrap();
+    let rows = |key: &str| -> Vec<Vec<f64>> {
+        doc[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    let mat = |key: &str| {
+        let r = rows(key);
+        faer::Mat::from_fn(r.len(), r[0].len(), |i, j| r[i][j])
+    };
+    let sys = StateSpace::new(
+        mat("A"),
+        mat("B"),
+        mat("C"),
+        mat("D"),
+        TimeDomain::Continuous,
+    )
+    .unwrap();
+    let exact: f64 = doc["reference_hinf"].as_str().unwrap().parse().unwrap();
+    let ab13dd = doc["ab13dd_hinf"].as_f64().unwrap();
+    for method in [HinfMethod::TwoStep, HinfMethod::Bisection] {
+        let h = hinf_norm(
+            &sys,
+            &HinfNormOptions {
+                method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        approx::assert_relative_eq!(h.value, exact, max_relative = 5e-10);
+        approx::assert_relative_eq!(h.value, ab13dd, max_relative = 1e-9);
+    }
+}
