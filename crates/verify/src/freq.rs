@@ -384,16 +384,17 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         return Ok(0.0);
     }
     let m = ny.min(nu);
-    let gs = MatRef::from_column_major_slice(g, ny, nu);
+    // Entry (p, q) of the Gram matrix of G / scale; divided, not multiplied by 1/scale: a
+    // subnormal scale has an infinite inverse.
+    let at = |i: usize, j: usize| g[i + j * ny] / scale;
+    let gram = |p: usize, q: usize| -> Complex64 {
+        if nu <= ny {
+            (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
+        } else {
+            (0..nu).map(|k| at(p, k) * at(q, k).conj()).sum()
+        }
+    };
     let lambda = if m == 2 {
-        let at = |i: usize, j: usize| g[i + j * ny] / scale;
-        let gram = |p: usize, q: usize| -> Complex64 {
-            if nu <= ny {
-                (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
-            } else {
-                (0..nu).map(|k| at(p, k) * at(q, k).conj()).sum()
-            }
-        };
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation.
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
         0.5 * (a + d) + (0.5 * (a - d)).hypot(b.norm())
@@ -401,16 +402,10 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         // A small Gram matrix on the stack, its largest eigenvalue by cyclic Jacobi: no
         // allocation and no tridiagonal reduction, which were half the time of a norm
         // with three to five outputs and inputs.
-        // Divided, not multiplied by 1/scale: a subnormal scale has an infinite inverse.
-        let at = |i: usize, j: usize| g[i + j * ny] / scale;
         let mut k = [Complex64::new(0.0, 0.0); JACOBI_MAX * JACOBI_MAX];
         for q in 0..m {
             for p in 0..=q {
-                let v: Complex64 = if nu <= ny {
-                    (0..ny).map(|r| at(r, p).conj() * at(r, q)).sum()
-                } else {
-                    (0..nu).map(|r| at(p, r) * at(q, r).conj()).sum()
-                };
+                let v = gram(p, q);
                 k[p + q * m] = v;
                 k[q + p * m] = v.conj();
             }
@@ -418,7 +413,7 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         hermitian_lambda_max(&mut k[..m * m], m)
     } else {
         // The Gram matrix by one (blocked) product of the scaled G.
-        let gs = Mat::<faer::c64>::from_fn(ny, nu, |i, j| gs[(i, j)] / scale);
+        let gs = Mat::<faer::c64>::from_fn(ny, nu, at);
         let k = if nu <= ny {
             gs.adjoint() * &gs
         } else {
@@ -450,7 +445,8 @@ pub(crate) fn refine_pays(n: usize, nu: usize, ny: usize) -> bool {
 }
 
 /// σ_max(G(z)) from a dense LU solve of `(zI − A) X = B` with partial pivoting (by
-/// |re| + |im|) on the matrices as given, and one step of iterative refinement with the residual in f64
+/// |re| + |im|, quotients by Smith's [`cdiv`] as in the Hessenberg path) on the matrices
+/// as given, and one step of iterative refinement with the residual in f64
 /// (Skeel 1980), for the single frequency a norm reports. The Hessenberg path's error
 /// grows with ‖A‖ ‖(zI − A)⁻¹‖ through the orthogonal reduction; on a graded A (the HF2D14
 /// loop: entries of 1e7, eigenvalues −2 to −29) it is 2e-9 relative, this 2e-10.
@@ -479,7 +475,7 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
         }
         let pivot = lu[k * n + k];
         for i in k + 1..n {
-            let l = lu[i * n + k] / pivot;
+            let l = cdiv(lu[i * n + k], pivot);
             lu[i * n + k] = l;
             for j in k + 1..n {
                 let u = lu[k * n + j];
@@ -503,7 +499,7 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
                 let yk = y[k];
                 y[i] -= u * yk;
             }
-            y[i] /= lu[i * n + i];
+            y[i] = cdiv(y[i], lu[i * n + i]);
         }
         r.copy_from_slice(&y);
     };
