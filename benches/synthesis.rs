@@ -1,7 +1,8 @@
 //! Criterion benchmarks of H∞ state-feedback synthesis (build the LMI, solve it with
 //! clarabel, recover K), end to end as a user calls it.
 //!
-//! Groups: `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
+//! Groups: `brl_auto` (default options: `auto`, the Riccati path where it applies and the
+//! LMI otherwise), `brl` and `brl_alpha` (T_s = 10 s) on every bundled COMPleib problem, and
 //! `brl_random` on random plants with nx = 4, 8, 16, 32 (nu = max(2, nx/4), nw = 2,
 //! z = [x; u]). Two inputs for 32 states make a plant so nearly uncontrollable that the
 //! solver fails (NumericalError; at nx = 16 it already needs γ ≈ 1.6e4), hence nu grows
@@ -14,7 +15,7 @@
 //! sensors as actuators (ny = nu, D21 = 0), nx = 4, 8 and, with `S2C_BENCH_OF16=1`
 //! (about 45 minutes), 16.
 //!
-//! The groups above force the LMI path (`SynthesisMethod::Lmi`), which is what they have
+//! The groups above except `brl_auto` force the LMI path (`SynthesisMethod::Lmi`), which is what they have
 //! always measured. `riccati`: the Riccati path (docs/method.md §2a, forced) on the random
 //! plants with nx = 4 … 128, X free (x_min = 1e-9); `scaling_lmi`: the LMI on the same
 //! plants, nx = 4 … 32 (`SCALING_LMI_MAX`; nx = 64 takes minutes per solve), with the
@@ -188,6 +189,8 @@ fn bench_native_discrete(c: &mut Criterion) {
 
 fn bench_compleib(c: &mut Criterion) {
     for (group, opts) in [
+        // As a user calls it (`auto`: the Riccati path where it applies, docs/method.md §2a).
+        ("brl_auto", HinfOptions::default()),
         ("brl", lmi(HinfOptions::default())),
         (
             "brl_alpha",

@@ -7,7 +7,9 @@ region He(AX+BY) + 2 alpha X <= -1e-7 I, alpha = 3.9/10. DIS5 (discrete) is solv
 its exact Tustin image, T = 1 s (method.md section 3). Each solve is repeated REPEATS
 times; the medians of Clarabel's own solve_time and of the wall time of the whole
 prob.solve() call (CVXPY canonicalisation included) are reported, so that s2c's
-end-to-end synthesis time can be compared with a solver-only time.
+end-to-end synthesis time can be compared with a solver-only time; and the median of
+building a fresh problem and solving it ("build + solve"), which is what one design costs
+a CVXPY user end to end.
 
 gamma is printed beside /work/shared/reference/brl.json as a sanity check (plain:
 gamma_clarabel; alpha: brl_alpha["10"]["gamma"]).
@@ -98,6 +100,15 @@ def build(p, alpha):
 
 
 def measure(p, alpha):
+    # End to end as a CVXPY user runs it: build the problem and solve it, a fresh Problem
+    # each time (so canonicalisation is paid each time, as in a script or a batch of
+    # plants), the counterpart of one s2c `hinf_state_feedback` call.
+    e2e_t = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        prob, g = build(p, alpha)
+        prob.solve(solver=cp.CLARABEL)
+        e2e_t.append(time.perf_counter() - t0)
     prob, g = build(p, alpha)
     solve_t, wall_t = [], []
     for _ in range(REPEATS):
@@ -109,6 +120,7 @@ def measure(p, alpha):
             "iterations": prob.solver_stats.num_iters,
             "solve_time_median_s": float(np.median(solve_t)),
             "wall_time_median_s": float(np.median(wall_t)),
+            "end_to_end_median_s": float(np.median(e2e_t)),
             # CVXPY caches the canonicalised problem, so only the first call pays for it.
             "wall_time_first_s": wall_t[0]}
 
@@ -147,8 +159,8 @@ def main():
 
     print(f"\n| problem | compare | variant | gamma ours-python | gamma brl.json | rel diff "
           f"| status | iters | Clarabel solve_time median [ms] | CVXPY+Clarabel wall median [ms] "
-          f"| first-call wall [ms] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          f"| first-call wall [ms] | build + solve [ms] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for row in rows:
         for v in ("plain", "alpha"):
             s = row[v]
@@ -156,15 +168,18 @@ def main():
             print(f"| {row['problem']} | {row['compare']} | {v} | {s['gamma']:.10g} "
                   f"| {s['gamma_ref']:.10g} | {s['rel_diff']:.1e} | {s['status']} "
                   f"| {s['iterations']} | {1e3 * s['solve_time_median_s']:.3f} "
-                  f"| {1e3 * s['wall_time_median_s']:.3f} | {1e3 * s['wall_time_first_s']:.3f} |")
+                  f"| {1e3 * s['wall_time_median_s']:.3f} | {1e3 * s['wall_time_first_s']:.3f} "
+                  f"| {1e3 * s['end_to_end_median_s']:.3f} |")
     medians = {v: {k: float(np.median([row[v][k] for row in rows]))
-                   for k in ("solve_time_median_s", "wall_time_median_s", "wall_time_first_s")}
+                   for k in ("solve_time_median_s", "wall_time_median_s", "wall_time_first_s",
+                             "end_to_end_median_s")}
                for v in ("plain", "alpha")}
     print("\nmedian over the 18 problems [ms]:")
     for v, m in medians.items():
         print(f"  {v}: Clarabel solve_time {1e3 * m['solve_time_median_s']:.3f}, "
               f"CVXPY+Clarabel wall {1e3 * m['wall_time_median_s']:.3f}, "
-              f"first-call wall {1e3 * m['wall_time_first_s']:.3f}")
+              f"first-call wall {1e3 * m['wall_time_first_s']:.3f}, "
+              f"build + solve {1e3 * m['end_to_end_median_s']:.3f}")
     versions = {"python": platform.python_version(), "cvxpy": cp.__version__,
                 "clarabel": clarabel.__version__, "numpy": np.__version__}
     print("versions:", versions)

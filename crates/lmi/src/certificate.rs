@@ -41,6 +41,9 @@ use crate::synthesis::StateFeedbackDesign;
 
 /// How far above the solver's γ the certified level may be sought.
 pub const GAMMA_SEARCH_FACTOR: f64 = 1e-3;
+/// Relative width at which the search for the certified level γ_c stops (it returns the
+/// upper end, a level that passed).
+pub const GAMMA_CERTIFIED_TOL: f64 = 1e-13;
 /// Relative tolerance of the gain check `‖K‖₂ ≤ gain_max (1 + tol)`.
 pub const GAIN_CHECK_TOL: f64 = 1e-6;
 /// Relative tolerance of the H∞ cross-check `‖T_zw‖∞ ≤ γ_c (1 + tol)`.
@@ -108,6 +111,47 @@ fn sym_min_max(m: MatRef<'_, f64>) -> (f64, f64) {
 
 fn is_pd(m: MatRef<'_, f64>) -> bool {
     m.llt(Side::Lower).is_ok()
+}
+
+/// Whether `m + diag(shift)` (m symmetric, its lower triangle read) has a Cholesky factor:
+/// an unblocked factorisation in `work`, which the caller reuses across the calls of one
+/// search (faer's `llt` allocates its scratch on each call, the larger part of the cost at
+/// the orders of Ψ here).
+fn cholesky_ok(m: MatRef<'_, f64>, shift: impl Fn(usize) -> f64, work: &mut Vec<f64>) -> bool {
+    let n = m.nrows();
+    work.clear();
+    work.extend((0..n * n).map(|idx| {
+        let (i, j) = (idx % n, idx / n);
+        if i < j {
+            0.0
+        } else if i == j {
+            m[(i, i)] + shift(i)
+        } else {
+            m[(i, j)]
+        }
+    }));
+    let l = work;
+    for k in 0..n {
+        let d = l[k + k * n];
+        // NaN fails too.
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let r = d.sqrt();
+        l[k + k * n] = r;
+        for i in k + 1..n {
+            l[i + k * n] /= r;
+        }
+        for j in k + 1..n {
+            let f = l[j + k * n];
+            if f != 0.0 {
+                for i in j..n {
+                    l[i + j * n] -= l[i + k * n] * f;
+                }
+            }
+        }
+    }
+    true
 }
 
 fn frobenius(m: MatRef<'_, f64>) -> f64 {
@@ -308,7 +352,19 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
     let psi_order = x_blocks * x.nrows() + p.b1().ncols() + p.c1().nrows();
     // The −γ I blocks enter by their trace: Cholesky's backward error scales with tr(−Ψ).
     let psi_floor = |g: f64| rounding_floor(psi_order, products + gamma_blocks * g.abs());
-    let neg_pd = |g: f64| is_pd_above((-psi_at(g)).as_ref(), psi_floor(g));
+    // Ψ(g) differs from Ψ(0) only on the diagonal of its γ blocks (the last nw + nz rows),
+    // where it is −g: the search below forms −Ψ(0) once and shifts that diagonal.
+    let neg_psi0 = -psi_at(0.0);
+    let first_gamma = psi_order - p.b1().ncols() - p.c1().nrows();
+    let mut work = Vec::new();
+    let mut neg_pd = |g: f64| {
+        let floor = psi_floor(g);
+        cholesky_ok(
+            neg_psi0.as_ref(),
+            |i| if i >= first_gamma { g - floor } else { -floor },
+            &mut work,
+        )
+    };
     let mut floor = psi_floor(gamma);
 
     let mut reasons = Vec::new();
@@ -325,7 +381,8 @@ pub fn check_certificate(design: &StateFeedbackDesign) -> Result<Certificate> {
         let hi0 = gamma * (1.0 + GAMMA_SEARCH_FACTOR);
         if neg_pd(hi0) {
             let (mut lo, mut hi) = (gamma, hi0);
-            for _ in 0..60 {
+            // To GAMMA_CERTIFIED_TOL relative: the level is rounded up by no more than that.
+            while hi - lo > GAMMA_CERTIFIED_TOL * hi {
                 let mid = 0.5 * (lo + hi);
                 if mid <= lo || mid >= hi {
                     break;

@@ -27,12 +27,16 @@
 //!
 //! The stabilising solution is found by the matrix sign function of the Hamiltonian
 //! ([`s2c_lti::hamiltonian`]). γ is bracketed from `max(2σ_max(D11), 1)`, halving the
-//! distance to σ_max(D11) while the test passes or multiplying by 4 while it fails, and
-//! then bisected (geometrically) to a relative width of [`GAMMA_REL_TOL`]; the test at γ
-//! passes when γ > σ_max(D11), the Hamiltonian has no eigenvalue on the imaginary axis,
-//! its stable subspace is a graph, `P ⪰ 0` and `A + BK` is Hurwitz (the last because the
+//! distance to σ_max(D11) while the test passes or multiplying by 4 while it fails; the
+//! test at γ passes when γ > σ_max(D11), the Hamiltonian has no eigenvalue on the
+//! imaginary axis, its stable subspace is a graph, `P ⪰ 0`, `A + BK` is Hurwitz (the
 //! Hamiltonian's own loop includes the worst-case w: on NN8 a `P ⪰ 0` exists below the
-//! true optimum with `A + BK` unstable).
+//! true optimum with `A + BK` unstable) and `λ_min(γ P⁻¹) ≥ x_min` (below). The bracket is
+//! then narrowed to a relative width of [`GAMMA_REL_TOL`] by secant steps on
+//! `λ_min(γ P⁻¹)`, safeguarded by geometric bisection as in Brent's method: where the X
+//! bound decides the boundary, `λ_min(γ P⁻¹) − x_min` has a simple root there, and where P
+//! blows up there, `λ_min(γ P⁻¹) → 0` linearly; where an eigenvalue pair reaches the axis
+//! first (X stays bounded) the secant point leaves the bracket and bisection does the work.
 //!
 //! The point is then certified as the LMI's is. `P` above solves the Riccati *equation*,
 //! so Ψ would be singular (nullity n_x); the returned point instead solves the ARE with
@@ -53,9 +57,18 @@
 //!   a diagonal block and implies `Ψ ≺ 0`, so the point is certified by the decay check
 //!   too. It is conservative: the LMI imposes the two inequalities with the same X
 //!   separately, not their sum.
-//! - `X ⪰ x_min I`, `X ⪯ x_max I`: checked on the returned X. Since the stabilising P
-//!   decreases as γ grows, X = γP⁻¹ grows; a failed lower bound can be met further up the
-//!   ladder (conservatively), a failed upper bound cannot.
+//! - `X ⪰ x_min I`: exact, in the γ-test. Every X of the LMI at level γ lies below
+//!   `X₊ = γ P₊⁻¹`: with `K = Y X⁻¹` the congruence turns `Ψ ≺ 0` into a strict
+//!   bounded-real Riccati inequality for `P = γ X⁻¹` on the loop of K, whose solutions lie
+//!   above that loop's stabilising solution `P_K` (Lyapunov, the quadratic term being
+//!   ⪰ 0 there), and `P_K ⪰ P₊` because `xᵀP₊x` is the least worst-case cost over all
+//!   stabilising state feedbacks (Zhou, Doyle and Glover, ch. 16). So the bound is
+//!   feasible at γ only if `λ_min(X₊) ≥ x_min`, and since P₊ decreases as γ grows, X₊
+//!   grows: the least level with the bound is where `λ_min(X₊(γ)) = x_min` (or the
+//!   unconstrained boundary, whichever is higher). The ladder's points (a δ > 0 makes P
+//!   larger, so X smaller) are checked against the bound before the certificate is.
+//! - `X ⪯ x_max I`: checked on the returned X; X₊ is the largest X, so a failed upper bound
+//!   is not met further up the ladder, and `auto` solves the LMI.
 //! - `γ_min`: the level is at least γ_min; `γ_max`: a least level above it is infeasibility,
 //!   which the γ-test decides exactly.
 //! - Not covered (a typed [`RiccatiNotApplicable`]): discrete plants, a gain bound, the
@@ -171,6 +184,19 @@ pub enum RiccatiNotApplicable {
     },
 }
 
+/// The sign iteration's settings for the γ-test. Below the optimum the Hamiltonian has
+/// eigenvalues on the imaginary axis, computed with real parts at rounding level, and the
+/// Newton iteration wanders for about log₂(1/ε) ≈ 45 steps before it ends in a point that
+/// fails the graph or P ⪰ 0 test. Above it the scaled iteration converges quadratically
+/// once the spectrum is off the axis: at γ = γ*(1 + 1e-10) a double eigenvalue on the axis
+/// has split by about √1e-10 = 1e-5, and on the bundled problems passing levels take 6–14
+/// steps. A cap of 30 loses only levels within about 1e-18 relative of a double crossing,
+/// and a level misread as failing is never certified wrongly: it only raises the bracket.
+const SIGN_OPTIONS: SignOptions = SignOptions {
+    max_iterations: 30,
+    tol: 1e-13,
+};
+
 /// Geometric bisection steps between the last failing and the first passing level.
 const REFINE_STEPS: usize = 6;
 
@@ -214,6 +240,8 @@ struct Are {
 struct AreSolution {
     p: Mat<f64>,
     k: Mat<f64>,
+    /// λ_max(P), so that λ_min(X) = γ / λ_max(P) for X = γ P⁻¹.
+    p_max_eig: f64,
 }
 
 /// `a > b`, false when either is NaN.
@@ -295,8 +323,8 @@ impl Are {
             qt[(i, i)] += delta;
         }
         let h = hamiltonian::hamiltonian(f.as_ref(), g.as_ref(), qt.as_ref());
-        let sol = hamiltonian::riccati_from_hamiltonian(h, &SignOptions::default())
-            .map_err(|e| e.to_string())?;
+        let sol =
+            hamiltonian::riccati_from_hamiltonian(h, &SIGN_OPTIONS).map_err(|e| e.to_string())?;
         let p = sol.x;
         if (0..n).any(|j| (0..n).any(|i| !p[(i, j)].is_finite())) {
             return Err("the Riccati solution is not finite".into());
@@ -325,7 +353,11 @@ impl Are {
                 "the Riccati gain leaves A + BK with spectral abscissa {abscissa:.3e} at γ = {gamma:.6e}"
             ));
         }
-        Ok(AreSolution { p, k })
+        Ok(AreSolution {
+            p,
+            k,
+            p_max_eig: hi,
+        })
     }
 }
 
@@ -382,18 +414,46 @@ pub fn riccati_state_feedback(
     let are = Are::new(sp, alpha);
     let floor = sigma_max(sp.d11());
     let counter = std::cell::Cell::new(0usize);
+    // λ_min(X₊) at the last γ tested, when the test got as far as P (it passes, or fails
+    // by the X bound only): the function the search below follows.
+    let value = std::cell::Cell::new(None::<f64>);
     let test = |g: f64| -> std::result::Result<AreSolution, String> {
         counter.set(counter.get() + 1);
+        value.set(None);
         if !greater(g, floor * (1.0 + 1e-12)) {
             return Err(format!("γ = {g:.6e} is not above σ_max(D11) = {floor:.6e}"));
         }
-        are.solve(g, 0.0)
+        let sol = are.solve(g, 0.0)?;
+        // Every X of the LMI at level γ lies below X₊ = γ P₊⁻¹ (module docs), so
+        // `X ⪰ x_min I` is feasible at γ only if λ_min(X₊) ≥ x_min.
+        let x_min_eig = g / sol.p_max_eig;
+        value.set(Some(x_min_eig).filter(|v| v.is_finite()));
+        if !greater(x_min_eig, c.x_min_eig) {
+            return Err(format!(
+                "λ_min(γ P⁻¹) = {x_min_eig:.3e} is below x_min_eig = {:.3e} at γ = {g:.6e}",
+                c.x_min_eig
+            ));
+        }
+        Ok(sol)
+    };
+    // The two latest (γ, λ_min(X₊)), newest first, and whether a level has failed by the X
+    // bound alone (then the boundary is the root of λ_min(X₊) − x_min, else P₊ may blow up
+    // there and λ_min(X₊) → 0).
+    let mut recent: [Option<(f64, f64)>; 2] = [None, None];
+    let mut bound_decides = false;
+    let record = |recent: &mut [Option<(f64, f64)>; 2], bound_decides: &mut bool, g: f64| {
+        if let Some(v) = value.get() {
+            *recent = [Some((g, v)), recent[0]];
+            *bound_decides |= v <= c.x_min_eig;
+        }
     };
 
     // Bracket [lo (fails), hi (passes)]; only pass or fail matters there.
     let mut hi = (2.0 * floor).max(1.0);
     let mut lo = floor;
-    match test(hi) {
+    let first = test(hi);
+    record(&mut recent, &mut bound_decides, hi);
+    match first {
         Ok(_) => {
             // Halve toward the floor until a failure.
             loop {
@@ -406,7 +466,9 @@ pub fn riccati_state_feedback(
                     lo = floor;
                     break;
                 }
-                match test(g) {
+                let r = test(g);
+                record(&mut recent, &mut bound_decides, g);
+                match r {
                     Ok(_) => {
                         hi = g;
                         if floor == 0.0 && hi < 1e-12 {
@@ -428,7 +490,9 @@ pub fn riccati_state_feedback(
             for _ in 0..80 {
                 lo = g;
                 g *= 4.0;
-                match test(g) {
+                let r = test(g);
+                record(&mut recent, &mut bound_decides, g);
+                match r {
                     Ok(_) => {
                         hi = g;
                         found = Some(());
@@ -450,15 +514,62 @@ pub fn riccati_state_feedback(
             }
         }
     };
-    // Bisection (geometric once lo > 0).
+    // The boundary between [lo (fails), hi (passes)]. Where the X bound decides it,
+    // λ_min(X₊) − x_min is smooth with a simple root there; where P₊ blows up there,
+    // λ_min(X₊) → 0 linearly. Either way a secant step through the two latest values finds
+    // the boundary in a few tests. Secant iterates tend to approach it from one side while
+    // the other end of the bracket stays put (regula falsi's weakness), so after two tests
+    // that moved the same end the step is overshot by its own length, which puts the next
+    // test across the boundary. Otherwise (no two values, the secant point outside the
+    // bracket, or two secant steps that failed to halve its log-width) a geometric
+    // bisection step is taken, as in Brent's method. Test points stay a quarter of the
+    // tolerance inside the bracket, so that a point at the boundary is followed by one just
+    // across it.
+    let mut slow = 0;
+    // Which end the last two tests moved (true: hi), newest first.
+    let mut moved: [Option<bool>; 2] = [None, None];
     while hi > lo * (1.0 + GAMMA_REL_TOL) {
-        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
+        let bisect = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
+        let guard = 0.25 * GAMMA_REL_TOL * hi;
+        let target = if bound_decides { c.x_min_eig } else { 0.0 };
+        let secant = match recent {
+            [Some((g1, v1)), Some((g2, v2))] if slow < 2 && (v1 - v2).abs() > 0.0 => {
+                let s = g1 - (v1 - target) * (g1 - g2) / (v1 - v2);
+                let step = (s - g1).abs();
+                let s = match moved {
+                    [Some(true), Some(true)] => s - step,
+                    [Some(false), Some(false)] => s + step,
+                    _ => s,
+                };
+                Some(s)
+                    .filter(|s| s.is_finite() && *s > lo && *s < hi)
+                    .map(|s| s.clamp(lo + guard, hi - guard))
+            }
+            _ => None,
+        };
+        if secant.is_none() {
+            slow = 0;
+        }
+        let mid = secant.unwrap_or(bisect);
         if !(mid > lo && mid < hi) {
             break;
         }
-        match test(mid) {
-            Ok(_) => hi = mid,
-            Err(_) => lo = mid,
+        let before = hi / lo;
+        let passed = test(mid).is_ok();
+        if passed {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        moved = [Some(passed), moved[0]];
+        record(&mut recent, &mut bound_decides, mid);
+        if secant.is_some() {
+            // The bracket's log-width should at least halve per step.
+            slow = if (hi / lo).ln() > 0.5 * before.ln() {
+                slow + 1
+            } else {
+                0
+            };
         }
     }
     let mut steps = counter.get();
@@ -506,6 +617,15 @@ pub fn riccati_state_feedback(
                 }
             };
             *steps += 1;
+            // λ_min(X) from P's spectrum: a point that misses the bound needs no check.
+            if !greater(gt / sol.p_max_eig, c.x_min_eig) {
+                x_min_fail.get_or_insert(RiccatiNotApplicable::XMinEig {
+                    gamma: gt,
+                    lambda_min: gt / sol.p_max_eig,
+                    x_min: c.x_min_eig,
+                });
+                continue;
+            }
             let Ok(llt) = sol.p.llt(Side::Lower) else {
                 *last_reason = format!("P is singular at γ = {gt:.6e} with δ = {rel:e}");
                 continue;

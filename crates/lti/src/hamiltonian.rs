@@ -56,7 +56,7 @@
 use faer::linalg::solvers::{DenseSolveCore, SolveLstsq};
 use faer::{Mat, MatRef};
 
-use crate::linalg::norm1;
+use crate::linalg::{norm1, SmallLu, SMALL_INVERSE_MAX};
 
 /// Options of the sign iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,11 +144,23 @@ pub fn sign_function(
     }
     let mut prev = f64::INFINITY;
     let mut scale = true;
+    let small = dim <= SMALL_INVERSE_MAX;
+    let mut small_lu = SmallLu::default();
+    let mut zinv = Mat::<f64>::zeros(dim, dim);
     for it in 1..=opts.max_iterations.max(1) {
-        let lu = z.partial_piv_lu();
-        let zinv = lu.inverse();
+        // ln|det Z| from the LU's pivots, NaN when the factorisation broke down.
+        let logdet = if small {
+            small_lu
+                .inverse_into(z.as_ref(), zinv.as_mut())
+                .unwrap_or(f64::NAN)
+        } else {
+            let lu = z.partial_piv_lu();
+            zinv = lu.inverse();
+            let u = lu.U();
+            (0..dim).map(|i| u[(i, i)].abs().ln()).sum()
+        };
         let (nz, ni) = (norm1(z.as_ref()), norm1(zinv.as_ref()));
-        let rcond = if ni.is_finite() && nz > 0.0 {
+        let rcond = if ni.is_finite() && nz > 0.0 && !logdet.is_nan() {
             1.0 / (nz * ni)
         } else {
             0.0
@@ -161,8 +173,6 @@ pub fn sign_function(
             });
         }
         let c = if scale {
-            let u = lu.U();
-            let logdet: f64 = (0..dim).map(|i| u[(i, i)].abs().ln()).sum();
             let c = (logdet / dim as f64).exp();
             if c.is_finite() && c > 0.0 {
                 c
@@ -172,9 +182,21 @@ pub fn sign_function(
         } else {
             1.0
         };
-        let zn = (0.5 / c) * &z + (0.5 * c) * &zinv;
-        let step = norm1((&zn - &z).as_ref()) / norm1(zn.as_ref());
-        z = zn;
+        // Z ← (Z/c + c Z⁻¹)/2 in place, with ‖Z_{k+1} − Z_k‖₁ and ‖Z_{k+1}‖₁ on the way.
+        let (mut diff, mut norm) = (0.0_f64, 0.0_f64);
+        for j in 0..dim {
+            let (mut dj, mut nj) = (0.0, 0.0);
+            for i in 0..dim {
+                let old = z[(i, j)];
+                let new = (0.5 / c) * old + (0.5 * c) * zinv[(i, j)];
+                dj += (new - old).abs();
+                nj += new.abs();
+                z[(i, j)] = new;
+            }
+            diff = if dj.is_nan() { f64::NAN } else { diff.max(dj) };
+            norm = if nj.is_nan() { f64::NAN } else { norm.max(nj) };
+        }
+        let step = diff / norm;
         if !step.is_finite() {
             // The iterate collapsed (Z/c = c Z⁻¹ up to sign: a purely imaginary spectrum).
             return Err(StableSubspaceError::ImaginaryAxis {

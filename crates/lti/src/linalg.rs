@@ -65,6 +65,93 @@ pub fn inverse_rcond(m: MatRef<'_, f64>, matrix: &'static str) -> Result<(Mat<f6
     Ok((inv, rcond))
 }
 
+/// Order up to which [`SmallLu`] inverts: below it faer's blocked LU and inverse spend
+/// more on scratch allocation and dispatch than on flops (the sign iteration of a 2n = 8
+/// Hamiltonian took 3 µs per inverse through faer).
+pub(crate) const SMALL_INVERSE_MAX: usize = 48;
+
+/// Unblocked LU with partial pivoting and the inverse from it, in buffers reused across
+/// calls (column-major, order n).
+#[derive(Debug, Default)]
+pub(crate) struct SmallLu {
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl SmallLu {
+    /// Writes `m⁻¹` into `inv` and returns `Σ ln|u_ii|` (`ln|det m|`); `None` on an exactly
+    /// zero or non-finite pivot (the caller reads that as singular).
+    pub(crate) fn inverse_into(
+        &mut self,
+        m: MatRef<'_, f64>,
+        mut inv: faer::MatMut<'_, f64>,
+    ) -> Option<f64> {
+        let n = m.nrows();
+        self.lu.clear();
+        self.lu.extend((0..n * n).map(|idx| m[(idx % n, idx / n)]));
+        self.perm.clear();
+        self.perm.extend(0..n);
+        let lu = &mut self.lu;
+        let mut logdet = 0.0;
+        for k in 0..n {
+            let (mut p, mut best) = (k, lu[k + k * n].abs());
+            for i in k + 1..n {
+                let v = lu[i + k * n].abs();
+                if v > best {
+                    (p, best) = (i, v);
+                }
+            }
+            if !(best > 0.0 && best.is_finite()) {
+                return None;
+            }
+            if p != k {
+                for j in 0..n {
+                    lu.swap(k + j * n, p + j * n);
+                }
+                self.perm.swap(k, p);
+            }
+            let piv = lu[k + k * n];
+            logdet += piv.abs().ln();
+            for i in k + 1..n {
+                lu[i + k * n] /= piv;
+            }
+            for j in k + 1..n {
+                let f = lu[k + j * n];
+                if f != 0.0 {
+                    for i in k + 1..n {
+                        lu[i + j * n] -= lu[i + k * n] * f;
+                    }
+                }
+            }
+        }
+        // Column j of m⁻¹ solves L U x = P e_j.
+        for j in 0..n {
+            let mut col = inv.as_mut().col_mut(j);
+            for i in 0..n {
+                col[i] = if self.perm[i] == j { 1.0 } else { 0.0 };
+            }
+            for k in 0..n {
+                let y = col[k];
+                if y != 0.0 {
+                    for i in k + 1..n {
+                        col[i] -= lu[i + k * n] * y;
+                    }
+                }
+            }
+            for k in (0..n).rev() {
+                col[k] /= lu[k + k * n];
+                let y = col[k];
+                if y != 0.0 {
+                    for i in 0..k {
+                        col[i] -= lu[i + k * n] * y;
+                    }
+                }
+            }
+        }
+        Some(logdet)
+    }
+}
+
 /// `[[a, b], [c, d]]` for blocks of compatible shapes.
 pub(crate) fn block2(
     a: MatRef<'_, f64>,
@@ -160,5 +247,41 @@ mod tests {
             }
         }
         assert_relative_eq!(rcond, 1.0 / 14.3, max_relative = 1e-14);
+    }
+
+    /// The unblocked inverse of the sign iteration against faer's: the residual
+    /// ‖M M⁻¹ − I‖₁ within 10 n u ‖M‖₁ ‖M⁻¹‖₁ (the first-order bound of an LU inverse with
+    /// room), ln|det M| against faer's LU pivots, on seeded random matrices of order 1–48
+    /// with rows of very different scale; a singular matrix is `None`.
+    #[test]
+    fn small_inverse_matches_faer() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let mut lu = SmallLu::default();
+        for n in (1..=SMALL_INVERSE_MAX).step_by(3) {
+            let m = Mat::from_fn(n, n, |i, _| {
+                rng.gen_range(-1.0..1.0) * if i % 4 == 0 { 1e3 } else { 1.0 }
+            });
+            let mut inv = Mat::zeros(n, n);
+            let logdet = lu.inverse_into(m.as_ref(), inv.as_mut()).unwrap();
+            let res = &m * &inv - Mat::<f64>::identity(n, n);
+            let bound = 10.0 * n as f64 * f64::EPSILON * norm1(m.as_ref()) * norm1(inv.as_ref());
+            assert!(
+                norm1(res.as_ref()) <= bound,
+                "n = {n}: residual {:e} above {bound:e}",
+                norm1(res.as_ref())
+            );
+            let f = m.partial_piv_lu();
+            let faer_logdet: f64 = (0..n).map(|i| f.U()[(i, i)].abs().ln()).sum();
+            assert_relative_eq!(
+                logdet,
+                faer_logdet,
+                epsilon = 1e-10 * n as f64,
+                max_relative = 1e-12
+            );
+        }
+        let singular = mat![[1.0, 2.0], [2.0, 4.0]];
+        let mut inv = Mat::zeros(2, 2);
+        assert!(lu.inverse_into(singular.as_ref(), inv.as_mut()).is_none());
     }
 }

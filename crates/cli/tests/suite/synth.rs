@@ -18,10 +18,34 @@ fn assert_status_has_design(m: &Map<String, Value>) {
     assert!(m["solver"]["iterations"].as_u64().unwrap() > 0);
 }
 
+/// The default method on NN4 is the Riccati path (docs/method.md §2a): the same least γ as
+/// the reference LMI with X ⪰ 0.1 I, by a different point of the optimal set.
 #[test]
-fn nn4_matches_the_reference_and_is_certified() {
+fn nn4_by_default_takes_the_riccati_path_to_the_reference_level() {
     let m = ok_json(&["synth", "--compleib", "NN4", "--json"]);
     assert_status_has_design(&m);
+    assert_eq!(m["method_requested"], "auto");
+    assert_eq!(m["method"], "riccati", "{:?}", m["method_note"]);
+    let gamma = f(&m["gamma"]);
+    // brl.json, NN4: γ = 1.3069347462905756 (CVXPY + Clarabel, margin 1e-7 I); the Riccati
+    // level has no margin, so it may be below it by the margin, and no more than 1e-6 above.
+    let reference = 1.306_934_746_290_575_6;
+    let rel = (gamma - reference) / reference;
+    assert!(
+        (-1e-6..1e-6).contains(&rel),
+        "γ = {gamma} vs reference {reference}"
+    );
+    let cert = &m["certificate"];
+    assert_eq!(cert["certified"], true, "{cert}");
+    assert!(f(&cert["x_min_eig"]) >= 0.1, "{cert}");
+}
+
+/// The LMI path against the reference point of brl.json (its γ, its gain's loop).
+#[test]
+fn nn4_matches_the_reference_and_is_certified() {
+    let m = ok_json(&["synth", "--compleib", "NN4", "--method", "lmi", "--json"]);
+    assert_status_has_design(&m);
+    assert_eq!(m["method"], "lmi");
     let gamma = f(&m["gamma"]);
     // brl.json, NN4 (compare: "tight"): CVXPY + Clarabel γ = 1.3069347462905756 with a fixed
     // margin Ψ ⪯ −1e-7 I. The CLI uses the default γ-scaled margin ε(1 + γ) of docs/method.md §2,

@@ -36,10 +36,12 @@ fn norm_of(sys: &StateSpace) -> f64 {
 }
 
 /// The synthesis design's closed loop T_zw on the plant as given (a discrete plant through
-/// its discrete gain K_d, docs/method.md §3).
-fn design_loop(name: &str) -> StateSpace {
+/// its discrete gain K_d, docs/method.md §3), by the given synthesis method.
+fn design_loop(name: &str, method: s2c_lmi::SynthesisMethod) -> StateSpace {
     let plant = s2c_lti::compleib::plant(name).unwrap();
-    let d = hinf_state_feedback(&plant, &HinfOptions::default())
+    let mut o = HinfOptions::default();
+    o.settings.method = method;
+    let d = hinf_state_feedback(&plant, &o)
         .unwrap()
         .into_design()
         .unwrap_or_else(|| panic!("{name}: no design"));
@@ -332,19 +334,25 @@ fn decay_certificate_brackets_the_decay_rate() {
 /// envelopes against every Monte Carlo trial, the decay certificate against the poles
 /// (s2c-lti's eigenvalues).
 ///
-/// HF2D14 is the exception: its design's A_cl has entries ≈ 1e7 against slow eigenvalues
+/// The designs are the default ones (`auto`: the Riccati path on 15 of the 18), and
+/// HF2D14's LMI design besides. HF2D14 is the exception, by either path: its A_cl has entries ≈ 1e7 against slow eigenvalues
 /// of −2 to −29 (a near-cancelling gain, ‖K‖ ≈ 1e6). The Cholesky re-check's rounding
 /// floor (≈ 1.1e-6 there, from 4(m + 1)u·‖A_cl‖‖X‖) exceeds the BRL's room below
 /// ≈ 1.15 ‖T_zw‖∞, in every frame tried, so γ_a is a valid certificate (≥ the norm) only
-/// within 25 % of it (seen 15 %); and the envelope SDP ends in a numerical error, so κ
-/// comes from the Lyapunov fallback (κ ≈ 3.3e7, valid but loose), reported as not
-/// optimal, and its bounds must still hold on every trial.
+/// within 25 % of it (seen 15 % on both loops); and on the LMI design's loop the envelope
+/// SDP ends in a numerical error, so κ comes from the Lyapunov fallback (κ ≈ 3.3e7, valid
+/// but loose), reported as not optimal. The bounds must still hold on every trial.
 #[test]
 fn bundled_plants_certificates_bound_their_measurements() {
     let opts = AnalysisOptions::default();
     let (mut worst_gamma, mut worst_os, mut worst_ts) = (0.0_f64, 0.0_f64, 0.0_f64);
-    for name in s2c_lti::compleib::names() {
-        let cl = design_loop(name);
+    use s2c_lmi::SynthesisMethod::{Auto, Lmi};
+    let cases = s2c_lti::compleib::names()
+        .iter()
+        .map(|n| (*n, Auto))
+        .chain([("HF2D14", Lmi)]);
+    for (name, method) in cases {
+        let cl = design_loop(name, method);
         let norm = norm_of(&cl);
         let c = hinf_certificate(&cl, Some(norm), &opts).unwrap();
         let g = c
@@ -363,13 +371,17 @@ fn bundled_plants_certificates_bound_their_measurements() {
             !above.certified,
             "{name}: decay above {decay} certified: {above:?}"
         );
-        if *name == "HF2D14" {
+        if name == "HF2D14" {
             assert!(g <= 1.25 * norm, "{name}: γ_a = {g}, norm {norm}");
-            // The SDP fails; the Lyapunov fallback is a valid (loose) envelope, marked so.
-            assert!(
-                e0.kappa.is_some() && !e0.optimal && e0.reason.is_some(),
-                "{e0:?}"
-            );
+            if method == Lmi {
+                // The SDP fails; the Lyapunov fallback is a valid (loose) envelope, marked so.
+                assert!(
+                    e0.kappa.is_some() && !e0.optimal && e0.reason.is_some(),
+                    "{e0:?}"
+                );
+            } else {
+                assert!(e0.kappa.is_some(), "{e0:?}");
+            }
             let (os, ts) = check_monte_carlo(name, &cl, &e0, &es);
             eprintln!(
                 "{name}: γ_a/‖T_zw‖∞ − 1 = {:.3e}, κ = {:.3e}, overshoot/bound = {os:.4}, \

@@ -186,6 +186,47 @@ fn riccati_and_lmi_agree_on_compleib() {
     assert!(worst <= AGREE, "{}", lines.join("\n"));
 }
 
+/// With the paper's X ⪰ 0.1 I, which decides the level on most bundled problems: `auto`
+/// takes the Riccati path on 15 of the 16 (HE1 goes to the LMI, docs/method.md §2a), and
+/// there its certified level is never above the LMI's with the same bound by more than
+/// [`AGREE`] (on AC4 it is 1.9e-7 above; elsewhere it is below, by the LMI's margin or,
+/// on HE2, HF2D14 and AC5, by 1.2e-4, 1.4e-3 and 4.2e-2, where the LMI stops early).
+#[test]
+fn with_the_papers_x_bound_auto_takes_the_riccati_level() {
+    let mut worst = f64::NEG_INFINITY;
+    let mut lines = Vec::new();
+    let mut riccati = 0;
+    for p in &riccati_plants() {
+        let d = design(p, &options(SynthesisMethod::Auto, 0.1));
+        if d.method != SynthesisMethod::Riccati {
+            lines.push(format!(
+                "{}: auto chose the LMI: {:?}",
+                p.name(),
+                d.method_note
+            ));
+            continue;
+        }
+        riccati += 1;
+        assert!(check_certificate(&d).unwrap().x_min_eig >= 0.1);
+        let gr = certified(&d);
+        let l = design(p, &options(SynthesisMethod::Lmi, 0.1));
+        // As above: the LMI point's own Cholesky re-check (HF2D14's recomputed norm is
+        // above it).
+        let cert = check_certificate(&l).unwrap();
+        assert!(cert.lmi_checks_passed, "{}: {:?}", p.name(), cert.reason);
+        let gl = cert.gamma_certified.unwrap();
+        let r = rel(gr, gl);
+        lines.push(format!(
+            "{}: riccati {gr:.9e} lmi {gl:.9e} rel {r:+.2e}",
+            p.name()
+        ));
+        worst = worst.max(r);
+    }
+    eprintln!("{}", lines.join("\n"));
+    assert_eq!(riccati, 15, "{}", lines.join("\n"));
+    assert!(worst <= AGREE, "{}", lines.join("\n"));
+}
+
 #[test]
 fn riccati_and_lmi_agree_on_random_plants() {
     let mut lines = Vec::new();
@@ -277,6 +318,35 @@ fn each_reason_the_path_does_not_apply_is_typed() {
     assert!(matches!(why, RiccatiNotApplicable::XMaxEig { .. }), "{why}");
 }
 
+/// ẋ = x + w + u, z = [x; u] with X ⪰ 0.1 I: the ARE 2P + 1 − (1 − γ⁻²)P² = 0 has the
+/// stabilising root P = (1 + √(2 − γ⁻²)) / (1 − γ⁻²), so X₊ = γ/P reaches 0.1 at the root
+/// of (γ² − 1) = 0.1 γ (1 + √(2 − γ⁻²)): γ = 1.1099504938362078 (mpmath, 30 digits). The
+/// bound decides the level (the unconstrained infimum is 1); the Riccati path finds it,
+/// auto takes it, and the LMI with the same bound agrees.
+#[test]
+fn an_active_x_bound_is_met_exactly() {
+    const GAMMA_X: f64 = 1.109_950_493_836_207_8;
+    let p = scalar(1.0);
+    for method in [SynthesisMethod::Auto, SynthesisMethod::Riccati] {
+        let d = design(&p, &options(method, 0.1));
+        assert_eq!(d.method, SynthesisMethod::Riccati);
+        assert!(d.method_note.is_none(), "{:?}", d.method_note);
+        let cert = check_certificate(&d).unwrap();
+        assert!(cert.x_min_eig >= 0.1, "{cert:?}");
+        let g = certified(&d);
+        // The bisection's 1e-10, the ladder's step and the certificate's rounding floor.
+        assert!(
+            (0.0..1e-8).contains(&rel(g, GAMMA_X)),
+            "γ = {g}, γ_x = {GAMMA_X}"
+        );
+    }
+    let l = certified(&design(&p, &options(SynthesisMethod::Lmi, 0.1)));
+    assert!(
+        rel(l, GAMMA_X).abs() < AGREE,
+        "lmi γ = {l}, γ_x = {GAMMA_X}"
+    );
+}
+
 #[test]
 fn auto_falls_back_to_the_lmi_and_says_why() {
     // A gain bound: the LMI, with the reason recorded.
@@ -291,15 +361,17 @@ fn auto_falls_back_to_the_lmi_and_says_why() {
     let d = design(&scalar(-1.0), &options(SynthesisMethod::Auto, 1e-9));
     assert_eq!(d.method, SynthesisMethod::Riccati);
     assert!(d.method_note.is_none());
-    // x = 1: the infimum γ = 1 needs X → 0, so with X ⪰ 0.1 I the least Riccati point
-    // fails the bound and auto solves the LMI with it.
-    let d = design(&scalar(1.0), &options(SynthesisMethod::Auto, 0.1));
+    // HE1 with the paper's X ⪰ 0.1 I: the bound decides the level, and at that level every
+    // regularised Riccati point either misses the bound or has too little room in Ψ for
+    // the Cholesky check (cond(X) is large there), so auto solves the LMI with the bound.
+    let he1 = compleib::plant("HE1").unwrap();
+    let d = design(&he1, &options(SynthesisMethod::Auto, 0.1));
     assert_eq!(d.method, SynthesisMethod::Lmi);
     assert!(d.method_note.as_ref().unwrap().contains("x_min_eig"));
     let lmi = certified(&d);
     // A forced Riccati goes up its ladder to a point that meets the bound (conservative,
     // and said so), certified, at a level not below the LMI's with that bound.
-    let r = design(&scalar(1.0), &options(SynthesisMethod::Riccati, 0.1));
+    let r = design(&he1, &options(SynthesisMethod::Riccati, 0.1));
     assert_eq!(r.method, SynthesisMethod::Riccati);
     assert!(r.method_note.as_ref().unwrap().contains("conservative"));
     let cert = check_certificate(&r).unwrap();
