@@ -31,7 +31,8 @@
 //! test at γ passes when γ > σ_max(D11), the Hamiltonian has no eigenvalue on the
 //! imaginary axis, its stable subspace is a graph, `P ⪰ 0`, `A + BK` is Hurwitz (the
 //! Hamiltonian's own loop includes the worst-case w: on NN8 a `P ⪰ 0` exists below the
-//! true optimum with `A + BK` unstable) and `λ_min(γ P⁻¹) ≥ x_min` (below). The bracket is
+//! true optimum with `A + BK` unstable), `F − G P` is Hurwitz (a P ⪰ 0 next to a singular
+//! R̄(γ) may be none) and `λ_min(γ P⁻¹) ≥ x_min` (below). The bracket is
 //! then narrowed to a relative width of [`GAMMA_REL_TOL`] by secant steps on
 //! `λ_min(γ P⁻¹)`, safeguarded by geometric bisection as in Brent's method: where the X
 //! bound decides the boundary, `λ_min(γ P⁻¹) − x_min` has a simple root there, and where P
@@ -244,6 +245,15 @@ struct AreSolution {
     p_max_eig: f64,
 }
 
+/// Whether [`Are::solve`] checks that `F − G P` is Hurwitz.
+#[derive(Clone, Copy, PartialEq)]
+enum Stabilising {
+    /// Checked: the γ-test, whose verdicts steer the search.
+    Check,
+    /// Not checked: the certification ladder, whose points the certificate judges.
+    Skip,
+}
+
 /// `a > b`, false when either is NaN.
 fn greater(a: f64, b: f64) -> bool {
     a > b
@@ -296,7 +306,12 @@ impl Are {
 
     /// The stabilising solution at γ of the ARE with `C1ᵀC1 + δ I`, and the gain; or why
     /// not.
-    fn solve(&self, gamma: f64, delta: f64) -> std::result::Result<AreSolution, String> {
+    fn solve(
+        &self,
+        gamma: f64,
+        delta: f64,
+        stabilising: Stabilising,
+    ) -> std::result::Result<AreSolution, String> {
         let n = self.a.nrows();
         let m = self.nw + self.nu;
         let rbar = Mat::from_fn(m, m, |i, j| {
@@ -352,6 +367,19 @@ impl Are {
             return Err(format!(
                 "the Riccati gain leaves A + BK with spectral abscissa {abscissa:.3e} at γ = {gamma:.6e}"
             ));
+        }
+        // The stabilising solution makes F − G P Hurwitz (its eigenvalues are the
+        // Hamiltonian's stable ones). Next to a singular R̄(γ) the sign iteration can end in a
+        // P ⪰ 0 with a Hurwitz A + BK whose F − G P is not (NN2 near γ = 1.41434, far below
+        // its optimum 1.53065): no solution, and a pass there would mislead the search.
+        if stabilising == Stabilising::Check {
+            let a =
+                s2c_lti::spectral_abscissa((&f - &g * &p).as_ref()).map_err(|e| e.to_string())?;
+            if !greater(0.0, a) {
+                return Err(format!(
+                    "F − G P has spectral abscissa {a:.3e} at γ = {gamma:.6e}: P is not the stabilising solution"
+                ));
+            }
         }
         Ok(AreSolution {
             p,
@@ -423,7 +451,7 @@ pub fn riccati_state_feedback(
         if !greater(g, floor * (1.0 + 1e-12)) {
             return Err(format!("γ = {g:.6e} is not above σ_max(D11) = {floor:.6e}"));
         }
-        let sol = are.solve(g, 0.0)?;
+        let sol = are.solve(g, 0.0, Stabilising::Check)?;
         // Every X of the LMI at level γ lies below X₊ = γ P₊⁻¹ (module docs), so
         // `X ⪰ x_min I` is feasible at γ only if λ_min(X₊) ≥ x_min.
         let x_min_eig = g / sol.p_max_eig;
@@ -608,7 +636,7 @@ pub fn riccati_state_feedback(
         let mut x_min_fail = None;
         let mut found: Option<(f64, StateFeedbackDesign)> = None;
         for &rel in &DELTA_LADDER {
-            let sol = match are.solve(gt, rel * scale) {
+            let sol = match are.solve(gt, rel * scale, Stabilising::Skip) {
                 Ok(s) => s,
                 Err(e) => {
                     *last_reason =
