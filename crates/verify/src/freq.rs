@@ -13,8 +13,9 @@
 //! adjacent rows of a Hessenberg matrix), instead of an `O(n³)` LU factorisation.
 //! σ_max is the 2-norm of the vector when G has one row or one column; otherwise the
 //! square root of the largest eigenvalue of the smaller Gram matrix (GᴴG or GGᴴ, of G
-//! scaled by its largest entry): in closed form for order 2, by cyclic Jacobi on the stack
-//! for orders 3 to 8, by faer's Hermitian eigensolver above.
+//! scaled by its largest entry): in closed form for order 2, for orders 3 to 8 on the stack
+//! by a Householder reduction to tridiagonal form and Newton's method on its characteristic
+//! polynomial, by faer's Hermitian eigensolver above.
 //!
 //! A point that is exactly a pole (the shifted Hessenberg matrix has a zero pivot) gives
 //! σ_max = +∞, the limit of |G| there. The reflectors are scaled by the largest entry of
@@ -26,7 +27,9 @@
 //! - A. J. Laub, "Efficient multivariable frequency response computations", *IEEE Trans.
 //!   Automatic Control* 26(2), 1981 (the Hessenberg method).
 //! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4 (Householder
-//!   reduction to Hessenberg form).
+//!   reduction to Hessenberg form), §8.3.1 (to tridiagonal form) and §8.4.1 (the
+//!   characteristic polynomial of a symmetric tridiagonal matrix by its three-term
+//!   recurrence).
 //! - R. L. Smith, "Algorithm 116: Complex division", *Communications of the ACM* 5(8),
 //!   1962.
 
@@ -395,14 +398,18 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         }
     };
     let lambda = if m == 2 {
-        // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation.
+        // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation. The
+        // scaled entries are at most 2 ny in modulus and a + d ≥ 1/2 (the largest entry of
+        // G / scale has modulus ≥ 1/√2), so the squares neither overflow nor matter where
+        // they underflow, and no hypot is needed (it was 5 % of a norm with nw = nz = 2).
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
-        0.5 * (a + d) + (0.5 * (a - d)).hypot(b.norm())
-    } else if m <= JACOBI_MAX {
-        // A small Gram matrix on the stack, its largest eigenvalue by cyclic Jacobi: no
-        // allocation and no tridiagonal reduction, which were half the time of a norm
-        // with three to five outputs and inputs.
-        let mut k = [Complex64::new(0.0, 0.0); JACOBI_MAX * JACOBI_MAX];
+        let h = 0.5 * (a - d);
+        0.5 * (a + d) + (h * h + b.norm_sqr()).sqrt()
+    } else if m <= SMALL_GRAM_MAX {
+        // A small Gram matrix on the stack: no allocation (faer's Hermitian eigensolver
+        // and its allocations were half the time of a norm with three to five outputs
+        // and inputs).
+        let mut k = [Complex64::new(0.0, 0.0); SMALL_GRAM_MAX * SMALL_GRAM_MAX];
         for q in 0..m {
             for p in 0..=q {
                 let v = gram(p, q);
@@ -533,79 +540,103 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
     sigma_max_of(&g, ny, nu).map(Some)
 }
 
-/// Up to this order the Gram matrix of [`sigma_max_of`] is diagonalised by cyclic Jacobi.
-const JACOBI_MAX: usize = 8;
+/// Up to this order the largest eigenvalue of the Gram matrix of [`sigma_max_of`] is found
+/// on the stack by [`hermitian_lambda_max`].
+const SMALL_GRAM_MAX: usize = 8;
 
-/// The largest eigenvalue of the Hermitian `m × m` column-major matrix `a` (overwritten),
-/// by cyclic Jacobi rotations (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.5;
-/// the complex rotation first turns `a_pq` real by a phase on column q). Each rotation
-/// is unitary, so the eigenvalues keep an absolute error of a few ε‖A‖. NaN in, NaN out.
-/// The sweeps end when the off-diagonal part is below ε‖A‖_F or a sweep rotates nothing.
+/// The largest eigenvalue of the Hermitian `m × m` column-major matrix `a` (overwritten;
+/// m ≤ [`SMALL_GRAM_MAX`]): Householder reduction to a Hermitian tridiagonal matrix
+/// (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.3.1, with complex reflectors),
+/// which is unitarily similar to the real symmetric tridiagonal T with diagonal d and
+/// off-diagonal |β_k|, then Newton's method on det(T − λI), by its three-term recurrence,
+/// from the Gershgorin bound above λ_max. For a polynomial with real roots, Newton's method
+/// started right of the largest root decreases monotonically to it (quadratically at a
+/// simple root); the iteration stops when a step no longer decreases λ (rounding) or is
+/// below 2ε|λ|. The reflectors are unitary, so λ_max keeps an absolute error of a few
+/// ε‖A‖, as the cyclic Jacobi method it replaces did, at about a fifth of the work.
+/// NaN in, NaN out.
 fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
-    let idx = |i: usize, j: usize| i + j * m;
-    let total: f64 = a.iter().map(|x| x.norm_sqr()).sum();
-    for _ in 0..30 {
-        let off: f64 = (0..m)
-            .flat_map(|j| (0..m).filter(move |&i| i != j).map(move |i| (i, j)))
-            .map(|(i, j)| a[idx(i, j)].norm_sqr())
-            .sum();
-        if off <= (f64::EPSILON * f64::EPSILON) * total {
-            break;
-        }
-        let mut rotated = false;
-        for p in 0..m {
-            for q in p + 1..m {
-                let apq = a[idx(p, q)];
-                // The Gram matrix of G scaled by its largest entry has its largest entry of
-                // order one, and |a_pq|² ≤ a_pp a_qq: no hypot needed (an off-diagonal
-                // entry so small that its square is subnormal is skipped below anyway).
-                let r2 = apq.norm_sqr();
-                let (app, aqq) = (a[idx(p, p)].re, a[idx(q, q)].re);
-                // Below rounding against both diagonal entries: the rotation would not
-                // change them (the threshold of the cyclic method, GVL §8.5.3).
-                if r2 <= (0.25 * f64::EPSILON * f64::EPSILON) * (app * aqq).abs() || r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                rotated = true;
-                // e^{-iφ} with a_pq = r e^{iφ}.
-                let ph = apq.conj() / r;
-                let tau = (aqq - app) / (2.0 * r);
-                let t = if tau >= 0.0 {
-                    1.0 / (tau + (1.0 + tau * tau).sqrt())
-                } else {
-                    -1.0 / (-tau + (1.0 + tau * tau).sqrt())
-                };
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = t * c;
-                for k in 0..m {
-                    if k == p || k == q {
-                        continue;
-                    }
-                    let (akp, akq) = (a[idx(k, p)], a[idx(k, q)]);
-                    let new_p = akp * c - ph * akq * s;
-                    let new_q = akp * s + ph * akq * c;
-                    a[idx(k, p)] = new_p;
-                    a[idx(p, k)] = new_p.conj();
-                    a[idx(k, q)] = new_q;
-                    a[idx(q, k)] = new_q.conj();
-                }
-                a[idx(p, p)] = Complex64::new(app - t * r, 0.0);
-                a[idx(q, q)] = Complex64::new(aqq + t * r, 0.0);
-                a[idx(p, q)] = Complex64::new(0.0, 0.0);
-                a[idx(q, p)] = Complex64::new(0.0, 0.0);
-            }
-        }
-        if !rotated {
-            break;
-        }
-    }
-    if total.is_nan() {
+    let zero = Complex64::new(0.0, 0.0);
+    if a.iter().any(|x| x.re.is_nan() || x.im.is_nan()) {
         return f64::NAN;
     }
-    (0..m)
-        .map(|i| a[idx(i, i)].re)
-        .fold(f64::NEG_INFINITY, f64::max)
+    let idx = |i: usize, j: usize| i + j * m;
+    // e2[k] = |β_k|², the squared sub-diagonal entry (k + 1, k).
+    let mut e2 = [0.0_f64; SMALL_GRAM_MAX];
+    let (mut v, mut w) = ([zero; SMALL_GRAM_MAX], [zero; SMALL_GRAM_MAX]);
+    for k in 0..m.saturating_sub(2) {
+        let x0 = a[idx(k + 1, k)];
+        let tail: f64 = (k + 2..m).map(|i| a[idx(i, k)].norm_sqr()).sum();
+        if tail == 0.0 {
+            e2[k] = x0.norm_sqr();
+            continue;
+        }
+        let xn2 = x0.norm_sqr() + tail;
+        let xn = xn2.sqrt();
+        // α = −e^{i arg x0}‖x‖: v = x − α e₁ has no cancellation in its first entry.
+        let r0 = x0.norm();
+        let phase = if r0 > 0.0 {
+            x0 / r0
+        } else {
+            Complex64::new(1.0, 0.0)
+        };
+        for i in k + 1..m {
+            v[i] = a[idx(i, k)];
+        }
+        v[k + 1] += phase * xn;
+        let vn2: f64 = (k + 1..m).map(|i| v[i].norm_sqr()).sum();
+        let beta = 2.0 / vn2;
+        // p = β A₂₂ v, K = (β/2) vᴴp (real: vᴴA₂₂v is), w = p − K v.
+        for i in k + 1..m {
+            w[i] = (k + 1..m).map(|j| a[idx(i, j)] * v[j]).sum::<Complex64>() * beta;
+        }
+        let kk = 0.5 * beta * (k + 1..m).map(|i| v[i].conj() * w[i]).sum::<Complex64>().re;
+        for i in k + 1..m {
+            w[i] -= v[i] * kk;
+        }
+        // A₂₂ ← A₂₂ − v wᴴ − w vᴴ.
+        for j in k + 1..m {
+            for i in k + 1..m {
+                a[idx(i, j)] -= v[i] * w[j].conj() + w[i] * v[j].conj();
+            }
+        }
+        e2[k] = xn2;
+    }
+    if m >= 2 {
+        e2[m - 2] = a[idx(m - 1, m - 2)].norm_sqr();
+    }
+    let d = |i: usize| a[idx(i, i)].re;
+    // Gershgorin: every eigenvalue is at most max_i d_i + |β_{i−1}| + |β_i|.
+    let mut lambda = (0..m)
+        .map(|i| {
+            let lo = if i > 0 { e2[i - 1].sqrt() } else { 0.0 };
+            let hi = if i + 1 < m { e2[i].sqrt() } else { 0.0 };
+            d(i) + lo + hi
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    for _ in 0..200 {
+        // det(T − λI) and its derivative by the three-term recurrence.
+        let (mut p0, mut p1) = (1.0, d(0) - lambda);
+        let (mut q0, mut q1) = (0.0, -1.0);
+        for k in 1..m {
+            let t = d(k) - lambda;
+            let p2 = t * p1 - e2[k - 1] * p0;
+            let q2 = t * q1 - p1 - e2[k - 1] * q0;
+            (p0, p1, q0, q1) = (p1, p2, q1, q2);
+        }
+        let next = lambda - p1 / q1;
+        // Right of the largest root the step is to the left; a step that is not (or NaN)
+        // is rounding at the root.
+        if next.is_nan() || next >= lambda {
+            break;
+        }
+        let done = lambda - next <= 2.0 * f64::EPSILON * next.abs();
+        lambda = next;
+        if done {
+            break;
+        }
+    }
+    lambda
 }
 
 /// Below this many inputs (or states), [`HessenbergRealisation::transfer`] stays with its
@@ -708,11 +739,12 @@ mod tests {
         &c * &x + &d
     }
 
-    /// σ_max by the Jacobi path (Gram order 3 … 8) against faer's SVD of the same complex
-    /// matrix, on seeded random shapes, some with a dominant entry and some nearly rank
-    /// one (a second algorithm; relative tolerance 1e-13).
+    /// σ_max by the small-Gram path (order 3 … 8: tridiagonal reduction and Newton) against
+    /// faer's SVD of the same complex matrix, on seeded random shapes, some with a dominant
+    /// entry, some nearly rank one and some with all singular values equal (a second
+    /// algorithm; relative tolerance 1e-13).
     #[test]
-    fn jacobi_sigma_max_matches_faer_svd() {
+    fn small_gram_sigma_max_matches_faer_svd() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
         let shapes = [
@@ -727,12 +759,22 @@ mod tests {
             (8, 12),
             (11, 8),
         ];
-        for (trial, &(ny, nu)) in shapes.iter().cycle().take(60).enumerate() {
+        for (trial, &(ny, nu)) in shapes.iter().cycle().take(80).enumerate() {
             let mut g: Vec<Complex64> = (0..ny * nu)
                 .map(|_| Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
                 .collect();
-            match trial % 3 {
+            match trial % 4 {
                 1 => g[0] *= 1e6,
+                3 => {
+                    // Unit phases on the diagonal: every singular value 1 (a root of
+                    // multiplicity min(ny, nu), where Newton converges only linearly).
+                    for j in 0..nu {
+                        for i in 0..ny {
+                            let z = g[i + j * ny];
+                            g[i + j * ny] = if i == j { z / z.norm() } else { z * 1e-12 };
+                        }
+                    }
+                }
                 2 => {
                     // u vᴴ plus a 1e-9 perturbation: nearly rank one.
                     let u: Vec<Complex64> = (0..ny).map(|i| g[i]).collect();
