@@ -32,7 +32,7 @@
 //! imaginary axis, its stable subspace is a graph, `P ⪰ 0`, `A + BK` is Hurwitz (the
 //! Hamiltonian's own loop includes the worst-case w: on NN8 a `P ⪰ 0` exists below the
 //! true optimum with `A + BK` unstable), `F − G P` is Hurwitz (a P ⪰ 0 next to a singular
-//! R̄(γ) may be none) and `λ_min(γ P⁻¹) ≥ x_min` (below). The bracket is
+//! R̄(γ) may be none) and `λ_min(γ P⁻¹) > x_min` (below). The bracket is
 //! then narrowed to a relative width of [`GAMMA_REL_TOL`] by secant steps on
 //! `λ_min(γ P⁻¹)`, safeguarded by geometric bisection as in Brent's method: where the X
 //! bound decides the boundary, `λ_min(γ P⁻¹) − x_min` has a simple root there, and where P
@@ -41,7 +41,7 @@
 //!
 //! The point is then certified as the LMI's is. `P` above solves the Riccati *equation*,
 //! so Ψ would be singular (nullity n_x); the returned point instead solves the ARE with
-//! `C1ᵀC1 + δ I`, a strict Riccati inequality, at a level `γ_t` just above the bisection's
+//! `C1ᵀC1 + δ I`, a strict Riccati inequality, at a level `γ_t` just above the γ search's
 //! upper end. Then `X = γ_t P⁻¹`, `Y = K X` satisfy `Ψ(X, Y, γ_t) ≺ 0` (the congruence of
 //! the bounded-real lemma with `P_BRL = P/γ` by `diag(P_BRL⁻¹, I, I)`), and
 //! [`check_certificate`] decides it by Cholesky with its rounding floor; the recomputed
@@ -67,7 +67,10 @@
 //!   feasible at γ only if `λ_min(X₊) ≥ x_min`, and since P₊ decreases as γ grows, X₊
 //!   grows: the least level with the bound is where `λ_min(X₊(γ)) = x_min` (or the
 //!   unconstrained boundary, whichever is higher). The ladder's points (a δ > 0 makes P
-//!   larger, so X smaller) are checked against the bound before the certificate is.
+//!   larger, so X smaller) are checked against the bound before the certificate is; those
+//!   of the first levels may miss it by construction, and the ladder goes on. A point
+//!   certified more than [`X_MIN_SLACK`] above the search's level after some missed the
+//!   bound is conservative: said so in its note, and `auto` solves the LMI instead.
 //! - `X ⪯ x_max I`: checked on the returned X; X₊ is the largest X, so a failed upper bound
 //!   is not met further up the ladder, and `auto` solves the LMI.
 //! - `γ_min`: the level is at least γ_min; `γ_max`: a least level above it is infeasibility,
@@ -102,11 +105,11 @@ use crate::error::Result;
 use crate::problem::{SolveInfo, SolveStatus};
 use crate::synthesis::{HinfOptions, StateFeedbackDesign, SynthesisMethod};
 
-/// The relative width `γ_hi/γ_lo − 1` at which the γ bisection stops.
+/// The relative width `γ_hi/γ_lo − 1` at which the γ search stops.
 pub const GAMMA_REL_TOL: f64 = 1e-10;
 /// σ_min(D12)/σ_max(D12) below which `D12ᵀD12` is taken as singular.
 pub const D12_RANK_TOL: f64 = 1e-8;
-/// The ladder of relative steps τ above the bisection's upper end.
+/// The ladder of relative steps τ above the γ search's upper end.
 const TAU_LADDER: [f64; 12] = [
     1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0,
 ];
@@ -187,16 +190,24 @@ pub enum RiccatiNotApplicable {
 
 /// The sign iteration's settings for the γ-test. Below the optimum the Hamiltonian has
 /// eigenvalues on the imaginary axis, computed with real parts at rounding level, and the
-/// Newton iteration wanders for about log₂(1/ε) ≈ 45 steps before it ends in a point that
-/// fails the graph or P ⪰ 0 test. Above it the scaled iteration converges quadratically
-/// once the spectrum is off the axis: at γ = γ*(1 + 1e-10) a double eigenvalue on the axis
-/// has split by about √1e-10 = 1e-5, and on the bundled problems passing levels take 6–14
-/// steps. A cap of 30 loses only levels within about 1e-18 relative of a double crossing,
-/// and a level misread as failing is never certified wrongly: it only raises the bracket.
+/// Newton iteration wanders (about 45 steps on the bundled problems, up to log₂(1/ε) = 52)
+/// before it ends in a point that fails the graph or P ⪰ 0 test. Above it the scaled
+/// iteration converges quadratically once the spectrum is off the axis: at
+/// γ = γ*(1 + 1e-10) a double eigenvalue on the axis has split by about √1e-10 = 1e-5
+/// (relative to the spectrum's scale), and on the bundled problems passing levels take
+/// 6–14 steps. A cap of 30 leaves about 25 steps for the slow phase, so only levels within
+/// roughly 1e-15 relative of a double crossing (for a well-scaled spectrum) are misread as
+/// failing. Such a misreading is never certified wrongly: it only raises the bracket, and
+/// before an infeasibility verdict at `gamma_max` that level is tested again with the
+/// default cap.
 const SIGN_OPTIONS: SignOptions = SignOptions {
     max_iterations: 30,
     tol: 1e-13,
 };
+
+/// How far above the γ search's level a point may be certified, when regularised points
+/// below it missed the X bound, and still count as that level's (not conservative).
+const X_MIN_SLACK: f64 = 1e-6;
 
 /// Geometric bisection steps between the last failing and the first passing level.
 const REFINE_STEPS: usize = 6;
@@ -311,6 +322,7 @@ impl Are {
         gamma: f64,
         delta: f64,
         stabilising: Stabilising,
+        sign: &SignOptions,
     ) -> std::result::Result<AreSolution, String> {
         let n = self.a.nrows();
         let m = self.nw + self.nu;
@@ -338,8 +350,7 @@ impl Are {
             qt[(i, i)] += delta;
         }
         let h = hamiltonian::hamiltonian(f.as_ref(), g.as_ref(), qt.as_ref());
-        let sol =
-            hamiltonian::riccati_from_hamiltonian(h, &SIGN_OPTIONS).map_err(|e| e.to_string())?;
+        let sol = hamiltonian::riccati_from_hamiltonian(h, sign).map_err(|e| e.to_string())?;
         let p = sol.x;
         if (0..n).any(|j| (0..n).any(|i| !p[(i, j)].is_finite())) {
             return Err("the Riccati solution is not finite".into());
@@ -451,7 +462,7 @@ pub fn riccati_state_feedback(
         if !greater(g, floor * (1.0 + 1e-12)) {
             return Err(format!("γ = {g:.6e} is not above σ_max(D11) = {floor:.6e}"));
         }
-        let sol = are.solve(g, 0.0, Stabilising::Check)?;
+        let sol = are.solve(g, 0.0, Stabilising::Check, &SIGN_OPTIONS)?;
         // Every X of the LMI at level γ lies below X₊ = γ P₊⁻¹ (module docs), so
         // `X ⪰ x_min I` is feasible at γ only if λ_min(X₊) ≥ x_min.
         let x_min_eig = g / sol.p_max_eig;
@@ -593,7 +604,7 @@ pub fn riccati_state_feedback(
         record(&mut recent, &mut bound_decides, mid);
         if secant.is_some() {
             // The bracket's log-width should at least halve per step.
-            slow = if (hi / lo).ln() > 0.5 * before.ln() {
+            slow = if lo == 0.0 || (hi / lo).ln() > 0.5 * before.ln() {
                 slow + 1
             } else {
                 0
@@ -607,12 +618,19 @@ pub fn riccati_state_feedback(
         seconds: t0.elapsed().as_secs_f64(),
     };
     if let Some(gmax) = c.gamma_max {
-        if hi > gmax {
+        // Infeasibility is a verdict: a level the capped sign iteration failed is tested
+        // once more at γ_max with the default cap before it is given.
+        if hi > gmax
+            && are
+                .solve(gmax, 0.0, Stabilising::Check, &SignOptions::default())
+                .map_or(true, |sol| !greater(gmax / sol.p_max_eig, c.x_min_eig))
+        {
             return Ok(RiccatiOutcome::Infeasible(info(
                 SolveStatus::PrimalInfeasible,
                 steps,
             )));
         }
+        hi = hi.min(gmax);
     }
 
     // The certification ladder.
@@ -622,9 +640,10 @@ pub fn riccati_state_feedback(
         _ => 1.0,
     };
     let gmin = c.gamma_min.unwrap_or(0.0);
+    let gmax = c.gamma_max.unwrap_or(f64::INFINITY);
     let mut levels: Vec<f64> = TAU_LADDER
         .iter()
-        .map(|t| (hi * (1.0 + t)).max(gmin))
+        .map(|t| (hi * (1.0 + t)).max(gmin).min(gmax))
         .collect();
     levels.dedup_by(|a, b| (*a - *b).abs() <= 1e-15 * a.abs());
     let mut last_reason = String::from("no Riccati point was formed");
@@ -636,7 +655,7 @@ pub fn riccati_state_feedback(
         let mut x_min_fail = None;
         let mut found: Option<(f64, StateFeedbackDesign)> = None;
         for &rel in &DELTA_LADDER {
-            let sol = match are.solve(gt, rel * scale, Stabilising::Skip) {
+            let sol = match are.solve(gt, rel * scale, Stabilising::Skip, &SIGN_OPTIONS) {
                 Ok(s) => s,
                 Err(e) => {
                     *last_reason =
@@ -739,10 +758,10 @@ pub fn riccati_state_feedback(
         match try_level(gt, &mut steps, &mut last_reason)? {
             Level::Fail => {}
             Level::Refused(why) => return Ok(RiccatiOutcome::NotApplicable(why)),
+            // The γ search puts hi where λ_min(X₊) meets the bound, so the regularised
+            // points of the first levels may miss it by construction: go on up the ladder,
+            // and judge by the level that passes (below).
             Level::XMin(why) => {
-                if !conservative_ok {
-                    return Ok(RiccatiOutcome::NotApplicable(why));
-                }
                 x_min_violation.get_or_insert(why);
             }
             Level::Pass(mut best_gc, found) => {
@@ -769,9 +788,20 @@ pub fn riccati_state_feedback(
                     }
                 }
                 best.solve = info(SolveStatus::Optimal, steps);
-                if let Some(RiccatiNotApplicable::XMinEig {
-                    lambda_min, gamma, ..
-                }) = &x_min_violation
+                // A point the X bound pushed more than X_MIN_SLACK above the search's level
+                // is conservative: auto solves the LMI instead, which may do better.
+                let pushed = best_gc > hi * (1.0 + X_MIN_SLACK);
+                if let (true, Some(why)) = (pushed, &x_min_violation) {
+                    if !conservative_ok {
+                        return Ok(RiccatiOutcome::NotApplicable(why.clone()));
+                    }
+                }
+                if let (
+                    true,
+                    Some(RiccatiNotApplicable::XMinEig {
+                        lambda_min, gamma, ..
+                    }),
+                ) = (pushed, &x_min_violation)
                 {
                     best.method_note = Some(format!(
                         "x_min_eig = {:.3e} is active: the least Riccati level {gamma:.6e} had \

@@ -193,8 +193,17 @@ pub fn sign_function(
                 nj += new.abs();
                 z[(i, j)] = new;
             }
-            diff = if dj.is_nan() { f64::NAN } else { diff.max(dj) };
-            norm = if nj.is_nan() { f64::NAN } else { norm.max(nj) };
+            // NaN is kept once it appears (f64::max would drop it).
+            diff = if dj.is_nan() || diff.is_nan() {
+                f64::NAN
+            } else {
+                diff.max(dj)
+            };
+            norm = if nj.is_nan() || norm.is_nan() {
+                f64::NAN
+            } else {
+                norm.max(nj)
+            };
         }
         let step = diff / norm;
         if !step.is_finite() {

@@ -258,7 +258,10 @@ mod tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
         let mut lu = SmallLu::default();
-        for n in (1..=SMALL_INVERSE_MAX).step_by(3) {
+        for n in (1..=SMALL_INVERSE_MAX)
+            .step_by(3)
+            .chain([SMALL_INVERSE_MAX])
+        {
             let m = Mat::from_fn(n, n, |i, _| {
                 rng.gen_range(-1.0..1.0) * if i % 4 == 0 { 1e3 } else { 1.0 }
             });

@@ -399,9 +399,10 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     };
     let lambda = if m == 2 {
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation. The
-        // scaled entries are at most 2 ny in modulus and a + d ≥ 1/2 (the largest entry of
-        // G / scale has modulus ≥ 1/√2), so the squares neither overflow nor matter where
-        // they underflow, and no hypot is needed (it was 5 % of a norm with nw = nz = 2).
+        // scaled entries are at most 2 max(ny, nu) in modulus and a + d ≥ 1 (the largest
+        // entry of G / scale has modulus ≥ 1), so the squares neither overflow nor matter
+        // where they underflow, and no hypot is needed (it was 5 % of a norm with
+        // nw = nz = 2).
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
         let h = 0.5 * (a - d);
         0.5 * (a + d) + (h * h + b.norm_sqr()).sqrt()
@@ -548,18 +549,33 @@ const SMALL_GRAM_MAX: usize = 8;
 /// m ≤ [`SMALL_GRAM_MAX`]): Householder reduction to a Hermitian tridiagonal matrix
 /// (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.3.1, with complex reflectors),
 /// which is unitarily similar to the real symmetric tridiagonal T with diagonal d and
-/// off-diagonal |β_k|, then Newton's method on det(T − λI), by its three-term recurrence,
-/// from the Gershgorin bound above λ_max. For a polynomial with real roots, Newton's method
-/// started right of the largest root decreases monotonically to it (quadratically at a
-/// simple root); the iteration stops when a step no longer decreases λ (rounding) or is
-/// below 2ε|λ|. The reflectors are unitary, so λ_max keeps an absolute error of a few
-/// ε‖A‖, as the cyclic Jacobi method it replaces did, at about a fifth of the work.
-/// NaN in, NaN out.
+/// off-diagonal |β_k|, split where an |β_k| is below 4ε(|d_k| + |d_{k+1}|) (an exactly
+/// multiple eigenvalue shows as such a β); then on each block Newton's method on
+/// det(T − λI), by its three-term recurrence, from the block's Gershgorin bound above its
+/// λ_max. For a polynomial with real roots, Newton's method started right of the largest
+/// root decreases monotonically to it (quadratically at a simple root, linearly with
+/// ratio (r − 1)/r at a cluster of r); it stops when a step no longer decreases λ (rounding)
+/// or is below 2ε|λ|. The matrix is first scaled by its largest entry, and a column whose
+/// part below the sub-diagonal is below ε‖A‖_F is taken as reduced, so no reflector is
+/// built from subnormal numbers. The reflectors are unitary and the dropped parts are below
+/// ε‖A‖, so λ_max keeps an absolute error of a few ε‖A‖, as the cyclic Jacobi method it
+/// replaces did, at about a fifth of the work on the bundled loops. NaN in (or made
+/// inside), NaN out.
 fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     let zero = Complex64::new(0.0, 0.0);
     if a.iter().any(|x| x.re.is_nan() || x.im.is_nan()) {
         return f64::NAN;
     }
+    let scale = a
+        .iter()
+        .map(|x| x.re.abs().max(x.im.abs()))
+        .fold(0.0, f64::max);
+    if scale == 0.0 || m == 0 {
+        return 0.0;
+    }
+    // Divided, not multiplied by 1/scale: a subnormal scale has an infinite inverse.
+    a.iter_mut().for_each(|x| *x /= scale);
+    let floor = f64::EPSILON * f64::EPSILON * a.iter().map(|x| x.norm_sqr()).sum::<f64>();
     let idx = |i: usize, j: usize| i + j * m;
     // e2[k] = |β_k|², the squared sub-diagonal entry (k + 1, k).
     let mut e2 = [0.0_f64; SMALL_GRAM_MAX];
@@ -567,11 +583,11 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     for k in 0..m.saturating_sub(2) {
         let x0 = a[idx(k + 1, k)];
         let tail: f64 = (k + 2..m).map(|i| a[idx(i, k)].norm_sqr()).sum();
-        if tail == 0.0 {
-            e2[k] = x0.norm_sqr();
+        let xn2 = x0.norm_sqr() + tail;
+        if tail <= floor {
+            e2[k] = xn2;
             continue;
         }
-        let xn2 = x0.norm_sqr() + tail;
         let xn = xn2.sqrt();
         // α = −e^{i arg x0}‖x‖: v = x − α e₁ has no cancellation in its first entry.
         let r0 = x0.norm();
@@ -606,28 +622,50 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
         e2[m - 2] = a[idx(m - 1, m - 2)].norm_sqr();
     }
     let d = |i: usize| a[idx(i, i)].re;
-    // Gershgorin: every eigenvalue is at most max_i d_i + |β_{i−1}| + |β_i|.
-    let mut lambda = (0..m)
+    if (0..m).any(|i| !d(i).is_finite()) || e2[..m - 1].iter().any(|x| !x.is_finite()) {
+        return f64::NAN;
+    }
+    let mut best = f64::NEG_INFINITY;
+    let mut start = 0;
+    for end in 1..=m {
+        // A block ends at m or before a negligible β.
+        if end < m {
+            let tol = 4.0 * f64::EPSILON * (d(end - 1).abs() + d(end).abs());
+            if e2[end - 1] > tol * tol {
+                continue;
+            }
+        }
+        best = best.max(tridiagonal_lambda_max(start, end, &d, &e2));
+        start = end;
+    }
+    best * scale
+}
+
+/// λ_max of the unreduced block `start..end` of the symmetric tridiagonal matrix with
+/// diagonal `d` and squared off-diagonal `e2` ([`hermitian_lambda_max`]), by Newton's
+/// method from the Gershgorin bound.
+fn tridiagonal_lambda_max(start: usize, end: usize, d: &dyn Fn(usize) -> f64, e2: &[f64]) -> f64 {
+    let mut lambda = (start..end)
         .map(|i| {
-            let lo = if i > 0 { e2[i - 1].sqrt() } else { 0.0 };
-            let hi = if i + 1 < m { e2[i].sqrt() } else { 0.0 };
+            let lo = if i > start { e2[i - 1].sqrt() } else { 0.0 };
+            let hi = if i + 1 < end { e2[i].sqrt() } else { 0.0 };
             d(i) + lo + hi
         })
         .fold(f64::NEG_INFINITY, f64::max);
     for _ in 0..200 {
         // det(T − λI) and its derivative by the three-term recurrence.
-        let (mut p0, mut p1) = (1.0, d(0) - lambda);
+        let (mut p0, mut p1) = (1.0, d(start) - lambda);
         let (mut q0, mut q1) = (0.0, -1.0);
-        for k in 1..m {
+        for k in start + 1..end {
             let t = d(k) - lambda;
             let p2 = t * p1 - e2[k - 1] * p0;
             let q2 = t * q1 - p1 - e2[k - 1] * q0;
             (p0, p1, q0, q1) = (p1, p2, q1, q2);
         }
         let next = lambda - p1 / q1;
-        // Right of the largest root the step is to the left; a step that is not (or NaN)
-        // is rounding at the root.
-        if next.is_nan() || next >= lambda {
+        // Right of the largest root the step is to the left; a step that is not (or not
+        // finite: a zero derivative) is rounding at the root.
+        if !next.is_finite() || next >= lambda {
             break;
         }
         let done = lambda - next <= 2.0 * f64::EPSILON * next.abs();
@@ -741,8 +779,8 @@ mod tests {
 
     /// σ_max by the small-Gram path (order 3 … 8: tridiagonal reduction and Newton) against
     /// faer's SVD of the same complex matrix, on seeded random shapes, some with a dominant
-    /// entry, some nearly rank one and some with all singular values equal (a second
-    /// algorithm; relative tolerance 1e-13).
+    /// entry, some nearly rank one, some with all singular values equal and some with all
+    /// but the smallest equal (a second algorithm; relative tolerance 1e-13).
     #[test]
     fn small_gram_sigma_max_matches_faer_svd() {
         use rand::{Rng, SeedableRng};
@@ -759,12 +797,36 @@ mod tests {
             (8, 12),
             (11, 8),
         ];
-        for (trial, &(ny, nu)) in shapes.iter().cycle().take(80).enumerate() {
+        for (trial, &(ny, nu)) in shapes.iter().cycle().take(100).enumerate() {
             let mut g: Vec<Complex64> = (0..ny * nu)
                 .map(|_| Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
                 .collect();
-            match trial % 4 {
+            match trial % 5 {
                 1 => g[0] *= 1e6,
+                4 => {
+                    // U diag(1, …, 1, 0.1) Vᴴ with U, V unitary (faer QR of random
+                    // matrices): all singular values but the last equal, the Gershgorin start
+                    // well above them (Newton's slow case).
+                    let mut unitary = |k: usize| {
+                        Mat::<faer::c64>::from_fn(k, k, |_, _| {
+                            Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+                        })
+                        .qr()
+                        .compute_Q()
+                    };
+                    let (u, v) = (unitary(ny), unitary(nu));
+                    let r = ny.min(nu);
+                    for j in 0..nu {
+                        for i in 0..ny {
+                            g[i + j * ny] = (0..r)
+                                .map(|l| {
+                                    let s = if l + 1 == r { 0.1 } else { 1.0 };
+                                    u[(i, l)] * v[(j, l)].conj() * s
+                                })
+                                .sum();
+                        }
+                    }
+                }
                 3 => {
                     // Unit phases on the diagonal: every singular value 1 (a root of
                     // multiplicity min(ny, nu), where Newton converges only linearly).
@@ -791,6 +853,25 @@ mod tests {
             let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
             let svd = m.singular_values().unwrap();
             let reference = svd.iter().copied().fold(0.0, f64::max);
+            assert_relative_eq!(ours, reference, max_relative = 1e-13);
+        }
+    }
+
+    /// A G with one column near underflow (1e-155 against order one): its Gram matrix has a
+    /// sub-column of about 1e-310, which a reflector built from it would turn into NaN; the
+    /// column is taken as reduced, and σ_max matches faer's SVD (the review's case).
+    #[test]
+    fn a_gram_column_near_underflow() {
+        for (ny, nu) in [(5, 4), (4, 5), (7, 3)] {
+            let mut g: Vec<Complex64> = (0..ny * nu)
+                .map(|k| Complex64::new(((k * 7 % 11) as f64) - 5.0, ((k * 3 % 5) as f64) - 2.0))
+                .collect();
+            for i in 0..ny {
+                g[i + (nu - 1) * ny] *= 1e-155;
+            }
+            let ours = sigma_max_of(&g, ny, nu).unwrap();
+            let m = Mat::<faer::c64>::from_fn(ny, nu, |i, j| g[i + j * ny]);
+            let reference = m.singular_values().unwrap()[0];
             assert_relative_eq!(ours, reference, max_relative = 1e-13);
         }
     }

@@ -142,6 +142,23 @@ fn riccati_plants() -> Vec<Plant> {
         .collect()
 }
 
+/// `rel(gr, gl)` for the LMI design `l`'s level γ_l, with a line for the report. γ_l is the
+/// LMI point's own level by its Cholesky re-check alone: on HF2D14 that point's recomputed
+/// norm is 7e-5 above it (the re-check's rounding floor exceeds the room there;
+/// docs/method.md §5a's known limit), so it is not a certified design, but it is the LMI
+/// optimum to compare with.
+fn compare_with_lmi(p: &Plant, gr: f64, l: &StateFeedbackDesign, lines: &mut Vec<String>) -> f64 {
+    let cert = check_certificate(l).unwrap();
+    assert!(cert.lmi_checks_passed, "{}: {:?}", p.name(), cert.reason);
+    let gl = cert.gamma_certified.unwrap();
+    let r = rel(gr, gl);
+    lines.push(format!(
+        "{}: riccati {gr:.9e} lmi {gl:.9e} rel {r:+.2e}",
+        p.name()
+    ));
+    r
+}
+
 /// On the 16 bundled problems where both run (all but NN3, D12 = 0, and DIS5, discrete),
 /// the Riccati level is never above the LMI's by more than [`AGREE`], and every Riccati
 /// point certifies. It is often below: the LMI carries its margin ε(1 + γ), and where the
@@ -166,19 +183,7 @@ fn riccati_and_lmi_agree_on_compleib() {
             ));
             continue;
         };
-        // The LMI reference's own level, by its Cholesky re-check alone: on HF2D14 its
-        // point's recomputed norm is 7e-5 above γ_c (the re-check's rounding floor exceeds
-        // the room there; docs/method.md §5a's known limit), so it is not a certified
-        // design, but it is the LMI optimum to compare with.
-        let cert = check_certificate(l).unwrap();
-        assert!(cert.lmi_checks_passed, "{}: {:?}", p.name(), cert.reason);
-        let gl = cert.gamma_certified.unwrap();
-        let r = rel(gr, gl);
-        lines.push(format!(
-            "{}: riccati {gr:.9e} lmi {gl:.9e} rel {r:+.2e}",
-            p.name()
-        ));
-        worst = worst.max(r);
+        worst = worst.max(compare_with_lmi(p, gr, l, &mut lines));
         compared += 1;
     }
     eprintln!("{}", lines.join("\n"));
@@ -210,17 +215,7 @@ fn with_the_papers_x_bound_auto_takes_the_riccati_level() {
         assert!(check_certificate(&d).unwrap().x_min_eig >= 0.1);
         let gr = certified(&d);
         let l = design(p, &options(SynthesisMethod::Lmi, 0.1));
-        // As above: the LMI point's own Cholesky re-check (HF2D14's recomputed norm is
-        // above it).
-        let cert = check_certificate(&l).unwrap();
-        assert!(cert.lmi_checks_passed, "{}: {:?}", p.name(), cert.reason);
-        let gl = cert.gamma_certified.unwrap();
-        let r = rel(gr, gl);
-        lines.push(format!(
-            "{}: riccati {gr:.9e} lmi {gl:.9e} rel {r:+.2e}",
-            p.name()
-        ));
-        worst = worst.max(r);
+        worst = worst.max(compare_with_lmi(p, gr, &l, &mut lines));
     }
     eprintln!("{}", lines.join("\n"));
     assert_eq!(riccati, 15, "{}", lines.join("\n"));
