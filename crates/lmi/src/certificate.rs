@@ -109,16 +109,20 @@ fn sym_min_max(m: MatRef<'_, f64>) -> (f64, f64) {
     }
 }
 
-fn is_pd(m: MatRef<'_, f64>) -> bool {
-    m.llt(Side::Lower).is_ok()
-}
+/// Up to this order [`cholesky_ok`] factors unblocked; above it faer's blocked `llt` is
+/// faster.
+const UNBLOCKED_CHOLESKY_MAX: usize = 48;
 
-/// Whether `m + diag(shift)` (m symmetric, its lower triangle read) has a Cholesky factor:
-/// an unblocked factorisation in `work`, which the caller reuses across the calls of one
-/// search (faer's `llt` allocates its scratch on each call, the larger part of the cost at
-/// the orders of Ψ here).
+/// Whether `m + diag(shift)` (m symmetric, its lower triangle read) has a Cholesky factor.
+/// Up to [`UNBLOCKED_CHOLESKY_MAX`] an unblocked factorisation in `work`, which the caller
+/// reuses across the calls of one search (faer's `llt` allocates its scratch on each call,
+/// the larger part of the cost at the orders of Ψ of the bundled problems); above, faer's.
 fn cholesky_ok(m: MatRef<'_, f64>, shift: impl Fn(usize) -> f64, work: &mut Vec<f64>) -> bool {
     let n = m.nrows();
+    if n > UNBLOCKED_CHOLESKY_MAX {
+        let shifted = Mat::from_fn(n, n, |i, j| m[(i, j)] + if i == j { shift(i) } else { 0.0 });
+        return shifted.llt(Side::Lower).is_ok();
+    }
     work.clear();
     work.extend((0..n * n).map(|idx| {
         let (i, j) = (idx % n, idx / n);
@@ -161,8 +165,7 @@ fn frobenius(m: MatRef<'_, f64>) -> f64 {
 /// Whether `m − floor·I` factors: `m ≻ 0` with room for the rounding errors of forming
 /// and factoring it in f64.
 fn is_pd_above(m: MatRef<'_, f64>, floor: f64) -> bool {
-    let n = m.nrows();
-    is_pd(Mat::from_fn(n, n, |i, j| m[(i, j)] - if i == j { floor } else { 0.0 }).as_ref())
+    cholesky_ok(m, |_| -floor, &mut Vec::new())
 }
 
 /// The rounding-error floor of a computed `m × m` matrix whose entries are sums of

@@ -256,6 +256,13 @@ struct AreSolution {
     p_max_eig: f64,
 }
 
+impl AreSolution {
+    /// λ_min(X) of X = γ P⁻¹.
+    fn x_min_eig(&self, gamma: f64) -> f64 {
+        gamma / self.p_max_eig
+    }
+}
+
 /// Whether [`Are::solve`] checks that `F − G P` is Hurwitz.
 #[derive(Clone, Copy, PartialEq)]
 enum Stabilising {
@@ -456,16 +463,16 @@ pub fn riccati_state_feedback(
     // λ_min(X₊) at the last γ tested, when the test got as far as P (it passes, or fails
     // by the X bound only): the function the search below follows.
     let value = std::cell::Cell::new(None::<f64>);
-    let test = |g: f64| -> std::result::Result<AreSolution, String> {
+    let test_with = |g: f64, sign: &SignOptions| -> std::result::Result<AreSolution, String> {
         counter.set(counter.get() + 1);
         value.set(None);
         if !greater(g, floor * (1.0 + 1e-12)) {
             return Err(format!("γ = {g:.6e} is not above σ_max(D11) = {floor:.6e}"));
         }
-        let sol = are.solve(g, 0.0, Stabilising::Check, &SIGN_OPTIONS)?;
+        let sol = are.solve(g, 0.0, Stabilising::Check, sign)?;
         // Every X of the LMI at level γ lies below X₊ = γ P₊⁻¹ (module docs), so
         // `X ⪰ x_min I` is feasible at γ only if λ_min(X₊) ≥ x_min.
-        let x_min_eig = g / sol.p_max_eig;
+        let x_min_eig = sol.x_min_eig(g);
         value.set(Some(x_min_eig).filter(|v| v.is_finite()));
         if !greater(x_min_eig, c.x_min_eig) {
             return Err(format!(
@@ -475,6 +482,7 @@ pub fn riccati_state_feedback(
         }
         Ok(sol)
     };
+    let test = |g: f64| test_with(g, &SIGN_OPTIONS);
     // The two latest (γ, λ_min(X₊)), newest first, and whether a level has failed by the X
     // bound alone (then the boundary is the root of λ_min(X₊) − x_min, else P₊ may blow up
     // there and λ_min(X₊) → 0).
@@ -620,14 +628,10 @@ pub fn riccati_state_feedback(
     if let Some(gmax) = c.gamma_max {
         // Infeasibility is a verdict: a level the capped sign iteration failed is tested
         // once more at γ_max with the default cap before it is given.
-        if hi > gmax
-            && are
-                .solve(gmax, 0.0, Stabilising::Check, &SignOptions::default())
-                .map_or(true, |sol| !greater(gmax / sol.p_max_eig, c.x_min_eig))
-        {
+        if hi > gmax && test_with(gmax, &SignOptions::default()).is_err() {
             return Ok(RiccatiOutcome::Infeasible(info(
                 SolveStatus::PrimalInfeasible,
-                steps,
+                counter.get(),
             )));
         }
         hi = hi.min(gmax);
@@ -665,10 +669,10 @@ pub fn riccati_state_feedback(
             };
             *steps += 1;
             // λ_min(X) from P's spectrum: a point that misses the bound needs no check.
-            if !greater(gt / sol.p_max_eig, c.x_min_eig) {
+            if !greater(sol.x_min_eig(gt), c.x_min_eig) {
                 x_min_fail.get_or_insert(RiccatiNotApplicable::XMinEig {
                     gamma: gt,
-                    lambda_min: gt / sol.p_max_eig,
+                    lambda_min: sol.x_min_eig(gt),
                     x_min: c.x_min_eig,
                 });
                 continue;
@@ -795,19 +799,16 @@ pub fn riccati_state_feedback(
                     if !conservative_ok {
                         return Ok(RiccatiOutcome::NotApplicable(why.clone()));
                     }
-                }
-                if let (
-                    true,
-                    Some(RiccatiNotApplicable::XMinEig {
+                    if let RiccatiNotApplicable::XMinEig {
                         lambda_min, gamma, ..
-                    }),
-                ) = (pushed, &x_min_violation)
-                {
-                    best.method_note = Some(format!(
-                        "x_min_eig = {:.3e} is active: the least Riccati level {gamma:.6e} had \
-                         λ_min(X) = {lambda_min:.3e}, so this point is conservative",
-                        c.x_min_eig
-                    ));
+                    } = why
+                    {
+                        best.method_note = Some(format!(
+                            "x_min_eig = {:.3e} is active: the least Riccati level {gamma:.6e} \
+                             had λ_min(X) = {lambda_min:.3e}, so this point is conservative",
+                            c.x_min_eig
+                        ));
+                    }
                 }
                 return Ok(RiccatiOutcome::Design(best));
             }

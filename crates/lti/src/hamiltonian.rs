@@ -193,17 +193,8 @@ pub fn sign_function(
                 nj += new.abs();
                 z[(i, j)] = new;
             }
-            // NaN is kept once it appears (f64::max would drop it).
-            diff = if dj.is_nan() || diff.is_nan() {
-                f64::NAN
-            } else {
-                diff.max(dj)
-            };
-            norm = if nj.is_nan() || norm.is_nan() {
-                f64::NAN
-            } else {
-                norm.max(nj)
-            };
+            diff = nan_max(diff, dj);
+            norm = nan_max(norm, nj);
         }
         let step = diff / norm;
         if !step.is_finite() {
@@ -224,6 +215,15 @@ pub fn sign_function(
     Err(StableSubspaceError::NoConvergence {
         iterations: opts.max_iterations,
     })
+}
+
+/// `max(a, b)`, NaN when either is (f64::max would drop it).
+fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
 }
 
 /// The symmetric X whose graph `range [I; X]` is `ker(W + I)` for `W = sign(H)` of order

@@ -555,9 +555,10 @@ const SMALL_GRAM_MAX: usize = 8;
 /// λ_max. For a polynomial with real roots, Newton's method started right of the largest
 /// root decreases monotonically to it (quadratically at a simple root, linearly with
 /// ratio (r − 1)/r at a cluster of r); it stops when a step no longer decreases λ (rounding)
-/// or is below 2ε|λ|. The matrix is first scaled by its largest entry, and a column whose
-/// part below the sub-diagonal is below ε‖A‖_F is taken as reduced, so no reflector is
-/// built from subnormal numbers. The reflectors are unitary and the dropped parts are below
+/// or is below 2ε|λ|. `a` is the Gram matrix of G scaled by its largest entry
+/// ([`sigma_max_of`]), so its entries are of order one and ‖A‖_F ≥ 1; a column whose part
+/// below the sub-diagonal is below ε‖A‖_F is taken as reduced, so no reflector is built
+/// from subnormal numbers. The reflectors are unitary and the dropped parts are below
 /// ε‖A‖, so λ_max keeps an absolute error of a few ε‖A‖, as the cyclic Jacobi method it
 /// replaces did, at about a fifth of the work on the bundled loops. NaN in (or made
 /// inside), NaN out.
@@ -566,15 +567,9 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     if a.iter().any(|x| x.re.is_nan() || x.im.is_nan()) {
         return f64::NAN;
     }
-    let scale = a
-        .iter()
-        .map(|x| x.re.abs().max(x.im.abs()))
-        .fold(0.0, f64::max);
-    if scale == 0.0 || m == 0 {
+    if m == 0 {
         return 0.0;
     }
-    // Divided, not multiplied by 1/scale: a subnormal scale has an infinite inverse.
-    a.iter_mut().for_each(|x| *x /= scale);
     let floor = f64::EPSILON * f64::EPSILON * a.iter().map(|x| x.norm_sqr()).sum::<f64>();
     let idx = |i: usize, j: usize| i + j * m;
     // e2[k] = |β_k|², the squared sub-diagonal entry (k + 1, k).
@@ -638,7 +633,7 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
         best = best.max(tridiagonal_lambda_max(start, end, &d, &e2));
         start = end;
     }
-    best * scale
+    best
 }
 
 /// λ_max of the unreduced block `start..end` of the symmetric tridiagonal matrix with

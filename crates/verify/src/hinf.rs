@@ -70,9 +70,9 @@
 //! In both methods the returned `value` is σ_max(G) at the returned `peak_frequency`, the
 //! largest value actually evaluated: it is a lower bound, and the last level test shows
 //! `value ≤ ‖G‖∞ ≤ value·(1 + rel_tol)`. On small systems (up to 8 states, or 32 with few
-//! inputs and outputs) that one value is evaluated once more by a dense LU of `zI − A` with one step of iterative refinement
-//! (`crate::freq::refined_sigma_max`), whose error does not grow with the orthogonal
-//! reduction's ε‖A‖: on a graded loop (entries of 1e7, eigenvalues −2 to −29) the
+//! inputs and outputs) that one value is evaluated once more by a dense LU of `zI − A`
+//! with one step of iterative refinement (`crate::freq::refined_sigma_max`), whose error
+//! does not grow with the orthogonal reduction's ε‖A‖: on a graded loop (entries of 1e7, eigenvalues −2 to −29) the
 //! Hessenberg evaluation was 2.1e-9 high, the refined one is within 2e-10 of the value in
 //! 60-digit arithmetic.
 //!
