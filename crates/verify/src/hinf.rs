@@ -96,7 +96,13 @@
 //! order 32, which on the 2n × 2n Hamiltonians of small loops is several times cheaper
 //! than faer's general solver; larger matrices, and the (never observed) case that the
 //! iteration does not converge, go to faer. Badly scaled matrices are first rescaled by an
-//! exact power of two.
+//! exact power of two. The level tests of systems with up to 80 states take H(γ)'s
+//! eigenvalues from Van Loan's square-reduced method instead (`crate::square_reduced`):
+//! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
+//! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
+//! on that quartet). The eigenvalues with |λ| ≤ 1e-4·‖H‖, which squaring would make
+//! inaccurate, come from H⁻¹ by the same method; when H is numerically singular the
+//! unstructured iteration decides.
 //!
 //! **Conventions.** An unstable or marginal model (continuous: some Re λ(A) ≥ −tol;
 //! discrete: some |λ(A)| ≥ 1 − tol_d, with the rounding tolerances of
@@ -115,6 +121,8 @@
 //! - P. Benner, V. Sima, M. Voigt, "L∞-norm computation for continuous-time descriptor
 //!   systems using structured matrix pencils", *IEEE Trans. Automatic Control* 57(1), 2012
 //!   (the extended pencil, as used by SLICOT AB13DD).
+//! - C. F. Van Loan, "A symplectic method for approximating all the eigenvalues of a
+//!   Hamiltonian matrix", *Linear Algebra Appl.* 61, 1984 (the square-reduced method).
 //! - LAPACK 3.12, `dlahqr`, `dlarfg`, `dlanv2` (the small-matrix eigenvalue iteration);
 //!   G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §7.4–§7.5.
 //! - ControlSystems.jl, `hinfnorm` (two-step level-set implementation, read for
@@ -132,6 +140,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
 use crate::schur::eigenvalues_only;
+use crate::square_reduced::hamiltonian_half_spectrum;
 
 /// The level-set algorithm used by [`hinf_norm`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -569,6 +578,10 @@ pub(crate) const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 /// in 3.8 ms against 5.4 ms), faer's from order 320 (0.25 s against 0.33 s at 316 states).
 pub(crate) const SMALL_EIG_MAX: usize = 160;
 
+/// The largest n for which the level tests take the Hamiltonian's eigenvalues from Van
+/// Loan's square-reduced method (`crate::square_reduced`), order n instead of 2n.
+const SQUARE_REDUCED_MAX: usize = 80;
+
 /// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
 /// `s = (z − 1)/(z + 1)`.
 type Realisation = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>);
@@ -639,7 +652,22 @@ impl Hamiltonian {
 
     /// H(γ) for γ > σ_max(D).
     fn matrix(&self, gamma: f64) -> Result<Mat<f64>> {
-        let n = self.a.nrows();
+        let (ar, h12, h21) = self.blocks(gamma)?;
+        let n = ar.nrows();
+        let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
+        for j in 0..n {
+            for i in 0..n {
+                h[(i, j)] = ar[(i, j)];
+                h[(i, n + j)] = h12[(i, j)];
+                h[(n + i, j)] = h21[(i, j)];
+                h[(n + i, n + j)] = -ar[(j, i)];
+            }
+        }
+        Ok(h)
+    }
+
+    /// The blocks `(A_r, H₁₂, H₂₁)` of H(γ) = [A_r, H₁₂; H₂₁, −A_rᵀ] (H₁₂, H₂₁ symmetric).
+    fn blocks(&self, gamma: f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
         let (a, b, c, d) = (&self.a, &self.b, &self.c, &self.d);
         let g2 = gamma * gamma;
         // A_r = A + B W⁻¹DᵀC, H12 = γ B W⁻¹ Bᵀ, H21 = −γ Cᵀ V⁻¹ C with W = γ²I − DᵀD,
@@ -672,16 +700,7 @@ impl Hamiltonian {
                 (c.transpose() * &y) * faer::Scale(-gamma),
             )
         };
-        let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
-        for j in 0..n {
-            for i in 0..n {
-                h[(i, j)] = ar[(i, j)];
-                h[(i, n + j)] = h12[(i, j)];
-                h[(n + i, j)] = h21[(i, j)];
-                h[(n + i, n + j)] = -ar[(j, i)];
-            }
-        }
-        Ok(h)
+        Ok((ar, h12, h21))
     }
 
     /// The finite eigenvalues of H(γ) from the extended pencil, without inverting
@@ -724,17 +743,31 @@ impl Hamiltonian {
         let eig = if self.use_pencil(gamma) {
             self.pencil_eigenvalues(gamma)?
         } else {
+            if self.a.nrows() <= SQUARE_REDUCED_MAX {
+                let (ar, h12, h21) = self.blocks(gamma)?;
+                if let Some(half) =
+                    hamiltonian_half_spectrum(ar.as_ref(), h12.as_ref(), h21.as_ref())
+                {
+                    // The member of each pair ±λ with Im ≥ 0.
+                    let upper = half.into_iter().map(|l| if l.im >= 0.0 { l } else { -l });
+                    return Ok(self.imaginary(upper));
+                }
+            }
             let h = self.matrix(gamma)?;
             eigenvalues(h.as_ref(), "eigenvalues of the Hamiltonian")?
         };
+        Ok(self.imaginary(eig.into_iter()))
+    }
+
+    /// The sorted, distinct imaginary parts ω ≥ 0 of the eigenvalues taken as imaginary.
+    fn imaginary(&self, eig: impl Iterator<Item = Complex64>) -> Vec<f64> {
         let mut w: Vec<f64> = eig
-            .iter()
             .filter(|l| l.im >= 0.0 && l.re.abs() <= self.imag_tol * l.norm().max(self.scale))
             .map(|l| l.im)
             .collect();
         w.sort_by(f64::total_cmp);
         w.dedup();
-        Ok(w)
+        w
     }
 
     /// Whether γ is close enough to σ_max(D) for the explicit Hamiltonian to lose accuracy.

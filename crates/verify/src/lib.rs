@@ -28,6 +28,7 @@ pub mod lyapunov;
 pub mod montecarlo;
 mod schur;
 pub mod sim;
+mod square_reduced;
 pub mod trajectories;
 
 pub use error::{Result, VerifyError};
