@@ -387,9 +387,23 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
         return Ok(0.0);
     }
     let m = ny.min(nu);
-    // Entry (p, q) of the Gram matrix of G / scale; divided, not multiplied by 1/scale: a
-    // subnormal scale has an infinite inverse.
-    let at = |i: usize, j: usize| g[i + j * ny] / scale;
+    // Entry (p, q) of the Gram matrix of G / 2^e with 2^e ≤ scale < 2^(e+1): a power of two,
+    // so the scaling is exact and a multiplication (a division by `scale` in the inner
+    // products was a sixth of a norm with five inputs and seven outputs). A scale near the
+    // ends of the exponent range, whose power of two might not be representable, divides.
+    let e = scale.log2().floor();
+    let (inv, scale) = if (-1000.0..=1000.0).contains(&e) {
+        ((-e).exp2(), e.exp2())
+    } else {
+        (0.0, scale)
+    };
+    let at = |i: usize, j: usize| {
+        if inv > 0.0 {
+            g[i + j * ny] * inv
+        } else {
+            g[i + j * ny] / scale
+        }
+    };
     let gram = |p: usize, q: usize| -> Complex64 {
         if nu <= ny {
             (0..ny).map(|k| at(k, p).conj() * at(k, q)).sum()
@@ -399,8 +413,8 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     };
     let lambda = if m == 2 {
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation. The
-        // scaled entries are at most 2 max(ny, nu) in modulus and a + d ≥ 1 (the largest
-        // entry of G / scale has modulus ≥ 1), so the squares neither overflow nor matter
+        // scaled Gram entries are at most 8 max(ny, nu) in modulus and a + d ≥ 1 (the
+        // largest entry of the scaled G has modulus ≥ 1), so the squares neither overflow nor matter
         // where they underflow, and no hypot is needed (it was 5 % of a norm with
         // nw = nz = 2).
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
@@ -464,9 +478,20 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
     let (n, nu, ny) = (a.nrows(), b.ncols(), c.nrows());
     let zero = Complex64::new(0.0, 0.0);
     let cabs1 = |v: Complex64| v.re.abs() + v.im.abs();
-    // M = zI − A, row-major, factorised in place as P M = L U (unit L below the diagonal).
-    let entry = |i: usize, j: usize| (if i == j { z } else { zero }) - a[(i, j)];
-    let mut lu: Vec<Complex64> = (0..n * n).map(|k| entry(k / n, k % n)).collect();
+    // M = zI − A (row-major, kept for the residual) and its factors P M = L U (unit L below
+    // the diagonal), in one buffer with the solve's scratch.
+    let mut buf = vec![zero; 2 * n * n + 3 * n];
+    let (m, rest) = buf.split_at_mut(n * n);
+    let (lu, rest) = rest.split_at_mut(n * n);
+    let (x, rest) = rest.split_at_mut(n);
+    let (r, y) = rest.split_at_mut(n);
+    for i in 0..n {
+        for j in 0..n {
+            m[i * n + j] = Complex64::new(-a[(i, j)], 0.0);
+        }
+        m[i * n + i] += z;
+    }
+    lu.copy_from_slice(m);
     let mut perm: Vec<usize> = (0..n).collect();
     for k in 0..n {
         let p = (k..n)
@@ -482,61 +507,59 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
             perm.swap(k, p);
         }
         let pivot = lu[k * n + k];
-        for i in k + 1..n {
-            let l = cdiv(lu[i * n + k], pivot);
-            lu[i * n + k] = l;
-            for j in k + 1..n {
-                let u = lu[k * n + j];
-                lu[i * n + j] -= l * u;
+        let (top, bottom) = lu.split_at_mut((k + 1) * n);
+        let row_k = &top[k * n..];
+        for row in bottom.chunks_exact_mut(n) {
+            let l = cdiv(row[k], pivot);
+            row[k] = l;
+            for (x, u) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
+                *x -= l * u;
             }
         }
     }
-    // Solves M y = r in place (r of length n).
-    let solve = |r: &mut [Complex64]| {
-        let mut y: Vec<Complex64> = perm.iter().map(|&p| r[p]).collect();
+    let lu = &*lu;
+    // Solves M v = v in place, with `y` as scratch.
+    let solve = |v: &mut [Complex64], y: &mut [Complex64]| {
+        for (yi, &p) in y.iter_mut().zip(&perm) {
+            *yi = v[p];
+        }
         for i in 0..n {
-            for k in 0..i {
-                let l = lu[i * n + k];
-                let yk = y[k];
-                y[i] -= l * yk;
-            }
+            let s: Complex64 = (0..i).map(|k| lu[i * n + k] * y[k]).sum();
+            y[i] -= s;
         }
         for i in (0..n).rev() {
-            for k in i + 1..n {
-                let u = lu[i * n + k];
-                let yk = y[k];
-                y[i] -= u * yk;
-            }
-            y[i] = cdiv(y[i], lu[i * n + i]);
+            let s: Complex64 = (i + 1..n).map(|k| lu[i * n + k] * y[k]).sum();
+            y[i] = cdiv(y[i] - s, lu[i * n + i]);
         }
-        r.copy_from_slice(&y);
+        v.copy_from_slice(y);
     };
     let mut g = Vec::with_capacity(ny * nu);
-    let mut x = vec![zero; n];
-    let mut r = vec![zero; n];
-    let mut gcol = vec![zero; ny];
     for j in 0..nu {
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = Complex64::new(b[(i, j)], 0.0);
         }
-        solve(&mut x);
+        solve(x, y);
         // One refinement step: r = b − M x with the matrices as given.
         for (i, ri) in r.iter_mut().enumerate() {
-            let mx: Complex64 = x.iter().enumerate().map(|(k, xk)| entry(i, k) * xk).sum();
+            let mx: Complex64 = m[i * n..(i + 1) * n]
+                .iter()
+                .zip(&*x)
+                .map(|(e, xk)| e * xk)
+                .sum();
             *ri = Complex64::new(b[(i, j)], 0.0) - mx;
         }
-        solve(&mut r);
-        for (xi, ri) in x.iter_mut().zip(&r) {
+        solve(r, y);
+        for (xi, ri) in x.iter_mut().zip(&*r) {
             *xi += ri;
         }
-        for (i, gi) in gcol.iter_mut().enumerate() {
+        for i in 0..ny {
             let cx: Complex64 = x.iter().enumerate().map(|(k, xk)| xk * c[(i, k)]).sum();
-            *gi = Complex64::new(d[(i, j)], 0.0) + cx;
+            let gi = Complex64::new(d[(i, j)], 0.0) + cx;
+            if !(gi.re.is_finite() && gi.im.is_finite()) {
+                return Ok(None);
+            }
+            g.push(gi);
         }
-        if gcol.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
-            return Ok(None);
-        }
-        g.extend_from_slice(&gcol);
     }
     sigma_max_of(&g, ny, nu).map(Some)
 }
@@ -616,8 +639,12 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     if m >= 2 {
         e2[m - 2] = a[idx(m - 1, m - 2)].norm_sqr();
     }
-    let d = |i: usize| a[idx(i, i)].re;
-    if (0..m).any(|i| !d(i).is_finite()) || e2[..m - 1].iter().any(|x| !x.is_finite()) {
+    let mut diag = [0.0_f64; SMALL_GRAM_MAX];
+    for (i, x) in diag.iter_mut().enumerate().take(m) {
+        *x = a[idx(i, i)].re;
+    }
+    let d = &diag[..m];
+    if d.iter().any(|x| !x.is_finite()) || e2[..m - 1].iter().any(|x| !x.is_finite()) {
         return f64::NAN;
     }
     let mut best = f64::NEG_INFINITY;
@@ -625,12 +652,12 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
     for end in 1..=m {
         // A block ends at m or before a negligible β.
         if end < m {
-            let tol = 4.0 * f64::EPSILON * (d(end - 1).abs() + d(end).abs());
+            let tol = 4.0 * f64::EPSILON * (d[end - 1].abs() + d[end].abs());
             if e2[end - 1] > tol * tol {
                 continue;
             }
         }
-        best = best.max(tridiagonal_lambda_max(start, end, &d, &e2));
+        best = best.max(tridiagonal_lambda_max(start, end, d, &e2));
         start = end;
     }
     best
@@ -639,20 +666,20 @@ fn hermitian_lambda_max(a: &mut [Complex64], m: usize) -> f64 {
 /// λ_max of the unreduced block `start..end` of the symmetric tridiagonal matrix with
 /// diagonal `d` and squared off-diagonal `e2` ([`hermitian_lambda_max`]), by Newton's
 /// method from the Gershgorin bound.
-fn tridiagonal_lambda_max(start: usize, end: usize, d: &dyn Fn(usize) -> f64, e2: &[f64]) -> f64 {
+fn tridiagonal_lambda_max(start: usize, end: usize, d: &[f64], e2: &[f64]) -> f64 {
     let mut lambda = (start..end)
         .map(|i| {
             let lo = if i > start { e2[i - 1].sqrt() } else { 0.0 };
             let hi = if i + 1 < end { e2[i].sqrt() } else { 0.0 };
-            d(i) + lo + hi
+            d[i] + lo + hi
         })
         .fold(f64::NEG_INFINITY, f64::max);
     for _ in 0..200 {
         // det(T − λI) and its derivative by the three-term recurrence.
-        let (mut p0, mut p1) = (1.0, d(start) - lambda);
+        let (mut p0, mut p1) = (1.0, d[start] - lambda);
         let (mut q0, mut q1) = (0.0, -1.0);
         for k in start + 1..end {
-            let t = d(k) - lambda;
+            let t = d[k] - lambda;
             let p2 = t * p1 - e2[k - 1] * p0;
             let q2 = t * q1 - p1 - e2[k - 1] * q0;
             (p0, p1, q0, q1) = (p1, p2, q1, q2);

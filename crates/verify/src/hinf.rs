@@ -96,13 +96,17 @@
 //! order 32, which on the 2n × 2n Hamiltonians of small loops is several times cheaper
 //! than faer's general solver; larger matrices, and the (never observed) case that the
 //! iteration does not converge, go to faer. Badly scaled matrices are first rescaled by an
-//! exact power of two. The level tests of systems with up to 80 states take H(γ)'s
+//! exact power of two. The level tests of systems with up to 16 states take H(γ)'s
 //! eigenvalues from Van Loan's square-reduced method instead (`crate::square_reduced`):
 //! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
 //! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
-//! on that quartet). The eigenvalues with |λ| ≤ 1e-4·‖H‖, which squaring would make
-//! inaccurate, come from H⁻¹ by the same method; when H is numerically singular the
-//! unstructured iteration decides.
+//! on that quartet). Up to two pairs with |λ| ≤ 1e-3·‖H‖, which squaring would make
+//! inaccurate, come from subspace iteration on H⁻¹; when that declines (more such pairs,
+//! H nearly singular, no convergence),
+//! or when the best frequency so far, next to which the quartet lies, is itself that
+//! small (a peak at ω = 0), the unstructured iteration decides. A quartet member accepted
+//! as imaginary gives the two crossings ω ± |Re λ|, an interval around the coalescing
+//! pair, as the unstructured solver's two nearby members do.
 //!
 //! **Conventions.** An unstable or marginal model (continuous: some Re λ(A) ≥ −tol;
 //! discrete: some |λ(A)| ≥ 1 − tol_d, with the rounding tolerances of
@@ -132,7 +136,7 @@
 use std::f64::consts::{PI, SQRT_2};
 
 use faer::prelude::Solve;
-use faer::{Mat, MatRef, Side};
+use faer::{Mat, MatRef};
 use num_complex::Complex64;
 use s2c_lti::{StateSpace, TimeDomain};
 use serde::{Deserialize, Serialize};
@@ -140,7 +144,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
 use crate::schur::eigenvalues_only;
-use crate::square_reduced::hamiltonian_half_spectrum;
+use crate::square_reduced::{balanced_norm, hamiltonian_half_spectrum, TRUSTED_MIN};
 
 /// The level-set algorithm used by [`hinf_norm`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -579,8 +583,10 @@ pub(crate) const EIG_SAFE_MAX: f64 = 3.273390607896142e150; // 2^500
 pub(crate) const SMALL_EIG_MAX: usize = 160;
 
 /// The largest n for which the level tests take the Hamiltonian's eigenvalues from Van
-/// Loan's square-reduced method (`crate::square_reduced`), order n instead of 2n.
-const SQUARE_REDUCED_MAX: usize = 80;
+/// Loan's square-reduced method (`crate::square_reduced`), order n instead of 2n. At
+/// n = 64 it was no faster than the unstructured iteration (modal family: 1.12× against
+/// 1.08× AB13DD), and wide spectra put more pairs below its trusted range there.
+const SQUARE_REDUCED_MAX: usize = 16;
 
 /// The continuous image `(A_c, B_c, C_c, D_c)` of a discrete model under
 /// `s = (z − 1)/(z + 1)`.
@@ -616,12 +622,14 @@ fn bilinear_image(
 const PENCIL_SWITCH: f64 = 1e-2;
 
 /// Data of the Hamiltonian H(γ) that does not depend on γ.
-struct Hamiltonian {
-    a: Mat<f64>,
-    b: Mat<f64>,
-    c: Mat<f64>,
-    d: Mat<f64>,
+struct Hamiltonian<'a> {
+    a: MatRef<'a, f64>,
+    b: MatRef<'a, f64>,
+    c: MatRef<'a, f64>,
+    d: MatRef<'a, f64>,
     d_is_zero: bool,
+    /// A, B, C, D column-major, for [`Self::blocks`].
+    cols: [Vec<f64>; 4],
     /// σ_max(D).
     sigma_d: f64,
     /// ‖A‖_F, the absolute floor of the imaginary-axis test.
@@ -629,21 +637,26 @@ struct Hamiltonian {
     imag_tol: f64,
 }
 
-impl Hamiltonian {
+impl<'a> Hamiltonian<'a> {
     fn new(
-        a: MatRef<'_, f64>,
-        b: MatRef<'_, f64>,
-        c: MatRef<'_, f64>,
-        d: MatRef<'_, f64>,
+        a: MatRef<'a, f64>,
+        b: MatRef<'a, f64>,
+        c: MatRef<'a, f64>,
+        d: MatRef<'a, f64>,
         imag_tol: f64,
         sigma_d: f64,
     ) -> Self {
         Self {
-            a: a.to_owned(),
-            b: b.to_owned(),
-            c: c.to_owned(),
-            d: d.to_owned(),
+            a,
+            b,
+            c,
+            d,
             d_is_zero: d.norm_max() == 0.0,
+            cols: [a, b, c, d].map(|m| {
+                (0..m.ncols())
+                    .flat_map(|j| (0..m.nrows()).map(move |i| m[(i, j)]))
+                    .collect()
+            }),
             sigma_d,
             scale: a.norm_l2(),
             imag_tol,
@@ -651,62 +664,109 @@ impl Hamiltonian {
     }
 
     /// H(γ) for γ > σ_max(D).
+    #[cfg(test)]
     fn matrix(&self, gamma: f64) -> Result<Mat<f64>> {
-        let (ar, h12, h21) = self.blocks(gamma)?;
-        let n = ar.nrows();
-        let mut h = Mat::<f64>::zeros(2 * n, 2 * n);
-        for j in 0..n {
-            for i in 0..n {
-                h[(i, j)] = ar[(i, j)];
-                h[(i, n + j)] = h12[(i, j)];
-                h[(n + i, j)] = h21[(i, j)];
-                h[(n + i, n + j)] = -ar[(j, i)];
-            }
-        }
-        Ok(h)
+        Ok(self.matrix_of(&self.blocks(gamma)?))
     }
 
-    /// The blocks `(A_r, H₁₂, H₂₁)` of H(γ) = [A_r, H₁₂; H₂₁, −A_rᵀ] (H₁₂, H₂₁ symmetric).
-    fn blocks(&self, gamma: f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
-        let (a, b, c, d) = (&self.a, &self.b, &self.c, &self.d);
+    /// H(γ) assembled from its blocks.
+    fn matrix_of(&self, Blocks { ar, g, q }: &Blocks) -> Mat<f64> {
+        let n = self.a.nrows();
+        Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => ar[i + j * n],
+            (true, false) => g[i + (j - n) * n],
+            (false, true) => q[i - n + j * n],
+            (false, false) => -ar[j - n + (i - n) * n],
+        })
+    }
+
+    /// The blocks of H(γ) = [A_r, G; Q, −A_rᵀ] for γ > σ_max(D), with
+    ///
+    /// ```text
+    /// A_r = A + B W⁻¹DᵀC,  G = γ B W⁻¹ Bᵀ,  Q = −γ Cᵀ V⁻¹ C,
+    /// W = γ²I − DᵀD,  V = γ²I − DDᵀ   (R = −W, S = −V in the module docs),
+    /// ```
+    ///
+    /// by small Cholesky factorisations of W and V (these run once or twice per norm, where
+    /// faer's general products and solves cost more than the eigenvalues). G and Q are
+    /// symmetrised.
+    fn blocks(&self, gamma: f64) -> Result<Blocks> {
+        let [a, b, c, d] = &self.cols;
+        let (n, nu, ny) = (self.a.nrows(), self.b.ncols(), self.c.nrows());
+        let mut ar = a.clone();
+        let mut g = vec![0.0; n * n];
+        let mut q = vec![0.0; n * n];
+        if self.d_is_zero {
+            for j in 0..n {
+                for i in 0..=j {
+                    let bb: f64 = (0..nu).map(|k| b[i + k * n] * b[j + k * n]).sum();
+                    let cc: f64 = (0..ny).map(|k| c[k + i * ny] * c[k + j * ny]).sum();
+                    (g[i + j * n], g[j + i * n]) = (bb / gamma, bb / gamma);
+                    (q[i + j * n], q[j + i * n]) = (-cc / gamma, -cc / gamma);
+                }
+            }
+            return Ok(Blocks { ar, g, q });
+        }
         let g2 = gamma * gamma;
-        // A_r = A + B W⁻¹DᵀC, H12 = γ B W⁻¹ Bᵀ, H21 = −γ Cᵀ V⁻¹ C with W = γ²I − DᵀD,
-        // V = γ²I − DDᵀ (R = −W, S = −V).
-        let (ar, h12, h21) = if self.d_is_zero {
-            (
-                a.clone(),
-                (b * b.transpose()) * faer::Scale(1.0 / gamma),
-                (c.transpose() * c) * faer::Scale(-1.0 / gamma),
-            )
-        } else {
-            let nu = b.ncols();
-            let ny = c.nrows();
-            let w = Mat::<f64>::identity(nu, nu) * faer::Scale(g2) - d.transpose() * d;
-            let v = Mat::<f64>::identity(ny, ny) * faer::Scale(g2) - d * d.transpose();
-            let chol = |m: &Mat<f64>, name: &'static str| {
-                m.llt(Side::Lower).map_err(|e| VerifyError::Numerical {
-                    operation: name,
-                    reason: format!("{e:?} (γ is not above σ_max(D) in floating point)"),
-                })
-            };
-            let lw = chol(&w, "Cholesky of γ²I − DᵀD")?;
-            let lv = chol(&v, "Cholesky of γ²I − DDᵀ")?;
-            let x1 = lw.solve(d.transpose() * c);
-            let x2 = lw.solve(b.transpose().to_owned());
-            let y = lv.solve(c.to_owned());
-            (
-                a + b * &x1,
-                (b * &x2) * faer::Scale(gamma),
-                (c.transpose() * &y) * faer::Scale(-gamma),
-            )
+        let eye = |i: usize, j: usize| if i == j { g2 } else { 0.0 };
+        let mut w: Vec<f64> = (0..nu * nu)
+            .map(|t| {
+                let (i, j) = (t % nu, t / nu);
+                eye(i, j) - (0..ny).map(|k| d[k + i * ny] * d[k + j * ny]).sum::<f64>()
+            })
+            .collect();
+        let mut v: Vec<f64> = (0..ny * ny)
+            .map(|t| {
+                let (i, j) = (t % ny, t / ny);
+                eye(i, j) - (0..nu).map(|k| d[i + k * ny] * d[j + k * ny]).sum::<f64>()
+            })
+            .collect();
+        let not_pd = |operation: &'static str| VerifyError::Numerical {
+            operation,
+            reason: "not positive definite (γ is not above σ_max(D) in floating point)".into(),
         };
-        Ok((ar, h12, h21))
+        if !cholesky(&mut w, nu) {
+            return Err(not_pd("Cholesky of γ²I − DᵀD"));
+        }
+        if !cholesky(&mut v, ny) {
+            return Err(not_pd("Cholesky of γ²I − DDᵀ"));
+        }
+        // X₁ = W⁻¹DᵀC and X₂ = W⁻¹Bᵀ (nu × n), Y = V⁻¹C (ny × n).
+        let mut x1: Vec<f64> = (0..nu * n)
+            .map(|t| {
+                let (i, j) = (t % nu, t / nu);
+                (0..ny).map(|k| d[k + i * ny] * c[k + j * ny]).sum()
+            })
+            .collect();
+        let mut x2: Vec<f64> = (0..nu * n).map(|t| b[t / nu + (t % nu) * n]).collect();
+        let mut y = c.clone();
+        cholesky_solve(&w, nu, &mut x1);
+        cholesky_solve(&w, nu, &mut x2);
+        cholesky_solve(&v, ny, &mut y);
+        for j in 0..n {
+            for i in 0..n {
+                ar[i + j * n] += (0..nu).map(|k| b[i + k * n] * x1[k + j * nu]).sum::<f64>();
+            }
+            for i in 0..=j {
+                let bx = |i: usize, j: usize| -> f64 {
+                    (0..nu).map(|k| b[i + k * n] * x2[k + j * nu]).sum()
+                };
+                let cy = |i: usize, j: usize| -> f64 {
+                    (0..ny).map(|k| c[k + i * ny] * y[k + j * ny]).sum()
+                };
+                let gij = 0.5 * gamma * (bx(i, j) + bx(j, i));
+                let qij = -0.5 * gamma * (cy(i, j) + cy(j, i));
+                (g[i + j * n], g[j + i * n]) = (gij, gij);
+                (q[i + j * n], q[j + i * n]) = (qij, qij);
+            }
+        }
+        Ok(Blocks { ar, g, q })
     }
 
     /// The finite eigenvalues of H(γ) from the extended pencil, without inverting
     /// `γ²I − DᵀD` (see the module docs).
     fn pencil_eigenvalues(&self, gamma: f64) -> Result<Vec<Complex64>> {
-        let (a, b, c, d) = (&self.a, &self.b, &self.c, &self.d);
+        let (a, b, c, d) = (self.a, self.b, self.c, self.d);
         let n = a.nrows();
         let (nu, ny) = (b.ncols(), c.nrows());
         let p = nu + ny;
@@ -739,24 +799,51 @@ impl Hamiltonian {
     }
 
     /// The sorted, deduplicated nonnegative ω with jω an eigenvalue of H(γ).
-    fn crossings(&self, gamma: f64) -> Result<Vec<f64>> {
+    /// `near` is a frequency next to which the caller expects a crossing pair, the best
+    /// one evaluated so far: below the square-reduced method's trusted range
+    /// (`crate::square_reduced::TRUSTED_MIN`·‖H‖) that method is not tried.
+    fn crossings(&self, gamma: f64, near: f64) -> Result<Vec<f64>> {
         let eig = if self.use_pencil(gamma) {
             self.pencil_eigenvalues(gamma)?
         } else {
-            if self.a.nrows() <= SQUARE_REDUCED_MAX {
-                let (ar, h12, h21) = self.blocks(gamma)?;
-                if let Some(half) =
-                    hamiltonian_half_spectrum(ar.as_ref(), h12.as_ref(), h21.as_ref())
-                {
-                    // The member of each pair ±λ with Im ≥ 0.
-                    let upper = half.into_iter().map(|l| if l.im >= 0.0 { l } else { -l });
-                    return Ok(self.imaginary(upper));
+            let n = self.a.nrows();
+            let blocks = self.blocks(gamma)?;
+            let Blocks { ar, g, q } = &blocks;
+            // A NaN `near` (no hint) does not rule the method out.
+            let below_trusted = near < TRUSTED_MIN * balanced_norm(ar, g, q);
+            if n <= SQUARE_REDUCED_MAX && !below_trusted {
+                if let Some(half) = hamiltonian_half_spectrum(ar, g, q, n) {
+                    return Ok(self.imaginary_pairs(half));
                 }
             }
-            let h = self.matrix(gamma)?;
+            let h = self.matrix_of(&blocks);
             eigenvalues(h.as_ref(), "eigenvalues of the Hamiltonian")?
         };
         Ok(self.imaginary(eig.into_iter()))
+    }
+
+    /// [`Self::imaginary`] for one member λ of each pair ±λ. The solver gives the quartet
+    /// ±ε ± iω of a crossing pair about to coalesce as exactly conjugate members, which
+    /// would collapse to one ω; so an accepted λ off the axis gives the two frequencies
+    /// ω ± |Re λ|, an interval around the coalescing pair, as the unstructured solver's two
+    /// nearby members would. A real pair gives ω = 0 alone, as there.
+    fn imaginary_pairs(&self, half: Vec<Complex64>) -> Vec<f64> {
+        let accepted = half
+            .into_iter()
+            .map(|l| Complex64::new(l.re.abs(), l.im.abs()))
+            .filter(|l| l.re <= self.imag_tol * l.norm().max(self.scale));
+        let mut w = Vec::new();
+        for l in accepted {
+            if l.re > 0.0 && l.im > 0.0 {
+                w.push((l.im - l.re).max(0.0));
+                w.push(l.im + l.re);
+            } else {
+                w.push(l.im);
+            }
+        }
+        w.sort_by(f64::total_cmp);
+        w.dedup();
+        w
     }
 
     /// The sorted, distinct imaginary parts ω ≥ 0 of the eigenvalues taken as imaginary.
@@ -774,6 +861,45 @@ impl Hamiltonian {
     fn use_pencil(&self, gamma: f64) -> bool {
         !self.d_is_zero
             && gamma * gamma - self.sigma_d * self.sigma_d <= PENCIL_SWITCH * gamma * gamma
+    }
+}
+
+/// The column-major n × n blocks of H(γ) = [ar, g; q, −arᵀ] (g, q symmetric).
+struct Blocks {
+    ar: Vec<f64>,
+    g: Vec<f64>,
+    q: Vec<f64>,
+}
+
+/// The Cholesky factor L (lower triangle, in place) of the column-major symmetric k × k
+/// matrix `m`; `false` when it is not numerically positive definite.
+fn cholesky(m: &mut [f64], k: usize) -> bool {
+    for j in 0..k {
+        let d = m[j + j * k] - (0..j).map(|t| m[j + t * k] * m[j + t * k]).sum::<f64>();
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let l = d.sqrt();
+        m[j + j * k] = l;
+        for i in j + 1..k {
+            let s = m[i + j * k] - (0..j).map(|t| m[i + t * k] * m[j + t * k]).sum::<f64>();
+            m[i + j * k] = s / l;
+        }
+    }
+    true
+}
+
+/// `X ← (L Lᵀ)⁻¹ X` for the factor of [`cholesky`] and the column-major k × r matrix `x`.
+fn cholesky_solve(l: &[f64], k: usize, x: &mut [f64]) {
+    for col in x.chunks_exact_mut(k) {
+        for i in 0..k {
+            let s = col[i] - (0..i).map(|t| l[i + t * k] * col[t]).sum::<f64>();
+            col[i] = s / l[i + i * k];
+        }
+        for i in (0..k).rev() {
+            let s = col[i] - (i + 1..k).map(|t| l[t + i * k] * col[t]).sum::<f64>();
+            col[i] = s / l[i + i * k];
+        }
     }
 }
 
@@ -1166,7 +1292,7 @@ fn two_step(
         }
         let gamma = best.0 * (1.0 + opts.rel_tol);
         iterations += 1;
-        let w = ham.crossings(gamma)?;
+        let w = ham.crossings(gamma, best.1)?;
         let Some((s, m)) = best_midpoint(&w, eval)? else {
             break;
         };
@@ -1198,7 +1324,7 @@ fn bisection(
             });
         }
         iterations += 1;
-        let w = ham.crossings(gamma)?;
+        let w = ham.crossings(gamma, best.1)?;
         match best_midpoint(&w, eval)? {
             Some((s, m)) => {
                 if s > best.0 {
@@ -1230,6 +1356,49 @@ fn bisection(
 mod tests {
     use super::*;
     use faer::mat;
+
+    /// The blocks by small Cholesky factors against the textbook formula with faer's
+    /// inverses, A_r = A + B W⁻¹DᵀC, G = γ B W⁻¹ Bᵀ, Q = −γ Cᵀ V⁻¹ C, on a system with
+    /// D ≠ 0 (3 states, 2 inputs, 3 outputs); and the typed error below γ = σ_max(D).
+    #[test]
+    fn blocks_match_the_formula_and_refuse_gamma_below_sigma_d() {
+        use faer::linalg::solvers::DenseSolveCore;
+        let a = mat![[-1.0, 2.0, 0.5], [0.0, -3.0, 1.0], [0.3, 0.0, -0.7]];
+        let b = mat![[1.0, 0.2], [0.0, -1.0], [0.5, 0.4]];
+        let c = mat![[0.3, 1.0, 0.0], [-0.2, 0.0, 2.0], [1.0, 1.0, 1.0]];
+        let d = mat![[0.2, -0.1], [0.05, 0.3], [0.0, 0.1]];
+        let sigma_d = d.singular_values().unwrap()[0];
+        let ham = Hamiltonian::new(
+            a.as_ref(),
+            b.as_ref(),
+            c.as_ref(),
+            d.as_ref(),
+            1e-6,
+            sigma_d,
+        );
+        let gamma = 1.7;
+        let w = Mat::<f64>::identity(2, 2) * faer::Scale(gamma * gamma) - d.transpose() * &d;
+        let v = Mat::<f64>::identity(3, 3) * faer::Scale(gamma * gamma) - &d * d.transpose();
+        let (wi, vi) = (w.partial_piv_lu().inverse(), v.partial_piv_lu().inverse());
+        let ar = &a + &b * &wi * d.transpose() * &c;
+        let g = &b * &wi * b.transpose() * faer::Scale(gamma);
+        let q = c.transpose() * &vi * &c * faer::Scale(-gamma);
+        let blocks = ham.blocks(gamma).unwrap();
+        for (ours, reference) in [(&blocks.ar, &ar), (&blocks.g, &g), (&blocks.q, &q)] {
+            for j in 0..3 {
+                for i in 0..3 {
+                    approx::assert_relative_eq!(
+                        ours[i + j * 3],
+                        reference[(i, j)],
+                        epsilon = 1e-14,
+                        max_relative = 1e-13
+                    );
+                }
+            }
+        }
+        let err = ham.blocks(0.99 * sigma_d).map(|_| ()).unwrap_err();
+        assert!(matches!(err, VerifyError::Numerical { .. }), "{err}");
+    }
 
     /// Largest distance from an eigenvalue of `x` to the nearest one of `y`, both ways.
     fn spectral_gap(x: &[Complex64], y: &[Complex64]) -> f64 {

@@ -30,16 +30,21 @@
 //! sweeps, and N has order n instead of 2n.
 //!
 //! **Accuracy.** The method is backward stable for W, not for H: μ is correct to about
-//! ε‖W‖ ≈ ε‖H‖², so λ = √μ only to about ε‖H‖²/|λ| (Van Loan 1984), which is poor for
-//! |λ| ≪ ‖H‖. [`HalfSpectrum::size`] returns √‖W‖_F so that a caller can fall back to the
-//! unstructured iteration when some |λ| is small against it. A real eigenvalue of N stays
-//! real under small real perturbations, so an isolated crossing of the imaginary axis
-//! (μ < 0) is not lost; only μ near 0 can change sign.
+//! ε‖H‖² (the error of forming the square, which for a non-normal H is far larger than
+//! ε‖H²‖), so λ = √μ only to about ε‖H‖²/|λ| (Van Loan 1984), poor for |λ| ≪ ‖H‖.
+//! [`HalfSpectrum::size`] is therefore √max(‖H²‖_F, ‖H‖_F²), and
+//! [`hamiltonian_half_spectrum`] takes from H only the |λ| > [`TRUSTED_MIN`]·size, the
+//! few others from H⁻¹ by subspace iteration. A real eigenvalue of N stays real under small real perturbations, so
+//! an isolated crossing of the imaginary axis (μ < 0) is not lost; μ near 0, and
+//! ill-conditioned eigenvalues, are what the threshold guards against. With the threshold
+//! at 1e-4 and the size √‖H²‖ a review's replica lost crossings that the unstructured
+//! solver finds on strongly non-normal loops (66 of 900 level tests); with the size above,
+//! 1 of 600 at 1e-4 and none of 1500 at 1e-3, the value used.
 //!
 //! Before squaring, G and Q are balanced, `H ← diag(tI, I)⁻¹ H diag(tI, I) =
 //! [A, G/t; tQ, −Aᵀ]` with t a power of two near √(‖G‖/‖Q‖) (a similarity that keeps H
-//! Hamiltonian and the product GQ fixed, and makes the off-diagonal blocks of W smallest),
-//! and H is scaled by a power of two to entries of order one. Both are exact.
+//! Hamiltonian and the product GQ fixed, and equalises ‖G/t‖ and ‖tQ‖), and H is scaled
+//! by a power of two to entries of order one. Both are exact.
 //!
 //! # References
 //! - C. F. Van Loan, "A symplectic method for approximating all the eigenvalues of a
@@ -49,7 +54,6 @@
 //!   Mathematics and Scientific Computing*, Springer, 2005 (the PVL decomposition).
 //! - SLICOT `MB04ZD` and `MB03SD` (the square-reduced form and its eigenvalues).
 
-use faer::MatRef;
 use num_complex::Complex64;
 
 use crate::schur::{francis, Want};
@@ -60,42 +64,34 @@ pub(crate) struct HalfSpectrum {
     /// The principal square roots √μ (Re λ ≥ 0) of the eigenvalues μ of N, in the units of
     /// the input.
     pub lambda: Vec<Complex64>,
-    /// √‖W‖_F in the units of the input (about ‖H‖): λ is accurate to about
-    /// `ε·size²/|λ|`.
+    /// √max(‖W‖_F, ‖H‖_F²) of the balanced H, in the units of the input: λ is accurate to
+    /// about `ε·size²/|λ|` (times its condition number).
     pub size: f64,
 }
 
-/// The eigenvalues of `H = [a, g; q, −aᵀ]` (g and q symmetric, all n × n), one of each
-/// pair ±λ. `None` when an entry is not finite or the Francis iteration on N does not
-/// converge, so that the caller can use another solver.
-pub(crate) fn half_spectrum(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-) -> Option<HalfSpectrum> {
-    let n = a.nrows();
+/// The eigenvalues of `H = [a, g; q, −aᵀ]` (g and q symmetric, all n × n and
+/// column-major), one of each pair ±λ. `None` when an entry is not finite or the Francis
+/// iteration on N does not converge, so that the caller can use another solver.
+pub(crate) fn half_spectrum(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Option<HalfSpectrum> {
+    debug_assert!(a.len() == n * n && g.len() == n * n && q.len() == n * n);
     if n == 0 {
         return Some(HalfSpectrum {
             lambda: Vec::new(),
             size: 0.0,
         });
     }
-    let fro = |m: MatRef<'_, f64>| {
-        let big = m.norm_max();
-        if big == 0.0 || !big.is_finite() {
-            return big;
+    let max_abs = |m: &[f64]| m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+    // NaN never wins a `max`, so finiteness is checked on the sums below.
+    let fro = |m: &[f64], big: f64| {
+        if big == 0.0 {
+            return 0.0;
         }
-        let mut s = 0.0;
-        for j in 0..n {
-            for i in 0..n {
-                let x = m[(i, j)] / big;
-                s += x * x;
-            }
-        }
-        big * s.sqrt()
+        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
     };
-    let (gn, qn) = (fro(g), fro(q));
-    if !(gn.is_finite() && qn.is_finite() && a.norm_max().is_finite()) {
+    let (a_max, g_max, q_max) = (max_abs(a), max_abs(g), max_abs(q));
+    let (gn, qn) = (fro(g, g_max), fro(q, q_max));
+    let finite = |m: &[f64]| m.iter().all(|x| x.is_finite());
+    if !(gn.is_finite() && qn.is_finite() && finite(a) && finite(g) && finite(q)) {
         return None;
     }
     // t = 2^k ≈ √(‖G‖/‖Q‖); G/t and tQ.
@@ -105,7 +101,7 @@ pub(crate) fn half_spectrum(
         0
     };
     let (gs, qs) = (pow2(-k), pow2(k));
-    let big = a.norm_max().max(g.norm_max() * gs).max(q.norm_max() * qs);
+    let big = a_max.max(g_max * gs).max(q_max * qs);
     if big == 0.0 {
         return Some(HalfSpectrum {
             lambda: vec![Complex64::new(0.0, 0.0); n],
@@ -115,61 +111,90 @@ pub(crate) fn half_spectrum(
     let e = big.log2().floor() as i32;
     // σ = 2^-e, kept as two factors so that neither under- nor overflows.
     let (s1, s2) = (pow2(-(e / 2)), pow2(-(e - e / 2)));
-    let mut am = vec![0.0; n * n];
-    let mut gm = vec![0.0; n * n];
-    let mut qm = vec![0.0; n * n];
-    for j in 0..n {
-        for i in 0..n {
-            am[i + j * n] = a[(i, j)] * s1 * s2;
-            gm[i + j * n] = g[(i, j)] * gs * s1 * s2;
-            qm[i + j * n] = q[(i, j)] * qs * s1 * s2;
+    let (nn, m) = (n * n, 2 * n);
+    // One allocation: the scaled blocks, three products, W, N and the reduction's scratch.
+    let mut buf = vec![0.0; 11 * nn + 3 * n];
+    let (blocks, rest) = buf.split_at_mut(3 * nn);
+    let (products, rest) = rest.split_at_mut(3 * nn);
+    let (w, rest) = rest.split_at_mut(4 * nn);
+    let (nmat, scratch) = rest.split_at_mut(nn);
+    for (dst, (src, f)) in blocks
+        .chunks_exact_mut(nn)
+        .zip([(a, 1.0), (g, gs), (q, qs)])
+    {
+        for (x, y) in dst.iter_mut().zip(src) {
+            *x = y * f * s1 * s2;
         }
     }
-    let mut w = square(&am, &gm, &qm, n);
-    let w_norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
-    pvl(&mut w, n);
-    let mut nmat = vec![0.0; n * n];
-    let m = 2 * n;
+    let (sa, rest) = blocks.split_at(nn);
+    let (sg, sq) = rest.split_at(nn);
+    square(sa, sg, sq, n, products, w);
+    // The error scale is ‖H‖², not ‖H²‖, which is far smaller for a non-normal H (an H⁻¹
+    // next to a singular H is): max(‖H²‖_F, ‖H‖_F²) of the balanced, scaled H.
+    let fro2 = |m: &[f64]| m.iter().map(|x| x * x).sum::<f64>();
+    let h2 = 2.0 * fro2(sa) + fro2(sg) + fro2(sq);
+    let w_norm = fro2(w).sqrt().max(h2);
+    pvl(w, n, scratch);
     for j in 0..n {
-        for i in 0..=(j + 1).min(n - 1) {
-            nmat[i + j * n] = w[i + j * m];
-        }
+        let top = (j + 2).min(n);
+        nmat[j * n..j * n + top].copy_from_slice(&w[j * m..j * m + top]);
     }
-    let mu = francis(&mut nmat, n, Want::Eigenvalues).ok()?;
-    // Back to the input's units: λ = √μ_scaled / σ.
-    let unscale = 1.0 / (s1 * s2);
-    let lambda: Vec<Complex64> = mu.iter().map(|z| z.sqrt() * unscale).collect();
+    let mu = francis(nmat, n, Want::Eigenvalues).ok()?;
+    // Back to the input's units: λ = √μ_scaled · 2^e, by two exact factors (1/σ would
+    // overflow for entries below 2^-1023).
+    let (u1, u2) = (pow2(e / 2), pow2(e - e / 2));
+    let lambda: Vec<Complex64> = mu.iter().map(|&z| principal_sqrt(z) * u1 * u2).collect();
     lambda
         .iter()
         .all(|l| l.re.is_finite() && l.im.is_finite())
         .then_some(HalfSpectrum {
             lambda,
-            size: w_norm.sqrt() * unscale,
+            size: w_norm.sqrt() * u1 * u2,
         })
 }
 
-/// Eigenvalues of `H = [a, g; q, −aᵀ]` below this multiple of [`HalfSpectrum::size`] are
-/// not taken from H's square-reduced form: there λ's error ε‖H‖²/|λ| exceeds 1e-12‖H‖.
-pub(crate) const TRUSTED_MIN: f64 = 1e-4;
+/// The square root with Re ≥ 0, from |z| without the polar form (`Complex::sqrt` goes
+/// through atan2, sin and cos); exactly imaginary for a real negative z.
+fn principal_sqrt(z: Complex64) -> Complex64 {
+    let (a, b) = (z.re, z.im);
+    if a == 0.0 && b == 0.0 {
+        return Complex64::new(0.0, 0.0);
+    }
+    let r = a.hypot(b);
+    if a >= 0.0 {
+        let t = (0.5 * (r + a)).sqrt();
+        Complex64::new(t, b / (2.0 * t))
+    } else {
+        let t = (0.5 * (r - a)).sqrt();
+        Complex64::new(b.abs() / (2.0 * t), t.copysign(b))
+    }
+}
 
-/// The relative gap between the k-th and (k+1)-th largest |λ| of H⁻¹ that makes the split
-/// between H's large and small eigenvalues unambiguous.
+/// Eigenvalues of `H = [a, g; q, −aᵀ]` below this multiple of [`HalfSpectrum::size`] are
+/// not taken from H's square-reduced form: there λ's error ε‖H‖²/|λ| exceeds 1e-13‖H‖
+/// (see the module docs for why not 1e-4).
+pub(crate) const TRUSTED_MIN: f64 = 1e-3;
+
+/// Slack on [`TRUSTED_MIN`] when the pairs found through H⁻¹ are checked to be the small
+/// ones by H's own measure.
 const SPLIT_GAP: f64 = 1e-3;
 
-/// One eigenvalue λ (Re λ ≥ 0) of each pair ±λ of `H = [a, g; q, −aᵀ]`, each accurate to
-/// about ε‖H‖ like a backward stable solver's, or `None` (then use one).
+/// One eigenvalue λ (Re λ ≥ 0) of each pair ±λ of `H = [a, g; q, −aᵀ]` (column-major
+/// n × n blocks), or `None` (then use a backward stable solver).
 ///
-/// The eigenvalues with |λ| > [`TRUSTED_MIN`]·√‖H²‖ come from the square-reduced form of
-/// H. The k others are the reciprocals of the k largest of H⁻¹, which is Hamiltonian too
-/// and on whose large eigenvalues the same method is accurate: the k smallest |λ| of H are
-/// the k largest of H⁻¹. `None` when H is numerically singular, when those k are not
-/// clearly separated from the rest of H⁻¹'s spectrum, or when either reduction fails.
+/// The eigenvalues with |λ| > [`TRUSTED_MIN`]·size come from the square-reduced form of
+/// H. The k ≤ [`SMALL_PAIRS_MAX`] other pairs are the smallest of H, the dominant ones of
+/// H⁻¹, found by subspace iteration on H⁻¹ ([`smallest_pairs`]), which does not square
+/// and so keeps a backward stable solver's accuracy. `None` when more pairs are small,
+/// when H is numerically singular, when the iteration does not converge or its pairs are
+/// not small by H's measure, or when the reduction fails.
 pub(crate) fn hamiltonian_half_spectrum(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
+    a: &[f64],
+    g: &[f64],
+    q: &[f64],
+    n: usize,
 ) -> Option<Vec<Complex64>> {
-    let half = half_spectrum(a, g, q)?;
+    let half = half_spectrum(a, g, q, n)?;
     let trusted = |l: &Complex64, size: f64| l.norm() > TRUSTED_MIN * size;
     let mut out: Vec<Complex64> = half
         .lambda
@@ -181,35 +206,153 @@ pub(crate) fn hamiltonian_half_spectrum(
     if k == 0 {
         return Some(out);
     }
-    let n = a.nrows();
     let m = 2 * n;
     let mut h = vec![0.0; m * m];
     for j in 0..n {
         for i in 0..n {
-            h[i + j * m] = a[(i, j)];
-            h[i + (n + j) * m] = g[(i, j)];
-            h[n + i + j * m] = q[(i, j)];
-            h[n + i + (n + j) * m] = -a[(j, i)];
+            h[i + j * m] = a[i + j * n];
+            h[i + (n + j) * m] = g[i + j * n];
+            h[n + i + j * m] = q[i + j * n];
+            h[n + i + (n + j) * m] = -a[j + i * n];
         }
     }
-    let hi = invert(&h, m)?;
-    // The Hamiltonian part of the computed inverse.
-    let ai = faer::Mat::from_fn(n, n, |i, j| 0.5 * (hi[i + j * m] - hi[n + j + (n + i) * m]));
-    let gi = faer::Mat::from_fn(n, n, |i, j| {
-        0.5 * (hi[i + (n + j) * m] + hi[j + (n + i) * m])
-    });
-    let qi = faer::Mat::from_fn(n, n, |i, j| 0.5 * (hi[n + i + j * m] + hi[n + j + i * m]));
-    let inv = half_spectrum(ai.as_ref(), gi.as_ref(), qi.as_ref())?;
-    let mut big = inv.lambda.clone();
-    big.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
-    if k < n && big[k - 1].norm() <= (1.0 + SPLIT_GAP) * big[k].norm() {
+    if k > SMALL_PAIRS_MAX {
         return None;
     }
-    for l in &big[..k] {
-        if !trusted(l, inv.size) {
+    let hi = invert(&h, m)?;
+    // The subspace iteration's rate: the largest |λ| to find over the smallest left out
+    // (by the estimates of the square-reduced run, good enough for a count).
+    let largest_small = half
+        .lambda
+        .iter()
+        .map(|l| l.norm())
+        .filter(|&r| r <= TRUSTED_MIN * half.size)
+        .fold(0.0, f64::max);
+    let rate = largest_small / out.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
+    let small = smallest_pairs(&hi, m, k, rate)?;
+    // The two methods must agree on the split: what H⁻¹ gives is small by H's measure.
+    let limit = TRUSTED_MIN * half.size;
+    if small.iter().any(|l| l.norm() > limit * (1.0 + SPLIT_GAP)) {
+        return None;
+    }
+    out.extend(small);
+    Some(out)
+}
+
+/// At most this many pairs ±λ of H are found by [`smallest_pairs`]; with more, the
+/// caller's backward stable solver is cheaper.
+const SMALL_PAIRS_MAX: usize = 2;
+
+/// Subspace iterations [`smallest_pairs`] allows: enough for a ratio of 0.6 between the
+/// smallest |λ| left out and the largest taken (0.6⁶⁰ ≈ 5e-14).
+const SUBSPACE_ITERATIONS: usize = 60;
+
+/// The k pairs ±λ of H with the smallest |λ|, one member each (Re λ ≥ 0), from the
+/// dominant invariant subspace of dimension 2k of H⁻¹ (`hi`, column-major m × m):
+/// subspace iteration `X ← orth(H⁻¹X)` until the residual of `H⁻¹X = XT`, `T = XᵀH⁻¹X`,
+/// is below 1e-13·‖H⁻¹‖_F, then λ = 1/eig(T) (Rayleigh–Ritz). The Ritz values are the
+/// exact eigenvalues of H⁻¹ perturbed by the residual, so their error is that of a
+/// backward stable solver on H⁻¹, without the squaring of the square-reduced method.
+/// `None` when the iteration has not converged (no clear gap below the 2k-th eigenvalue)
+/// or the Ritz values do not come in pairs ±λ.
+///
+/// `rate` estimates the convergence factor per iteration; the residual is checked from
+/// the iteration where it should have reached rounding level on.
+fn smallest_pairs(hi: &[f64], m: usize, k: usize, rate: f64) -> Option<Vec<Complex64>> {
+    let p = 2 * k;
+    let hi_norm = hi.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // A fixed, generic start (deterministic): columns of a scrambled sequence.
+    let mut x: Vec<f64> = (0..m * p)
+        .map(|t| ((t as f64 + 1.0) * 0.618_033_988_749_895).fract() - 0.5)
+        .collect();
+    orthonormalise(&mut x, m, p)?;
+    let mut y = vec![0.0; m * p];
+    let mut t = vec![0.0; p * p];
+    let first_check = if rate > 0.0 && rate < 1.0 {
+        ((1e-15f64.ln() / rate.ln()).ceil() as usize).min(SUBSPACE_ITERATIONS)
+    } else {
+        0
+    };
+    for it in 0..SUBSPACE_ITERATIONS {
+        // Y = H⁻¹X.
+        for c in 0..p {
+            let (xc, yc) = (&x[c * m..(c + 1) * m], &mut y[c * m..(c + 1) * m]);
+            yc.iter_mut().for_each(|v| *v = 0.0);
+            for (j, xj) in xc.iter().enumerate() {
+                for (yi, hij) in yc.iter_mut().zip(&hi[j * m..(j + 1) * m]) {
+                    *yi += hij * xj;
+                }
+            }
+        }
+        if it + 1 < first_check {
+            x.copy_from_slice(&y);
+            orthonormalise(&mut x, m, p)?;
+            continue;
+        }
+        // T = XᵀY and the residual Y − XT.
+        for c in 0..p {
+            for r in 0..p {
+                t[r + c * p] = (0..m).map(|i| x[i + r * m] * y[i + c * m]).sum();
+            }
+        }
+        let mut res = 0.0;
+        for c in 0..p {
+            for i in 0..m {
+                let xt: f64 = (0..p).map(|r| x[i + r * m] * t[r + c * p]).sum();
+                res += (y[i + c * m] - xt).powi(2);
+            }
+        }
+        if res.sqrt() <= 1e-13 * hi_norm {
+            let tm = faer::Mat::from_fn(p, p, |i, j| t[i + j * p]);
+            let ev = crate::schur::eigenvalues_only(tm.as_ref())?;
+            return pair_up(&ev);
+        }
+        x.copy_from_slice(&y);
+        orthonormalise(&mut x, m, p)?;
+    }
+    None
+}
+
+/// Orthonormalises the p columns of the column-major m × p matrix `x` (modified
+/// Gram–Schmidt, twice); `None` when they are numerically dependent or not finite.
+fn orthonormalise(x: &mut [f64], m: usize, p: usize) -> Option<()> {
+    for c in 0..p {
+        let (done, rest) = x.split_at_mut(c * m);
+        let col = &mut rest[..m];
+        for _ in 0..2 {
+            for r in done.chunks_exact(m) {
+                let d: f64 = r.iter().zip(&*col).map(|(a, b)| a * b).sum();
+                for (v, a) in col.iter_mut().zip(r) {
+                    *v -= d * a;
+                }
+            }
+        }
+        let nrm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(nrm > 1e-300 && nrm.is_finite()) {
             return None;
         }
-        out.push(l.inv());
+        col.iter_mut().for_each(|v| *v /= nrm);
+    }
+    Some(())
+}
+
+/// The reciprocals of the 2k eigenvalues `ev` of T, matched into pairs {λ, −λ}, one
+/// member of each (Re ≥ 0); `None` when some eigenvalue has no partner near its negative.
+fn pair_up(ev: &[Complex64]) -> Option<Vec<Complex64>> {
+    let mut rest: Vec<Complex64> = ev.iter().map(|z| z.inv()).collect();
+    let mut out = Vec::with_capacity(rest.len() / 2);
+    while let Some(z) = rest.pop() {
+        let (k, d) = rest.iter().map(|w| (w + z).norm()).enumerate().fold(
+            (usize::MAX, f64::INFINITY),
+            |b, x| if x.1 < b.1 { x } else { b },
+        );
+        if k == usize::MAX || d.is_nan() || d > 1e-6 * z.norm() {
+            return None;
+        }
+        let w = rest.swap_remove(k);
+        let member = if z.re >= w.re { z } else { w };
+        // Both real parts are within rounding of ±Re λ; the member kept has Re ≥ 0.
+        out.push(Complex64::new(member.re.abs(), member.im));
     }
     Some(out)
 }
@@ -260,17 +403,31 @@ fn invert(h: &[f64], m: usize) -> Option<Vec<f64>> {
     inv.iter().all(|x| x.is_finite()).then_some(inv)
 }
 
+/// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
+/// applies, `√(2‖a‖² + 2‖g‖‖q‖)`: the scale of its error bound, known before the reduction.
+pub(crate) fn balanced_norm(a: &[f64], g: &[f64], q: &[f64]) -> f64 {
+    let fro = |m: &[f64]| {
+        let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+        if big == 0.0 || !big.is_finite() {
+            return big;
+        }
+        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
+    };
+    let fa = fro(a);
+    (2.0 * fa * fa + 2.0 * fro(g) * fro(q)).sqrt()
+}
+
 /// 2^k for |k| ≤ 1023 (exact).
 fn pow2(k: i32) -> f64 {
     2f64.powi(k)
 }
 
-/// W = H² (column-major, order 2n) for the column-major n × n blocks a, g, q.
-fn square(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Vec<f64> {
+/// `w ← H²` (column-major, order 2n, zeroed on entry) for the column-major n × n blocks
+/// a, g, q; `products` (3n², zeroed) is scratch.
+fn square(a: &[f64], g: &[f64], q: &[f64], n: usize, products: &mut [f64], w: &mut [f64]) {
     let m = 2 * n;
-    let mut w11 = vec![0.0; n * n];
-    let mut ag = vec![0.0; n * n];
-    let mut qa = vec![0.0; n * n];
+    let (w11, rest) = products.split_at_mut(n * n);
+    let (ag, qa) = rest.split_at_mut(n * n);
     for j in 0..n {
         for k in 0..n {
             let (akj, gkj, qkj) = (a[k + j * n], g[k + j * n], q[k + j * n]);
@@ -286,7 +443,6 @@ fn square(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Vec<f64> {
             }
         }
     }
-    let mut w = vec![0.0; m * m];
     for j in 0..n {
         for i in 0..n {
             w[i + j * m] = w11[i + j * n];
@@ -296,23 +452,21 @@ fn square(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Vec<f64> {
             w[n + i + j * m] = qa[i + j * n] - qa[j + i * n];
         }
     }
-    w
 }
 
 /// Reduces the skew-Hamiltonian W (column-major, order 2n) in place by orthogonal
 /// symplectic similarities until its leading n × n block is upper Hessenberg and its
-/// lower-left block is (numerically) zero.
-fn pvl(w: &mut [f64], n: usize) {
+/// lower-left block is (numerically) zero; `scratch` has length 3n.
+fn pvl(w: &mut [f64], n: usize, scratch: &mut [f64]) {
     let m = 2 * n;
-    let mut v = vec![0.0; n];
-    let mut tmp = vec![0.0; m];
+    let (v, tmp) = scratch.split_at_mut(n);
     for j in 0..n.saturating_sub(1) {
         let first = j + 1;
         let len = n - first;
         // (a) W₂₁(first.., j) → multiple of e_first.
         if len > 1 {
-            if let Some((tau, alpha)) = reflector(&w[n + first + j * m..n + n + j * m], &mut v) {
-                reflect_both(w, n, first, &v[..len], tau, j, &mut tmp);
+            if let Some((tau, alpha)) = reflector(&w[n + first + j * m..n + n + j * m], v) {
+                reflect_both(w, n, first, &v[..len], tau, j, tmp);
                 w[n + first + j * m] = alpha;
                 for i in first + 1..n {
                     w[n + i + j * m] = 0.0;
@@ -340,8 +494,8 @@ fn pvl(w: &mut [f64], n: usize) {
         }
         // (c) W₁₁(first.., j) → multiple of e_first.
         if len > 1 {
-            if let Some((tau, alpha)) = reflector(&w[first + j * m..n + j * m], &mut v) {
-                reflect_both(w, n, first, &v[..len], tau, j, &mut tmp);
+            if let Some((tau, alpha)) = reflector(&w[first + j * m..n + j * m], v) {
+                reflect_both(w, n, first, &v[..len], tau, j, tmp);
                 w[first + j * m] = alpha;
                 for i in first + 1..n {
                     w[i + j * m] = 0.0;
@@ -423,6 +577,19 @@ mod tests {
     use super::*;
     use faer::Mat;
 
+    fn cm(m: &Mat<f64>) -> Vec<f64> {
+        let n = m.nrows();
+        (0..n * n).map(|k| m[(k % n, k / n)]).collect()
+    }
+
+    fn half(a: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Option<HalfSpectrum> {
+        half_spectrum(&cm(a), &cm(g), &cm(q), a.nrows())
+    }
+
+    fn trusted(a: &Mat<f64>, g: &Mat<f64>, q: &Mat<f64>) -> Option<Vec<Complex64>> {
+        hamiltonian_half_spectrum(&cm(a), &cm(g), &cm(q), a.nrows())
+    }
+
     fn lcg(seed: &mut u64) -> f64 {
         *seed = seed
             .wrapping_mul(6364136223846793005)
@@ -449,38 +616,236 @@ mod tests {
         })
     }
 
-    /// Every computed λ and −λ is within the method's error bound of an eigenvalue of H
-    /// from faer's general solver, and the multiset {±λ} matches H's spectrum in size.
+    fn faer_eigenvalues(h: &Mat<f64>) -> Vec<Complex64> {
+        h.eigenvalues()
+            .expect("faer eigenvalues")
+            .iter()
+            .map(|z| Complex64::new(z.re, z.im))
+            .collect()
+    }
+
+    /// The computed ±λ are matched one to one with the eigenvalues of H from faer's
+    /// general solver, each within the method's error bound ε‖H‖²/|λ| (with a factor for
+    /// n and the eigenvalue's conditioning).
     #[test]
     fn half_spectrum_matches_the_unstructured_eigenvalues() {
         let mut seed = 11u64;
         for n in 1..=12 {
             for _ in 0..8 {
                 let (a, g, q) = random_blocks(n, &mut seed);
-                let h = hamiltonian(&a, &g, &q);
-                let full: Vec<Complex64> = h
-                    .eigenvalues()
-                    .expect("faer eigenvalues")
-                    .iter()
-                    .map(|z| Complex64::new(z.re, z.im))
-                    .collect();
-                let half = half_spectrum(a.as_ref(), g.as_ref(), q.as_ref()).expect("converges");
+                let mut full = faer_eigenvalues(&hamiltonian(&a, &g, &q));
+                let half = half(&a, &g, &q).expect("converges");
                 assert_eq!(half.lambda.len(), n);
                 for l in &half.lambda {
                     assert!(l.re >= 0.0);
-                    // ε‖H‖²/|λ| with a factor for n and the eigenvalue's conditioning.
                     let tol = 1e-12 * n as f64 * half.size * half.size / l.norm().max(1e-3);
                     for target in [*l, -*l] {
-                        let d = full
+                        let (k, d) = full
                             .iter()
                             .map(|f| (f - target).norm())
-                            .fold(f64::INFINITY, f64::min);
+                            .enumerate()
+                            .fold((0, f64::INFINITY), |b, x| if x.1 < b.1 { x } else { b });
                         assert!(d <= tol, "n = {n}: λ = {target}, distance {d:e} > {tol:e}");
+                        full.swap_remove(k);
+                    }
+                }
+                assert!(full.is_empty());
+            }
+        }
+    }
+
+    /// The imaginary-axis crossings ω ≥ 0 by the level-set test of `crate::hinf`
+    /// (|Re λ| ≤ 1e-6·max(|λ|, ‖A‖_F)).
+    fn crossings(eig: &[Complex64], a: &Mat<f64>) -> Vec<f64> {
+        let scale = a.norm_l2();
+        eig.iter()
+            .filter(|l| l.re.abs() <= 1e-6 * l.norm().max(scale))
+            .map(|l| l.im.abs())
+            .collect()
+    }
+
+    /// Whether every crossing of `reference` has one of `ours` within 1e-3 relative.
+    fn none_missed(reference: &[f64], ours: &[f64], size: f64) -> bool {
+        reference.iter().all(|w| {
+            ours.iter()
+                .any(|x| (w - x).abs() <= 1e-3 * w.max(1e-3 * size))
+        })
+    }
+
+    /// Level-set Hamiltonians of strongly non-normal loops, A = Q(D + cN)Qᵀ with D
+    /// lightly damped, N strictly upper triangular, c up to 1e3: ‖H‖² is far above ‖H²‖,
+    /// and a trust threshold scaled by √‖H²‖ lost crossings that the unstructured solver
+    /// finds (a review's numpy replica: 66 of 900 level tests). Now every crossing faer's
+    /// solver finds is found, or the method declines (`None`) and the caller uses faer's.
+    #[test]
+    fn non_normal_hamiltonians_lose_no_crossing() {
+        let mut seed = 2024u64;
+        let (mut tried, mut declined, mut with_crossings) = (0, 0, 0);
+        for case in 0..120 {
+            let n = 2 + case % 4;
+            let mut d = Mat::<f64>::zeros(n, n);
+            for i in 0..n {
+                d[(i, i)] = -(10f64.powf(-1.0 + 2.0 * lcg(&mut seed)));
+            }
+            let mut i = 0;
+            while i + 1 < n {
+                let w = 10f64.powf(lcg(&mut seed));
+                let z = 10f64.powf(-1.75 + 1.25 * lcg(&mut seed));
+                d[(i, i)] = -z * w;
+                d[(i + 1, i + 1)] = -z * w;
+                d[(i, i + 1)] = w;
+                d[(i + 1, i)] = -w;
+                i += 2;
+            }
+            let c = 10f64.powf(2.0 + 2.0 * lcg(&mut seed));
+            let up = Mat::from_fn(n, n, |i, j| if j > i { c * lcg(&mut seed) } else { 0.0 });
+            let rot = Mat::from_fn(n, n, |_, _| lcg(&mut seed)).qr().compute_Q();
+            let a = &rot * (&d + &up) * rot.transpose();
+            let b = Mat::from_fn(n, 1 + case % 2, |_, _| lcg(&mut seed));
+            let cm_ = Mat::from_fn(1 + case / 2 % 2, n, |_, _| lcg(&mut seed));
+            let sys = s2c_lti::StateSpace::new(
+                a.clone(),
+                b.clone(),
+                cm_.clone(),
+                Mat::zeros(cm_.nrows(), b.ncols()),
+                s2c_lti::TimeDomain::Continuous,
+            )
+            .unwrap();
+            let grid: Vec<f64> = (0..400)
+                .map(|k| 10f64.powf(-4.0 + 7.0 * k as f64 / 399.0))
+                .collect();
+            let Ok(sigma) = crate::freq::sigma_max_response(&sys, &grid) else {
+                continue;
+            };
+            let peak = sigma.iter().copied().fold(0.0, f64::max);
+            // Levels below the peak, where crossings exist.
+            for frac in [0.3, 0.7, 0.95] {
+                let gamma = frac * peak;
+                let g = &b * b.transpose() * faer::Scale(1.0 / gamma);
+                let q = cm_.transpose() * &cm_ * faer::Scale(-1.0 / gamma);
+                let h = hamiltonian(&a, &g, &q);
+                let reference = crossings(&faer_eigenvalues(&h), &a);
+                tried += 1;
+                with_crossings += usize::from(!reference.is_empty());
+                match trusted(&a, &g, &q) {
+                    None => declined += 1,
+                    Some(half) => {
+                        let all: Vec<Complex64> = half.iter().flat_map(|l| [*l, -*l]).collect();
+                        let ours = crossings(&all, &a);
+                        assert!(
+                            none_missed(&reference, &ours, h.norm_l2()),
+                            "case {case}, γ = {frac}·peak: faer {reference:?}, ours {ours:?}"
+                        );
                     }
                 }
             }
         }
+        eprintln!("tried {tried}, declined {declined}, with crossings {with_crossings}");
+        // The method must also be used, not only decline.
+        assert!(declined < tried * 3 / 4, "declined {declined} of {tried}");
     }
+
+    /// The review's case (bits of A, G, Q row by row, n = 5, ‖H‖_F ≈ 550): the pair
+    /// ±0.0074177i had been returned as the real ±0.00043, a lost crossing.
+    #[test]
+    fn the_reviewed_lost_crossing_is_found_or_declined() {
+        let rows = |v: &[u64]| Mat::from_fn(5, 5, |i, j| f64::from_bits(v[i * 5 + j]));
+        let a = rows(&REVIEW_A);
+        let g = rows(&REVIEW_G);
+        let q = rows(&REVIEW_Q);
+        let h = hamiltonian(&a, &g, &q);
+        let reference = crossings(&faer_eigenvalues(&h), &a);
+        assert!(
+            reference.iter().any(|w| (w - 0.0074177).abs() < 1e-6),
+            "{reference:?}"
+        );
+        if let Some(half) = trusted(&a, &g, &q) {
+            let all: Vec<Complex64> = half.iter().flat_map(|l| [*l, -*l]).collect();
+            assert!(none_missed(&reference, &crossings(&all, &a), h.norm_l2()));
+        }
+    }
+
+    const REVIEW_A: [u64; 25] = [
+        0xc04b342e5fbc4dc6,
+        0x4052e6cfb09ee88a,
+        0x404e8ff902aa0beb,
+        0x4061834b4af003a4,
+        0x403c6a0324368a4f,
+        0x4065670e5d869b28,
+        0x403435f23e962d0b,
+        0xc05cf61da4197b30,
+        0xc05845484a893c8b,
+        0xc0521f90ae31ba7d,
+        0xc049a38c5cab1468,
+        0xc03e675f53fa23a5,
+        0x4032f678d3f2762b,
+        0xc01e602a7ea4802a,
+        0x40309a515abbab5b,
+        0xc056e8bf05ae2d63,
+        0xc027602e7a031d98,
+        0x4050ada8d29c85eb,
+        0x405235a786cf9001,
+        0x404a3727acf7926d,
+        0xc058af371a039b25,
+        0x405cde76692254df,
+        0x4054df73b5faa5c2,
+        0x40473e1923499fea,
+        0xc04d570a987a0ed0,
+    ];
+    const REVIEW_G: [u64; 25] = [
+        0x3dd80c006b1f4c7a,
+        0x3dcc524419005b8d,
+        0xbdf5db5b4118dd0b,
+        0x3e01ee9318ebee03,
+        0x3e09ba17e16f18ef,
+        0x3dcc524419005b8d,
+        0x3dc0ad8563be8bac,
+        0xbde9bdf6848561e5,
+        0x3df51e934d0ce8b7,
+        0x3dfe4ccf13e1d7d8,
+        0xbdf5db5b4118dd0b,
+        0xbde9bdf6848561e5,
+        0x3e13ddc55951e063,
+        0xbe204c7f5a363ac2,
+        0xbe276247453592c0,
+        0x3e01ee9318ebee03,
+        0x3df51e934d0ce8b7,
+        0xbe204c7f5a363ac2,
+        0x3e2abe72e7b1af59,
+        0x3e332f4c0a0d4579,
+        0x3e09ba17e16f18ef,
+        0x3dfe4ccf13e1d7d8,
+        0xbe276247453592c0,
+        0x3e332f4c0a0d4579,
+        0x3e3b863bc47e2d01,
+    ];
+    const REVIEW_Q: [u64; 25] = [
+        0xbe516a6cbc52e215,
+        0x3e41277fd75e1022,
+        0x3e00e5a3384b2a76,
+        0x3e459c88e8c0a612,
+        0xbdd0680528a8e371,
+        0x3e41277fd75e1022,
+        0xbe30e59420ed572d,
+        0xbdf0a4b49a133687,
+        0xbe35497c690b1eca,
+        0x3dc028f943de7ddb,
+        0x3e00e5a3384b2a76,
+        0xbdf0a4b49a133687,
+        0xbdb064ce25c72c7d,
+        0xbdf4f7c1c794c87b,
+        0x3d7fd5dbba421088,
+        0x3e459c88e8c0a612,
+        0xbe35497c690b1eca,
+        0xbdf4f7c1c794c87b,
+        0xbe3ad16a89a6d309,
+        0x3dc45be04bfd7de9,
+        0xbdd0680528a8e371,
+        0x3dc028f943de7ddb,
+        0x3d7fd5dbba421088,
+        0x3dc45be04bfd7de9,
+        0xbd4ee92f491e7da6,
+    ];
 
     /// H = [0, 1; −ω², 0] ⊕ … has the eigenvalues ±iω exactly; N's are −ω², real, so the
     /// crossings come out exactly imaginary.
@@ -492,7 +857,7 @@ mod tests {
         let a = Mat::<f64>::zeros(n, n);
         let g = Mat::<f64>::identity(n, n);
         let q = Mat::from_fn(n, n, |i, j| if i == j { -om[i] * om[i] } else { 0.0 });
-        let half = half_spectrum(a.as_ref(), g.as_ref(), q.as_ref()).unwrap();
+        let half = half(&a, &g, &q).unwrap();
         let mut got: Vec<f64> = half
             .lambda
             .iter()
@@ -512,10 +877,10 @@ mod tests {
     fn extreme_scales_are_exact_powers_of_two() {
         let mut seed = 5u64;
         let (a, g, q) = random_blocks(4, &mut seed);
-        let base = half_spectrum(a.as_ref(), g.as_ref(), q.as_ref()).unwrap();
+        let base = half(&a, &g, &q).unwrap();
         for s in [1e-200, 1e200] {
             let sc = |m: &Mat<f64>| Mat::from_fn(4, 4, |i, j| m[(i, j)] * s);
-            let h = half_spectrum(sc(&a).as_ref(), sc(&g).as_ref(), sc(&q).as_ref()).unwrap();
+            let h = half(&sc(&a), &sc(&g), &sc(&q)).unwrap();
             for (x, y) in h.lambda.iter().zip(&base.lambda) {
                 approx::assert_relative_eq!(
                     (x / s).re,
@@ -557,7 +922,7 @@ mod tests {
             .iter()
             .map(|z| Complex64::new(z.re, z.im))
             .collect();
-        let plain = half_spectrum(a.as_ref(), g.as_ref(), q.as_ref()).unwrap();
+        let plain = half(&a, &g, &q).unwrap();
         let smallest = plain
             .lambda
             .iter()
@@ -567,7 +932,7 @@ mod tests {
             smallest < TRUSTED_MIN * plain.size,
             "the test needs a small pair"
         );
-        let half = hamiltonian_half_spectrum(a.as_ref(), g.as_ref(), q.as_ref()).unwrap();
+        let half = trusted(&a, &g, &q).unwrap();
         assert_eq!(half.len(), n);
         let hn = h.norm_l2();
         for l in &half {
@@ -585,7 +950,7 @@ mod tests {
     fn a_singular_hamiltonian_is_left_to_the_general_solver() {
         let a = Mat::from_fn(3, 3, |i, j| if i == j { i as f64 } else { 0.0 });
         let z = Mat::<f64>::zeros(3, 3);
-        assert!(hamiltonian_half_spectrum(a.as_ref(), z.as_ref(), z.as_ref()).is_none());
+        assert!(trusted(&a, &z, &z).is_none());
     }
 
     #[test]
@@ -593,6 +958,6 @@ mod tests {
         let mut g = Mat::<f64>::identity(2, 2);
         g[(0, 1)] = f64::NAN;
         let a = Mat::<f64>::zeros(2, 2);
-        assert!(half_spectrum(a.as_ref(), g.as_ref(), g.as_ref()).is_none());
+        assert!(half(&a, &g, &g).is_none());
     }
 }
