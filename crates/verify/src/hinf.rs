@@ -101,8 +101,8 @@
 //! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
 //! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
 //! on that quartet). Up to two pairs with |λ| ≤ 1e-3·‖H‖, which squaring would make
-//! inaccurate, come from subspace iteration on H⁻¹; when that declines (more such pairs,
-//! H nearly singular, no convergence),
+//! inaccurate, are refined by inverse iteration on H; when that declines (more such
+//! pairs, no convergence),
 //! or when the best frequency so far, next to which the quartet lies, is itself that
 //! small (a peak at ω = 0), the unstructured iteration decides. A quartet member accepted
 //! as imaginary gives the two crossings ω ± |Re λ|, an interval around the coalescing

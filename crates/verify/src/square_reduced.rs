@@ -33,8 +33,8 @@
 //! ε‖H‖² (the error of forming the square, which for a non-normal H is far larger than
 //! ε‖H²‖), so λ = √μ only to about ε‖H‖²/|λ| (Van Loan 1984), poor for |λ| ≪ ‖H‖.
 //! [`HalfSpectrum::size`] is therefore √max(‖H²‖_F, ‖H‖_F²), and
-//! [`hamiltonian_half_spectrum`] takes from H only the |λ| > [`TRUSTED_MIN`]·size, the
-//! few others from H⁻¹ by subspace iteration. A real eigenvalue of N stays real under small real perturbations, so
+//! [`hamiltonian_half_spectrum`] takes from H only the |λ| > [`TRUSTED_MIN`]·size and
+//! refines the few others by inverse iteration on H. A real eigenvalue of N stays real under small real perturbations, so
 //! an isolated crossing of the imaginary axis (μ < 0) is not lost; μ near 0, and
 //! ill-conditioned eigenvalues, are what the threshold guards against. With the threshold
 //! at 1e-4 and the size √‖H²‖ a review's replica lost crossings that the unstructured
@@ -175,19 +175,19 @@ fn principal_sqrt(z: Complex64) -> Complex64 {
 /// (see the module docs for why not 1e-4).
 pub(crate) const TRUSTED_MIN: f64 = 1e-3;
 
-/// Slack on [`TRUSTED_MIN`] when the pairs found through H⁻¹ are checked to be the small
-/// ones by H's own measure.
+/// Slack on [`TRUSTED_MIN`] when the refined small pairs are checked to be small by H's
+/// own measure.
 const SPLIT_GAP: f64 = 1e-3;
 
 /// One eigenvalue λ (Re λ ≥ 0) of each pair ±λ of `H = [a, g; q, −aᵀ]` (column-major
 /// n × n blocks), or `None` (then use a backward stable solver).
 ///
 /// The eigenvalues with |λ| > [`TRUSTED_MIN`]·size come from the square-reduced form of
-/// H. The k ≤ [`SMALL_PAIRS_MAX`] other pairs are the smallest of H, the dominant ones of
-/// H⁻¹, found by subspace iteration on H⁻¹ ([`smallest_pairs`]), which does not square
-/// and so keeps a backward stable solver's accuracy. `None` when more pairs are small,
-/// when H is numerically singular, when the iteration does not converge or its pairs are
-/// not small by H's measure, or when the reduction fails.
+/// H. The k ≤ [`SMALL_PAIRS_MAX`] others are refined from their square-reduced estimates
+/// by [`inverse_iteration`] on H itself, which does not square and so keeps a backward
+/// stable solver's accuracy. `None` when more pairs are small, when an inverse iteration
+/// does not converge or lands on a value that is not small by H's measure or that is
+/// already in the list, or when the reduction fails.
 pub(crate) fn hamiltonian_half_spectrum(
     a: &[f64],
     g: &[f64],
@@ -219,188 +219,151 @@ pub(crate) fn hamiltonian_half_spectrum(
     if k > SMALL_PAIRS_MAX {
         return None;
     }
-    let hi = invert(&h, m)?;
-    // The subspace iteration's rate: the largest |λ| to find over the smallest left out
-    // (by the estimates of the square-reduced run, good enough for a count).
-    let largest_small = half
+    let h_norm = h.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let limit = TRUSTED_MIN * half.size;
+    let mut refined: Vec<(Complex64, Complex64)> = Vec::with_capacity(k);
+    for guess in half
         .lambda
         .iter()
-        .map(|l| l.norm())
-        .filter(|&r| r <= TRUSTED_MIN * half.size)
-        .fold(0.0, f64::max);
-    let rate = largest_small / out.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
-    let small = smallest_pairs(&hi, m, k, rate)?;
-    // The two methods must agree on the split: what H⁻¹ gives is small by H's measure.
-    let limit = TRUSTED_MIN * half.size;
-    if small.iter().any(|l| l.norm() > limit * (1.0 + SPLIT_GAP)) {
-        return None;
+        .copied()
+        .filter(|l| !trusted(l, half.size))
+    {
+        // H is real: the conjugate of a refined guess (N gives exact conjugates) is refined.
+        let twin = refined
+            .iter()
+            .find(|(g, _)| g.im != 0.0 && g.conj() == guess)
+            .map(|(_, l)| l.conj());
+        let lambda = match twin {
+            Some(l) => l,
+            None => inverse_iteration(&h, m, guess, h_norm)?,
+        };
+        // What it converged to must be small by H's measure, and new.
+        let close =
+            |x: &Complex64| (x - lambda).norm().min((x + lambda).norm()) <= 1e-8 * lambda.norm();
+        if lambda.norm() > limit * (1.0 + SPLIT_GAP)
+            || out.iter().any(close)
+            || (twin.is_none() && refined.iter().any(|(_, l)| close(l)))
+        {
+            return None;
+        }
+        refined.push((guess, lambda));
     }
-    out.extend(small);
+    out.extend(refined.into_iter().map(|(_, l)| l));
     Some(out)
 }
 
-/// At most this many pairs ±λ of H are found by [`smallest_pairs`]; with more, the
+/// At most this many pairs ±λ of H are refined by [`inverse_iteration`]; with more, the
 /// caller's backward stable solver is cheaper.
 const SMALL_PAIRS_MAX: usize = 2;
 
-/// Subspace iterations [`smallest_pairs`] allows: enough for a ratio of 0.6 between the
-/// smallest |λ| left out and the largest taken (0.6⁶⁰ ≈ 5e-14).
-const SUBSPACE_ITERATIONS: usize = 60;
+/// Inverse iterations [`inverse_iteration`] allows; from the square-reduced estimate it
+/// needs one or two, and one more after convergence.
+const INVERSE_ITERATIONS: usize = 5;
 
-/// The k pairs ±λ of H with the smallest |λ|, one member each (Re λ ≥ 0), from the
-/// dominant invariant subspace of dimension 2k of H⁻¹ (`hi`, column-major m × m):
-/// subspace iteration `X ← orth(H⁻¹X)` until the residual of `H⁻¹X = XT`, `T = XᵀH⁻¹X`,
-/// is below 1e-13·‖H⁻¹‖_F, then λ = 1/eig(T) (Rayleigh–Ritz). The Ritz values are the
-/// exact eigenvalues of H⁻¹ perturbed by the residual, so their error is that of a
-/// backward stable solver on H⁻¹, without the squaring of the square-reduced method.
-/// `None` when the iteration has not converged (no clear gap below the 2k-th eigenvalue)
-/// or the Ritz values do not come in pairs ±λ.
-///
-/// `rate` estimates the convergence factor per iteration; the residual is checked from
-/// the iteration where it should have reached rounding level on.
-fn smallest_pairs(hi: &[f64], m: usize, k: usize, rate: f64) -> Option<Vec<Complex64>> {
-    let p = 2 * k;
-    let hi_norm = hi.iter().map(|x| x * x).sum::<f64>().sqrt();
-    // A fixed, generic start (deterministic): columns of a scrambled sequence.
-    let mut x: Vec<f64> = (0..m * p)
-        .map(|t| ((t as f64 + 1.0) * 0.618_033_988_749_895).fract() - 0.5)
-        .collect();
-    orthonormalise(&mut x, m, p)?;
-    let mut y = vec![0.0; m * p];
-    let mut t = vec![0.0; p * p];
-    let first_check = if rate > 0.0 && rate < 1.0 {
-        ((1e-15f64.ln() / rate.ln()).ceil() as usize).min(SUBSPACE_ITERATIONS)
-    } else {
-        0
-    };
-    for it in 0..SUBSPACE_ITERATIONS {
-        // Y = H⁻¹X.
-        for c in 0..p {
-            let (xc, yc) = (&x[c * m..(c + 1) * m], &mut y[c * m..(c + 1) * m]);
-            yc.iter_mut().for_each(|v| *v = 0.0);
-            for (j, xj) in xc.iter().enumerate() {
-                for (yi, hij) in yc.iter_mut().zip(&hi[j * m..(j + 1) * m]) {
-                    *yi += hij * xj;
+/// The eigenvalue λ of H (column-major m × m, Frobenius norm `h_norm`) nearest the
+/// estimate σ, with Re λ ≥ 0 (λ or its partner −λ), by inverse iteration with the shift σ
+/// (complex LU of H − σI with partial pivoting) and the Rayleigh quotient, once the
+/// residual ‖Hv − λv‖ is below 8ε√m·‖H‖_F: then λ is an exact eigenvalue of H perturbed
+/// by that residual, the backward error of a backward stable solver, without the squaring
+/// of the square-reduced method. (A looser residual, 1e-13‖H‖, accepted a point of a
+/// strongly non-normal H's pseudospectrum 3 % away from the eigenvalue.) `None` when it
+/// has not converged (an eigenvalue about as close to σ as λ, as in a near-defective
+/// cluster) or a value is not finite.
+fn inverse_iteration(h: &[f64], m: usize, sigma: Complex64, h_norm: f64) -> Option<Complex64> {
+    let zero = Complex64::new(0.0, 0.0);
+    let cabs1 = |z: Complex64| z.re.abs() + z.im.abs();
+    let mut lu: Vec<Complex64> = h.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+    for i in 0..m {
+        lu[i + i * m] -= sigma;
+    }
+    let mut perm = vec![0usize; m];
+    for c in 0..m {
+        let p = (c..m)
+            .max_by(|&i, &j| cabs1(lu[i + c * m]).total_cmp(&cabs1(lu[j + c * m])))
+            .unwrap_or(c);
+        perm[c] = p;
+        if p != c {
+            for j in 0..m {
+                lu.swap(c + j * m, p + j * m);
+            }
+        }
+        // σ is an eigenvalue to rounding: a zero pivot becomes ε‖H‖, as in LAPACK's
+        // inverse iteration (dlaein), and the solve then returns the eigenvector.
+        if cabs1(lu[c + c * m]) == 0.0 {
+            lu[c + c * m] = Complex64::new(f64::EPSILON * h_norm, 0.0);
+        }
+        let pivot = lu[c + c * m];
+        for i in c + 1..m {
+            let l = lu[i + c * m] / pivot;
+            lu[i + c * m] = l;
+            if l != zero {
+                for j in c + 1..m {
+                    let u = lu[c + j * m];
+                    lu[i + j * m] -= l * u;
                 }
             }
         }
-        if it + 1 < first_check {
-            x.copy_from_slice(&y);
-            orthonormalise(&mut x, m, p)?;
-            continue;
+    }
+    let solve = |v: &mut [Complex64]| {
+        for (c, &p) in perm.iter().enumerate() {
+            v.swap(c, p);
         }
-        // T = XᵀY and the residual Y − XT.
-        for c in 0..p {
-            for r in 0..p {
-                t[r + c * p] = (0..m).map(|i| x[i + r * m] * y[i + c * m]).sum();
+        for c in 0..m {
+            let vc = v[c];
+            for i in c + 1..m {
+                v[i] -= lu[i + c * m] * vc;
             }
         }
-        let mut res = 0.0;
-        for c in 0..p {
-            for i in 0..m {
-                let xt: f64 = (0..p).map(|r| x[i + r * m] * t[r + c * p]).sum();
-                res += (y[i + c * m] - xt).powi(2);
+        for c in (0..m).rev() {
+            v[c] /= lu[c + c * m];
+            let vc = v[c];
+            for i in 0..c {
+                v[i] -= lu[i + c * m] * vc;
             }
         }
-        if res.sqrt() <= 1e-13 * hi_norm {
-            let tm = faer::Mat::from_fn(p, p, |i, j| t[i + j * p]);
-            let ev = crate::schur::eigenvalues_only(tm.as_ref())?;
-            return pair_up(&ev);
+    };
+    let normalise = |v: &mut [Complex64]| -> Option<()> {
+        let nrm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !(nrm > 0.0 && nrm.is_finite()) {
+            return None;
         }
-        x.copy_from_slice(&y);
-        orthonormalise(&mut x, m, p)?;
+        v.iter_mut().for_each(|z| *z /= nrm);
+        Some(())
+    };
+    // A generic start with no special structure.
+    let mut v: Vec<Complex64> = (0..m)
+        .map(|i| Complex64::new(1.0 + 0.37 * i as f64, 0.0))
+        .collect();
+    normalise(&mut v)?;
+    let mut hv = vec![zero; m];
+    let mut converged = false;
+    for _ in 0..INVERSE_ITERATIONS {
+        solve(&mut v);
+        normalise(&mut v)?;
+        hv.iter_mut().for_each(|z| *z = zero);
+        for (j, vj) in v.iter().enumerate() {
+            for (x, hij) in hv.iter_mut().zip(&h[j * m..(j + 1) * m]) {
+                *x += vj * hij;
+            }
+        }
+        let lambda: Complex64 = v.iter().zip(&hv).map(|(a, b)| a.conj() * b).sum();
+        let res = v
+            .iter()
+            .zip(&hv)
+            .map(|(a, b)| (b - lambda * a).norm_sqr())
+            .sum::<f64>()
+            .sqrt();
+        if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+            return None;
+        }
+        if converged {
+            return Some(if lambda.re < 0.0 { -lambda } else { lambda });
+        }
+        // One more step once converged: the residual then sits at the rounding floor,
+        // and the eigenvalue's error is its condition number times that.
+        converged = res <= 8.0 * f64::EPSILON * (m as f64).sqrt() * h_norm;
     }
     None
-}
-
-/// Orthonormalises the p columns of the column-major m × p matrix `x` (modified
-/// Gram–Schmidt, twice); `None` when they are numerically dependent or not finite.
-fn orthonormalise(x: &mut [f64], m: usize, p: usize) -> Option<()> {
-    for c in 0..p {
-        let (done, rest) = x.split_at_mut(c * m);
-        let col = &mut rest[..m];
-        for _ in 0..2 {
-            for r in done.chunks_exact(m) {
-                let d: f64 = r.iter().zip(&*col).map(|(a, b)| a * b).sum();
-                for (v, a) in col.iter_mut().zip(r) {
-                    *v -= d * a;
-                }
-            }
-        }
-        let nrm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(nrm > 1e-300 && nrm.is_finite()) {
-            return None;
-        }
-        col.iter_mut().for_each(|v| *v /= nrm);
-    }
-    Some(())
-}
-
-/// The reciprocals of the 2k eigenvalues `ev` of T, matched into pairs {λ, −λ}, one
-/// member of each (Re ≥ 0); `None` when some eigenvalue has no partner near its negative.
-fn pair_up(ev: &[Complex64]) -> Option<Vec<Complex64>> {
-    let mut rest: Vec<Complex64> = ev.iter().map(|z| z.inv()).collect();
-    let mut out = Vec::with_capacity(rest.len() / 2);
-    while let Some(z) = rest.pop() {
-        let (k, d) = rest.iter().map(|w| (w + z).norm()).enumerate().fold(
-            (usize::MAX, f64::INFINITY),
-            |b, x| if x.1 < b.1 { x } else { b },
-        );
-        if k == usize::MAX || d.is_nan() || d > 1e-6 * z.norm() {
-            return None;
-        }
-        let w = rest.swap_remove(k);
-        let member = if z.re >= w.re { z } else { w };
-        // Both real parts are within rounding of ±Re λ; the member kept has Re ≥ 0.
-        out.push(Complex64::new(member.re.abs(), member.im));
-    }
-    Some(out)
-}
-
-/// The inverse of the column-major m × m matrix `h` by Gauss–Jordan elimination with
-/// partial pivoting; `None` when a pivot is below ε·max|h| (numerically singular) or an
-/// entry is not finite.
-fn invert(h: &[f64], m: usize) -> Option<Vec<f64>> {
-    let mut a = h.to_vec();
-    let mut inv = vec![0.0; m * m];
-    for i in 0..m {
-        inv[i + i * m] = 1.0;
-    }
-    let big = a.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-    if !big.is_finite() || big == 0.0 {
-        return None;
-    }
-    let tiny = f64::EPSILON * big;
-    for col in 0..m {
-        let (p, pv) = (col..m)
-            .map(|r| (r, a[r + col * m].abs()))
-            .fold((col, -1.0), |b, x| if x.1 > b.1 { x } else { b });
-        if pv <= tiny {
-            return None;
-        }
-        if p != col {
-            for j in 0..m {
-                a.swap(p + j * m, col + j * m);
-                inv.swap(p + j * m, col + j * m);
-            }
-        }
-        let d = 1.0 / a[col + col * m];
-        for j in 0..m {
-            a[col + j * m] *= d;
-            inv[col + j * m] *= d;
-        }
-        for r in 0..m {
-            let f = a[r + col * m];
-            if r == col || f == 0.0 {
-                continue;
-            }
-            for j in 0..m {
-                a[r + j * m] -= f * a[col + j * m];
-                inv[r + j * m] -= f * inv[col + j * m];
-            }
-        }
-    }
-    inv.iter().all(|x| x.is_finite()).then_some(inv)
 }
 
 /// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
@@ -899,9 +862,10 @@ mod tests {
     }
 
     /// A pair ±λ with |λ| ≈ 1e-7‖H‖: from H² alone it would carry an error near
-    /// ε‖H‖²/|λ| ≈ 1e-9‖H‖; through H⁻¹ every eigenvalue is within 1e-12‖H‖ of faer's.
+    /// ε‖H‖²/|λ| ≈ 1e-9‖H‖; refined by inverse iteration every eigenvalue is within
+    /// 1e-12‖H‖ of faer's.
     #[test]
-    fn small_eigenvalues_come_from_the_inverse() {
+    fn small_eigenvalues_are_refined_on_h_itself() {
         let mut seed = 23u64;
         let n = 5;
         let t = Mat::from_fn(n, n, |i, j| {
@@ -946,11 +910,21 @@ mod tests {
         }
     }
 
+    /// H = diag(A, −Aᵀ) with A = diag(0, 1, 2) is singular: the pair ±0 is refined by
+    /// inverse iteration with a zero pivot replaced by ε‖H‖, as LAPACK's `dlaein` does.
     #[test]
-    fn a_singular_hamiltonian_is_left_to_the_general_solver() {
+    fn a_singular_hamiltonian_keeps_its_zero_pair() {
         let a = Mat::from_fn(3, 3, |i, j| if i == j { i as f64 } else { 0.0 });
         let z = Mat::<f64>::zeros(3, 3);
-        assert!(trusted(&a, &z, &z).is_none());
+        let mut got: Vec<f64> = trusted(&a, &z, &z)
+            .unwrap()
+            .iter()
+            .map(|l| l.norm())
+            .collect();
+        got.sort_by(f64::total_cmp);
+        for (x, want) in got.iter().zip([0.0, 1.0, 2.0]) {
+            approx::assert_abs_diff_eq!(*x, want, epsilon = 1e-13);
+        }
     }
 
     #[test]
