@@ -363,6 +363,98 @@ fn inverse_iteration(h: &[f64], m: usize, sigma: Complex64, h_norm: f64) -> Opti
         // and the eigenvalue's error is its condition number times that.
         converged = res <= 8.0 * f64::EPSILON * (m as f64).sqrt() * h_norm;
     }
+    // No convergence: another eigenvalue about as close to σ, as in the near-defective
+    // quartet ±ε ± iω next to a peak. Two vectors span the pair near σ.
+    block_inverse_iteration(h, m, sigma, h_norm, &solve)
+}
+
+/// [`inverse_iteration`] with two vectors: `V ← orth((H − σI)⁻¹V)` (`solve` applies the
+/// inverse) until ‖HV − VT‖_F ≤ 8ε√m‖H‖_F, `T = VᴴHV`, then one more step; the eigenvalue
+/// of the 2 × 2 T nearest σ (Rayleigh–Ritz), with Re ≥ 0. The invariant subspace of a
+/// close pair is well conditioned even where each eigenvector is not.
+fn block_inverse_iteration(
+    h: &[f64],
+    m: usize,
+    sigma: Complex64,
+    h_norm: f64,
+    solve: &dyn Fn(&mut [Complex64]),
+) -> Option<Complex64> {
+    let zero = Complex64::new(0.0, 0.0);
+    let mut v: Vec<Complex64> = (0..2 * m)
+        .map(|t| {
+            let (i, c) = ((t % m) as f64, t / m);
+            if c == 0 {
+                Complex64::new(1.0 + 0.37 * i, 0.0)
+            } else {
+                Complex64::new((1.3 * i).cos(), 0.1 * i)
+            }
+        })
+        .collect();
+    let orth = |v: &mut [Complex64]| -> Option<()> {
+        let (a, b) = v.split_at_mut(m);
+        let na = a.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !(na > 0.0 && na.is_finite()) {
+            return None;
+        }
+        a.iter_mut().for_each(|z| *z /= na);
+        for _ in 0..2 {
+            let d: Complex64 = a.iter().zip(&*b).map(|(x, y)| x.conj() * y).sum();
+            for (y, x) in b.iter_mut().zip(&*a) {
+                *y -= d * x;
+            }
+        }
+        let nb = b.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !(nb > 0.0 && nb.is_finite()) {
+            return None;
+        }
+        b.iter_mut().for_each(|z| *z /= nb);
+        Some(())
+    };
+    orth(&mut v)?;
+    let mut hv = vec![zero; 2 * m];
+    let mut converged = false;
+    for _ in 0..INVERSE_ITERATIONS {
+        solve(&mut v[..m]);
+        solve(&mut v[m..]);
+        orth(&mut v)?;
+        hv.iter_mut().for_each(|z| *z = zero);
+        for c in 0..2 {
+            for j in 0..m {
+                let vj = v[j + c * m];
+                for (x, hij) in hv[c * m..(c + 1) * m]
+                    .iter_mut()
+                    .zip(&h[j * m..(j + 1) * m])
+                {
+                    *x += vj * hij;
+                }
+            }
+        }
+        let t = |r: usize, c: usize| -> Complex64 {
+            (0..m).map(|i| v[i + r * m].conj() * hv[i + c * m]).sum()
+        };
+        let (t11, t12, t21, t22) = (t(0, 0), t(0, 1), t(1, 0), t(1, 1));
+        let mut res = 0.0;
+        for i in 0..m {
+            let (x0, x1) = (v[i], v[i + m]);
+            res += (hv[i] - x0 * t11 - x1 * t21).norm_sqr();
+            res += (hv[i + m] - x0 * t12 - x1 * t22).norm_sqr();
+        }
+        if converged {
+            let half_tr = (t11 + t22) * 0.5;
+            let disc = ((t11 - t22) * 0.5 * ((t11 - t22) * 0.5) + t12 * t21).sqrt();
+            let (l1, l2) = (half_tr + disc, half_tr - disc);
+            let lambda = if (l1 - sigma).norm() <= (l2 - sigma).norm() {
+                l1
+            } else {
+                l2
+            };
+            if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+                return None;
+            }
+            return Some(if lambda.re < 0.0 { -lambda } else { lambda });
+        }
+        converged = res.sqrt() <= 8.0 * f64::EPSILON * (m as f64).sqrt() * h_norm;
+    }
     None
 }
 
@@ -925,6 +1017,21 @@ mod tests {
         for (x, want) in got.iter().zip([0.0, 1.0, 2.0]) {
             approx::assert_abs_diff_eq!(*x, want, epsilon = 1e-13);
         }
+    }
+
+    /// A shift halfway between two eigenvalues 1e-9 apart (a rotated diag(1, 1 + 1e-9, 5,
+    /// −7)): one vector does not converge, two span the pair and give one of them.
+    #[test]
+    fn a_close_pair_is_resolved_by_two_vectors() {
+        let mut seed = 3u64;
+        let rot = Mat::from_fn(4, 4, |_, _| lcg(&mut seed)).qr().compute_Q();
+        let d = [1.0, 1.0 + 1e-9, 5.0, -7.0];
+        let m = &rot * Mat::from_fn(4, 4, |i, j| if i == j { d[i] } else { 0.0 }) * rot.transpose();
+        let h = cm(&m);
+        let sigma = Complex64::new(1.0 + 0.5e-9, 0.0);
+        let l = inverse_iteration(&h, 4, sigma, m.norm_l2()).expect("converges");
+        let err = (l.re - 1.0).abs().min((l.re - 1.0 - 1e-9).abs());
+        assert!(err < 1e-14 && l.im.abs() < 1e-14, "{l}");
     }
 
     #[test]
