@@ -100,11 +100,11 @@
 //! eigenvalues from Van Loan's square-reduced method instead (`crate::square_reduced`):
 //! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
 //! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
-//! on that quartet). Up to two pairs with |λ| ≤ 1e-3·‖H‖, which squaring would make
-//! inaccurate, are refined by inverse iteration on H; when that declines (more such
-//! pairs, no convergence),
-//! or when the best frequency so far, next to which the quartet lies, is itself that
-//! small (a peak at ω = 0), the unstructured iteration decides. A quartet member accepted
+//! on that quartet). Squaring makes eigenvalues with |λ| ≤ 1e-3·‖H‖ inaccurate; when
+//! there is one, or when the best frequency so far, next to which the quartet lies, is
+//! itself that small (a peak at ω = 0), the unstructured iteration decides (it used to
+//! refine them by inverse iteration, which a review caught losing crossings: the test
+//! `a_slow_peak_just_above_a_fast_one_is_not_missed`). A quartet member accepted
 //! as imaginary gives the two crossings ω ± |Re λ|, an interval around the coalescing
 //! pair, as the unstructured solver's two nearby members do.
 //!
@@ -144,7 +144,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
 use crate::schur::eigenvalues_only;
-use crate::square_reduced::{balanced_norm, hamiltonian_half_spectrum, TRUSTED_MIN};
+use crate::square_reduced::{
+    balanced_norm, balancing_power, hamiltonian_half_spectrum, TRUSTED_MIN,
+};
 
 /// The level-set algorithm used by [`hinf_norm`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -670,12 +672,19 @@ impl<'a> Hamiltonian<'a> {
     }
 
     /// H(γ) assembled from its blocks.
+    ///
+    /// Balanced as `diag(tI, I)⁻¹ H diag(tI, I) = [A_r, G/t; tQ, −A_rᵀ]` with t a power of
+    /// two near √(‖G‖/‖Q‖), an exact similarity: with B·100 and C/100 (the same transfer
+    /// function) the unbalanced H gave a norm 5e-9 low (test
+    /// `a_slow_peak_just_above_a_fast_one_is_not_missed`).
     fn matrix_of(&self, Blocks { ar, g, q }: &Blocks) -> Mat<f64> {
         let n = self.a.nrows();
+        let t = balancing_power(g, q);
+        let (gs, qs) = (2f64.powi(-t), 2f64.powi(t));
         Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
             (true, true) => ar[i + j * n],
-            (true, false) => g[i + (j - n) * n],
-            (false, true) => q[i - n + j * n],
+            (true, false) => g[i + (j - n) * n] * gs,
+            (false, true) => q[i - n + j * n] * qs,
             (false, false) => -ar[j - n + (i - n) * n],
         })
     }
@@ -1356,6 +1365,91 @@ fn bisection(
 mod tests {
     use super::*;
     use faer::mat;
+
+    /// Two lightly damped modes whose peaks differ by k·1e-9 relative, the slow one at
+    /// ω₁ ≪ ‖H‖ the higher (a review's reproduction), with B·s and C/s for s = 1, 1e-2,
+    /// 1e2: the best seed is the fast peak, the level test's crossings of the slow one lie
+    /// below the square-reduced method's trusted range, and the norm must still be the
+    /// slow peak to rel_tol. The reference is the peak of the transfer function written out
+    /// by hand, maximised by golden sections. An earlier refinement of small eigenvalues by
+    /// inverse iteration returned values down to 1e-5 below it (s = 1); the unstructured
+    /// solver on the unbalanced Hamiltonian did so at s = 1e2.
+    #[test]
+    fn a_slow_peak_just_above_a_fast_one_is_not_missed() {
+        use num_complex::Complex64 as C;
+        const C01: f64 = 0.3;
+        let g_of = |w1: f64, z1: f64, w2: f64, z2: f64, b2: f64, om: f64| {
+            let s = C::new(0.0, om);
+            let fast = C::new(w2 * b2, 0.0) / ((s + z2 * w2) * (s + z2 * w2) + w2 * w2);
+            let slow =
+                (C::new(w1, 0.0) + (s + z1 * w1) * C01) / ((s + z1 * w1) * (s + z1 * w1) + w1 * w1);
+            (slow + fast).norm()
+        };
+        let golden = |f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64| {
+            let r = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..120 {
+                let (c, d) = (b - r * (b - a), a + r * (b - a));
+                if f(c) > f(d) {
+                    b = d;
+                } else {
+                    a = c;
+                }
+            }
+            f(0.5 * (a + b))
+        };
+        let (w2, z2) = (5000.0, 0.01);
+        let modes = [
+            (1.0, 0.01),
+            (0.1, 0.01),
+            (0.01, 0.01),
+            (0.001, 0.01),
+            (0.01, 0.001),
+            (0.01, 0.1),
+        ];
+        for ((w1, z1), scale) in modes
+            .into_iter()
+            .flat_map(|m| [(m, 1.0), (m, 1e-2), (m, 1e2)])
+        {
+            for k in [2.0, 5.0, 10.0, 100.0, 1e3, 1e4, 1e5] {
+                let mut b2 = z2 * w2 / (z1 * w1);
+                let peaks = |b2: f64| {
+                    (
+                        golden(&|om| g_of(w1, z1, w2, z2, b2, om), 0.9 * w1, 1.1 * w1),
+                        golden(&|om| g_of(w1, z1, w2, z2, b2, om), 0.98 * w2, 1.02 * w2),
+                    )
+                };
+                for _ in 0..20 {
+                    let (p1, p2) = peaks(b2);
+                    b2 *= p1 / (1.0 + k * 1e-9) / p2;
+                }
+                let (p1, p2) = peaks(b2);
+                let mut a = Mat::<f64>::zeros(4, 4);
+                for (j, (w, z)) in [(w1, z1), (w2, z2)].into_iter().enumerate() {
+                    a[(2 * j, 2 * j)] = -z * w;
+                    a[(2 * j + 1, 2 * j + 1)] = -z * w;
+                    a[(2 * j, 2 * j + 1)] = w;
+                    a[(2 * j + 1, 2 * j)] = -w;
+                }
+                // B·s, C/s: the same transfer function, another balance of H's blocks.
+                let b = mat![[0.0], [scale], [0.0], [b2 * scale]];
+                let c = mat![[1.0 / scale, C01 / scale, 1.0 / scale, 0.0]];
+                let sys =
+                    StateSpace::new(a, b, c, Mat::zeros(1, 1), TimeDomain::Continuous).unwrap();
+                let h = hinf_norm(&sys, &HinfNormOptions::default()).unwrap();
+                let truth = p1.max(p2);
+                // The known limit: a slow peak 1e-5 rad/s wide at 1e-3 rad/s next to a mode
+                // at 5000 rad/s is narrower than the rounding of H's eigenvalues, and the
+                // level set, with either eigenvalue solver, stops up to 1e-8 low.
+                let tol = if w1 < 0.005 && z1 > 0.005 { 2e-8 } else { 1e-9 };
+                assert!(
+                    h.value * (1.0 + tol) >= truth * (1.0 - 1e-14),
+                    "ω₁ = {w1}, ζ₁ = {z1}, k = {k}, s = {scale}: {} against {truth} ({:.1e})",
+                    h.value,
+                    h.value / truth - 1.0
+                );
+            }
+        }
+    }
 
     /// The blocks by small Cholesky factors against the textbook formula with faer's
     /// inverses, A_r = A + B W⁻¹DᵀC, G = γ B W⁻¹ Bᵀ, Q = −γ Cᵀ V⁻¹ C, on a system with

@@ -33,8 +33,7 @@
 //! ε‖H‖² (the error of forming the square, which for a non-normal H is far larger than
 //! ε‖H²‖), so λ = √μ only to about ε‖H‖²/|λ| (Van Loan 1984), poor for |λ| ≪ ‖H‖.
 //! [`HalfSpectrum::size`] is therefore √max(‖H²‖_F, ‖H‖_F²), and
-//! [`hamiltonian_half_spectrum`] takes from H only the |λ| > [`TRUSTED_MIN`]·size and
-//! refines the few others by inverse iteration on H. A real eigenvalue of N stays real under small real perturbations, so
+//! [`hamiltonian_half_spectrum`] answers only when every |λ| > [`TRUSTED_MIN`]·size. A real eigenvalue of N stays real under small real perturbations, so
 //! an isolated crossing of the imaginary axis (μ < 0) is not lost; μ near 0, and
 //! ill-conditioned eigenvalues, are what the threshold guards against. With the threshold
 //! at 1e-4 and the size √‖H²‖ a review's replica lost crossings that the unstructured
@@ -95,11 +94,7 @@ pub(crate) fn half_spectrum(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Option
         return None;
     }
     // t = 2^k ≈ √(‖G‖/‖Q‖); G/t and tQ.
-    let k = if gn > 0.0 && qn > 0.0 {
-        (0.5 * (gn.log2() - qn.log2())).round() as i32
-    } else {
-        0
-    };
+    let k = power_for(gn, qn);
     let (gs, qs) = (pow2(-k), pow2(k));
     let big = a_max.max(g_max * gs).max(q_max * qs);
     if big == 0.0 {
@@ -175,19 +170,18 @@ fn principal_sqrt(z: Complex64) -> Complex64 {
 /// (see the module docs for why not 1e-4).
 pub(crate) const TRUSTED_MIN: f64 = 1e-3;
 
-/// Slack on [`TRUSTED_MIN`] when the refined small pairs are checked to be small by H's
-/// own measure.
-const SPLIT_GAP: f64 = 1e-3;
-
 /// One eigenvalue λ (Re λ ≥ 0) of each pair ±λ of `H = [a, g; q, −aᵀ]` (column-major
-/// n × n blocks), or `None` (then use a backward stable solver).
+/// n × n blocks) when every one has |λ| > [`TRUSTED_MIN`]·size, so that the square-reduced
+/// method's error ε‖H‖²/|λ| stays within 1e3 times a backward stable solver's ε‖H‖;
+/// `None` otherwise (then use a backward stable solver), or when the reduction fails.
 ///
-/// The eigenvalues with |λ| > [`TRUSTED_MIN`]·size come from the square-reduced form of
-/// H. The k ≤ [`SMALL_PAIRS_MAX`] others are refined from their square-reduced estimates
-/// by [`inverse_iteration`] on H itself, which does not square and so keeps a backward
-/// stable solver's accuracy. `None` when more pairs are small, when an inverse iteration
-/// does not converge or lands on a value that is not small by H's measure or that is
-/// already in the list, or when the reduction fails.
+/// An earlier version refined the few small pairs by inverse iteration on H from their
+/// square-reduced estimates. A review found it accepted the Rayleigh quotient at the
+/// estimate (a point of the pseudospectrum, 0.4 % from the eigenvalue next to two
+/// coalescing crossings) and could return both members of one pair, so that a crossing
+/// was lost and the norm came out up to 1e-5 low (test
+/// `a_slow_peak_just_above_a_fast_one_is_not_missed` in `crate::hinf`); those cases now
+/// go to the unstructured solver.
 pub(crate) fn hamiltonian_half_spectrum(
     a: &[f64],
     g: &[f64],
@@ -195,267 +189,10 @@ pub(crate) fn hamiltonian_half_spectrum(
     n: usize,
 ) -> Option<Vec<Complex64>> {
     let half = half_spectrum(a, g, q, n)?;
-    let trusted = |l: &Complex64, size: f64| l.norm() > TRUSTED_MIN * size;
-    let mut out: Vec<Complex64> = half
-        .lambda
+    half.lambda
         .iter()
-        .copied()
-        .filter(|l| trusted(l, half.size))
-        .collect();
-    let k = half.lambda.len() - out.len();
-    if k == 0 {
-        return Some(out);
-    }
-    let m = 2 * n;
-    let mut h = vec![0.0; m * m];
-    for j in 0..n {
-        for i in 0..n {
-            h[i + j * m] = a[i + j * n];
-            h[i + (n + j) * m] = g[i + j * n];
-            h[n + i + j * m] = q[i + j * n];
-            h[n + i + (n + j) * m] = -a[j + i * n];
-        }
-    }
-    if k > SMALL_PAIRS_MAX {
-        return None;
-    }
-    let h_norm = h.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let limit = TRUSTED_MIN * half.size;
-    let mut refined: Vec<(Complex64, Complex64)> = Vec::with_capacity(k);
-    for guess in half
-        .lambda
-        .iter()
-        .copied()
-        .filter(|l| !trusted(l, half.size))
-    {
-        // H is real: the conjugate of a refined guess (N gives exact conjugates) is refined.
-        let twin = refined
-            .iter()
-            .find(|(g, _)| g.im != 0.0 && g.conj() == guess)
-            .map(|(_, l)| l.conj());
-        let lambda = match twin {
-            Some(l) => l,
-            None => inverse_iteration(&h, m, guess, h_norm)?,
-        };
-        // What it converged to must be small by H's measure, and new.
-        let close =
-            |x: &Complex64| (x - lambda).norm().min((x + lambda).norm()) <= 1e-8 * lambda.norm();
-        if lambda.norm() > limit * (1.0 + SPLIT_GAP)
-            || out.iter().any(close)
-            || (twin.is_none() && refined.iter().any(|(_, l)| close(l)))
-        {
-            return None;
-        }
-        refined.push((guess, lambda));
-    }
-    out.extend(refined.into_iter().map(|(_, l)| l));
-    Some(out)
-}
-
-/// At most this many pairs ±λ of H are refined by [`inverse_iteration`]; with more, the
-/// caller's backward stable solver is cheaper.
-const SMALL_PAIRS_MAX: usize = 2;
-
-/// Inverse iterations [`inverse_iteration`] allows; from the square-reduced estimate it
-/// needs one or two, and one more after convergence.
-const INVERSE_ITERATIONS: usize = 5;
-
-/// The eigenvalue λ of H (column-major m × m, Frobenius norm `h_norm`) nearest the
-/// estimate σ, with Re λ ≥ 0 (λ or its partner −λ), by inverse iteration with the shift σ
-/// (complex LU of H − σI with partial pivoting) and the Rayleigh quotient, once the
-/// residual ‖Hv − λv‖ is below 8ε√m·‖H‖_F: then λ is an exact eigenvalue of H perturbed
-/// by that residual, the backward error of a backward stable solver, without the squaring
-/// of the square-reduced method. (A looser residual, 1e-13‖H‖, accepted a point of a
-/// strongly non-normal H's pseudospectrum 3 % away from the eigenvalue.) `None` when it
-/// has not converged (an eigenvalue about as close to σ as λ, as in a near-defective
-/// cluster) or a value is not finite.
-fn inverse_iteration(h: &[f64], m: usize, sigma: Complex64, h_norm: f64) -> Option<Complex64> {
-    let zero = Complex64::new(0.0, 0.0);
-    let cabs1 = |z: Complex64| z.re.abs() + z.im.abs();
-    let mut lu: Vec<Complex64> = h.iter().map(|&x| Complex64::new(x, 0.0)).collect();
-    for i in 0..m {
-        lu[i + i * m] -= sigma;
-    }
-    let mut perm = vec![0usize; m];
-    for c in 0..m {
-        let p = (c..m)
-            .max_by(|&i, &j| cabs1(lu[i + c * m]).total_cmp(&cabs1(lu[j + c * m])))
-            .unwrap_or(c);
-        perm[c] = p;
-        if p != c {
-            for j in 0..m {
-                lu.swap(c + j * m, p + j * m);
-            }
-        }
-        // σ is an eigenvalue to rounding: a zero pivot becomes ε‖H‖, as in LAPACK's
-        // inverse iteration (dlaein), and the solve then returns the eigenvector.
-        if cabs1(lu[c + c * m]) == 0.0 {
-            lu[c + c * m] = Complex64::new(f64::EPSILON * h_norm, 0.0);
-        }
-        let pivot = lu[c + c * m];
-        for i in c + 1..m {
-            let l = lu[i + c * m] / pivot;
-            lu[i + c * m] = l;
-            if l != zero {
-                for j in c + 1..m {
-                    let u = lu[c + j * m];
-                    lu[i + j * m] -= l * u;
-                }
-            }
-        }
-    }
-    let solve = |v: &mut [Complex64]| {
-        for (c, &p) in perm.iter().enumerate() {
-            v.swap(c, p);
-        }
-        for c in 0..m {
-            let vc = v[c];
-            for i in c + 1..m {
-                v[i] -= lu[i + c * m] * vc;
-            }
-        }
-        for c in (0..m).rev() {
-            v[c] /= lu[c + c * m];
-            let vc = v[c];
-            for i in 0..c {
-                v[i] -= lu[i + c * m] * vc;
-            }
-        }
-    };
-    let normalise = |v: &mut [Complex64]| -> Option<()> {
-        let nrm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if !(nrm > 0.0 && nrm.is_finite()) {
-            return None;
-        }
-        v.iter_mut().for_each(|z| *z /= nrm);
-        Some(())
-    };
-    // A generic start with no special structure.
-    let mut v: Vec<Complex64> = (0..m)
-        .map(|i| Complex64::new(1.0 + 0.37 * i as f64, 0.0))
-        .collect();
-    normalise(&mut v)?;
-    let mut hv = vec![zero; m];
-    let mut converged = false;
-    for _ in 0..INVERSE_ITERATIONS {
-        solve(&mut v);
-        normalise(&mut v)?;
-        hv.iter_mut().for_each(|z| *z = zero);
-        for (j, vj) in v.iter().enumerate() {
-            for (x, hij) in hv.iter_mut().zip(&h[j * m..(j + 1) * m]) {
-                *x += vj * hij;
-            }
-        }
-        let lambda: Complex64 = v.iter().zip(&hv).map(|(a, b)| a.conj() * b).sum();
-        let res = v
-            .iter()
-            .zip(&hv)
-            .map(|(a, b)| (b - lambda * a).norm_sqr())
-            .sum::<f64>()
-            .sqrt();
-        if !(lambda.re.is_finite() && lambda.im.is_finite()) {
-            return None;
-        }
-        if converged {
-            return Some(if lambda.re < 0.0 { -lambda } else { lambda });
-        }
-        // One more step once converged: the residual then sits at the rounding floor,
-        // and the eigenvalue's error is its condition number times that.
-        converged = res <= 8.0 * f64::EPSILON * (m as f64).sqrt() * h_norm;
-    }
-    // No convergence: another eigenvalue about as close to σ, as in the near-defective
-    // quartet ±ε ± iω next to a peak. Two vectors span the pair near σ.
-    block_inverse_iteration(h, m, sigma, h_norm, &solve)
-}
-
-/// [`inverse_iteration`] with two vectors: `V ← orth((H − σI)⁻¹V)` (`solve` applies the
-/// inverse) until ‖HV − VT‖_F ≤ 8ε√m‖H‖_F, `T = VᴴHV`, then one more step; the eigenvalue
-/// of the 2 × 2 T nearest σ (Rayleigh–Ritz), with Re ≥ 0. The invariant subspace of a
-/// close pair is well conditioned even where each eigenvector is not.
-fn block_inverse_iteration(
-    h: &[f64],
-    m: usize,
-    sigma: Complex64,
-    h_norm: f64,
-    solve: &dyn Fn(&mut [Complex64]),
-) -> Option<Complex64> {
-    let zero = Complex64::new(0.0, 0.0);
-    let mut v: Vec<Complex64> = (0..2 * m)
-        .map(|t| {
-            let (i, c) = ((t % m) as f64, t / m);
-            if c == 0 {
-                Complex64::new(1.0 + 0.37 * i, 0.0)
-            } else {
-                Complex64::new((1.3 * i).cos(), 0.1 * i)
-            }
-        })
-        .collect();
-    let orth = |v: &mut [Complex64]| -> Option<()> {
-        let (a, b) = v.split_at_mut(m);
-        let na = a.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if !(na > 0.0 && na.is_finite()) {
-            return None;
-        }
-        a.iter_mut().for_each(|z| *z /= na);
-        for _ in 0..2 {
-            let d: Complex64 = a.iter().zip(&*b).map(|(x, y)| x.conj() * y).sum();
-            for (y, x) in b.iter_mut().zip(&*a) {
-                *y -= d * x;
-            }
-        }
-        let nb = b.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if !(nb > 0.0 && nb.is_finite()) {
-            return None;
-        }
-        b.iter_mut().for_each(|z| *z /= nb);
-        Some(())
-    };
-    orth(&mut v)?;
-    let mut hv = vec![zero; 2 * m];
-    let mut converged = false;
-    for _ in 0..INVERSE_ITERATIONS {
-        solve(&mut v[..m]);
-        solve(&mut v[m..]);
-        orth(&mut v)?;
-        hv.iter_mut().for_each(|z| *z = zero);
-        for c in 0..2 {
-            for j in 0..m {
-                let vj = v[j + c * m];
-                for (x, hij) in hv[c * m..(c + 1) * m]
-                    .iter_mut()
-                    .zip(&h[j * m..(j + 1) * m])
-                {
-                    *x += vj * hij;
-                }
-            }
-        }
-        let t = |r: usize, c: usize| -> Complex64 {
-            (0..m).map(|i| v[i + r * m].conj() * hv[i + c * m]).sum()
-        };
-        let (t11, t12, t21, t22) = (t(0, 0), t(0, 1), t(1, 0), t(1, 1));
-        let mut res = 0.0;
-        for i in 0..m {
-            let (x0, x1) = (v[i], v[i + m]);
-            res += (hv[i] - x0 * t11 - x1 * t21).norm_sqr();
-            res += (hv[i + m] - x0 * t12 - x1 * t22).norm_sqr();
-        }
-        if converged {
-            let half_tr = (t11 + t22) * 0.5;
-            let disc = ((t11 - t22) * 0.5 * ((t11 - t22) * 0.5) + t12 * t21).sqrt();
-            let (l1, l2) = (half_tr + disc, half_tr - disc);
-            let lambda = if (l1 - sigma).norm() <= (l2 - sigma).norm() {
-                l1
-            } else {
-                l2
-            };
-            if !(lambda.re.is_finite() && lambda.im.is_finite()) {
-                return None;
-            }
-            return Some(if lambda.re < 0.0 { -lambda } else { lambda });
-        }
-        converged = res.sqrt() <= 8.0 * f64::EPSILON * (m as f64).sqrt() * h_norm;
-    }
-    None
+        .all(|l| l.norm() > TRUSTED_MIN * half.size)
+        .then_some(half.lambda)
 }
 
 /// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
@@ -470,6 +207,28 @@ pub(crate) fn balanced_norm(a: &[f64], g: &[f64], q: &[f64]) -> f64 {
     };
     let fa = fro(a);
     (2.0 * fa * fa + 2.0 * fro(g) * fro(q)).sqrt()
+}
+
+/// The k of the balancing `[A, G/t; tQ, −Aᵀ]`, t = 2^k ≈ √(‖G‖_F/‖Q‖_F) (0 when either
+/// block is zero or a norm is not finite), for column-major blocks.
+pub(crate) fn balancing_power(g: &[f64], q: &[f64]) -> i32 {
+    let fro = |m: &[f64]| {
+        let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+        if big == 0.0 || !big.is_finite() {
+            return big;
+        }
+        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
+    };
+    power_for(fro(g), fro(q))
+}
+
+fn power_for(gn: f64, qn: f64) -> i32 {
+    if gn > 0.0 && qn > 0.0 && gn.is_finite() && qn.is_finite() {
+        // Clamped so that 2^±k stays representable.
+        ((0.5 * (gn.log2() - qn.log2())).round() as i32).clamp(-1000, 1000)
+    } else {
+        0
+    }
 }
 
 /// 2^k for |k| ≤ 1023 (exact).
@@ -953,11 +712,11 @@ mod tests {
         }
     }
 
-    /// A pair ±λ with |λ| ≈ 1e-7‖H‖: from H² alone it would carry an error near
-    /// ε‖H‖²/|λ| ≈ 1e-9‖H‖; refined by inverse iteration every eigenvalue is within
-    /// 1e-12‖H‖ of faer's.
+    /// A pair ±λ with |λ| ≈ 1e-7‖H‖: from H² alone it carries an error near
+    /// ε‖H‖²/|λ| ≈ 1e-9‖H‖ (measured here against faer), so the method declines; so it
+    /// does for a singular H (a pair ±0).
     #[test]
-    fn small_eigenvalues_are_refined_on_h_itself() {
+    fn small_eigenvalues_make_the_method_decline() {
         let mut seed = 23u64;
         let n = 5;
         let t = Mat::from_fn(n, n, |i, j| {
@@ -967,71 +726,29 @@ mod tests {
         let d = [1e-7, -2.0, 0.5, 3.0, -1.5];
         let a = &t * Mat::from_fn(n, n, |i, j| if i == j { d[i] } else { 0.0 }) * &ti;
         let (_, _, q0) = random_blocks(n, &mut seed);
-        // With G = 0 the spectrum is exactly ±d. Q is small so that the pair ±1e-7 is
-        // well conditioned: a perturbation δ of the G block moves it by about δ‖Q‖/2e-7.
+        // With G = 0 the spectrum is exactly ±d.
         let g = Mat::<f64>::zeros(n, n);
         let q = Mat::from_fn(n, n, |i, j| 1e-4 * q0[(i, j)]);
-        let h = hamiltonian(&a, &g, &q);
-        let full: Vec<Complex64> = h
-            .eigenvalues()
-            .unwrap()
-            .iter()
-            .map(|z| Complex64::new(z.re, z.im))
-            .collect();
         let plain = half(&a, &g, &q).unwrap();
-        let smallest = plain
-            .lambda
-            .iter()
-            .map(|l| l.norm())
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            smallest < TRUSTED_MIN * plain.size,
-            "the test needs a small pair"
-        );
-        let half = trusted(&a, &g, &q).unwrap();
-        assert_eq!(half.len(), n);
-        let hn = h.norm_l2();
-        for l in &half {
-            for target in [*l, -*l] {
-                let dist = full
-                    .iter()
-                    .map(|f| (f - target).norm())
-                    .fold(f64::INFINITY, f64::min);
-                assert!(dist <= 1e-12 * hn, "λ = {target}: distance {dist:e}");
-            }
-        }
-    }
-
-    /// H = diag(A, −Aᵀ) with A = diag(0, 1, 2) is singular: the pair ±0 is refined by
-    /// inverse iteration with a zero pivot replaced by ε‖H‖, as LAPACK's `dlaein` does.
-    #[test]
-    fn a_singular_hamiltonian_keeps_its_zero_pair() {
+        let small =
+            plain
+                .lambda
+                .iter()
+                .copied()
+                .fold(Complex64::new(f64::INFINITY, 0.0), |m, l| {
+                    if l.norm() < m.norm() {
+                        l
+                    } else {
+                        m
+                    }
+                });
+        assert!(small.norm() < TRUSTED_MIN * plain.size);
+        // The squared estimate is off by far more than a backward stable solver's error.
+        assert!((small.norm() - 1e-7).abs() > 1e-12 * plain.size, "{small}");
+        assert!(trusted(&a, &g, &q).is_none());
         let a = Mat::from_fn(3, 3, |i, j| if i == j { i as f64 } else { 0.0 });
         let z = Mat::<f64>::zeros(3, 3);
-        let mut got: Vec<f64> = trusted(&a, &z, &z)
-            .unwrap()
-            .iter()
-            .map(|l| l.norm())
-            .collect();
-        got.sort_by(f64::total_cmp);
-        for (x, want) in got.iter().zip([0.0, 1.0, 2.0]) {
-            approx::assert_abs_diff_eq!(*x, want, epsilon = 1e-13);
-        }
-    }
-
-    /// A shift halfway between two eigenvalues 1e-9 apart (a rotated diag(1, 1 + 1e-9, 5,
-    /// −7)): one vector does not converge, two span the pair and give one of them.
-    #[test]
-    fn a_close_pair_is_resolved_by_two_vectors() {
-        let mut seed = 3u64;
-        let rot = Mat::from_fn(4, 4, |_, _| lcg(&mut seed)).qr().compute_Q();
-        let d = [1.0, 1.0 + 1e-9, 5.0, -7.0];
-        let m = &rot * Mat::from_fn(4, 4, |i, j| if i == j { d[i] } else { 0.0 }) * rot.transpose();
-        let h = cm(&m);
-        let sigma = Complex64::new(1.0 + 0.5e-9, 0.0);
-        let l = inverse_iteration(&h, 4, sigma, m.norm_l2()).expect("converges");
-        let err = (l.re - 1.0).abs().min((l.re - 1.0 - 1e-9).abs());
-        assert!(err < 1e-14 && l.im.abs() < 1e-14, "{l}");
+        assert!(trusted(&a, &z, &z).is_none());
     }
 
     #[test]
