@@ -303,7 +303,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 sys.d(),
                 opts.imag_tol,
                 original.sigma_max_d()?,
-            );
+            )
+            .with_slowest_pole(poles.iter().copied());
             let sampler = Sampler {
                 eval: &eval,
                 mid: mid_continuous,
@@ -371,7 +372,9 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 dc.as_ref(),
                 opts.imag_tol,
                 sigma_dc,
-            );
+            )
+            // The image's poles (p − 1)/(p + 1).
+            .with_slowest_pole(poles.iter().map(|p| (p - 1.0) / (p + 1.0)));
             let sampler = Sampler {
                 eval: &eval,
                 mid: mid_arc,
@@ -636,6 +639,10 @@ struct Hamiltonian<'a> {
     sigma_d: f64,
     /// ‖A‖_F, the absolute floor of the imaginary-axis test.
     scale: f64,
+    /// The smallest |pole| of A: where it is below the square-reduced method's trusted
+    /// range, so is usually an eigenvalue of H(γ), and that method is not tried (it would
+    /// decline after its reduction).
+    slowest_pole: f64,
     imag_tol: f64,
 }
 
@@ -661,8 +668,15 @@ impl<'a> Hamiltonian<'a> {
             }),
             sigma_d,
             scale: a.norm_l2(),
+            slowest_pole: f64::INFINITY,
             imag_tol,
         }
+    }
+
+    /// Records the smallest |pole| of A (see the field).
+    fn with_slowest_pole(mut self, poles: impl Iterator<Item = Complex64>) -> Self {
+        self.slowest_pole = poles.map(|p| p.norm()).fold(f64::INFINITY, f64::min);
+        self
     }
 
     /// H(γ) for γ > σ_max(D).
@@ -819,7 +833,8 @@ impl<'a> Hamiltonian<'a> {
             let blocks = self.blocks(gamma)?;
             let Blocks { ar, g, q } = &blocks;
             // A NaN `near` (no hint) does not rule the method out.
-            let below_trusted = near < TRUSTED_MIN * balanced_norm(ar, g, q);
+            let floor = TRUSTED_MIN * balanced_norm(ar, g, q);
+            let below_trusted = near < floor || self.slowest_pole < floor;
             if n <= SQUARE_REDUCED_MAX && !below_trusted {
                 if let Some(half) = hamiltonian_half_spectrum(ar, g, q, n) {
                     return Ok(self.imaginary_pairs(half));
