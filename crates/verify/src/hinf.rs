@@ -101,8 +101,9 @@
 //! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
 //! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
 //! on that quartet). Squaring makes eigenvalues with |λ| ≤ 1e-3·‖H‖ inaccurate; when
-//! there is one, or when the best frequency so far, next to which the quartet lies, is
-//! itself that small (a peak at ω = 0), the unstructured iteration decides (it used to
+//! there is one, or when the best frequency so far, next to which the quartet lies, or
+//! the slowest pole is itself that small (a peak at ω = 0), the unstructured iteration
+//! decides (it used to
 //! refine them by inverse iteration, which a review caught losing crossings: the test
 //! `a_slow_peak_just_above_a_fast_one_is_not_missed`). A quartet member accepted
 //! as imaginary gives the two crossings ω ± |Re λ|, an interval around the coalescing
