@@ -134,28 +134,7 @@ fn cholesky_ok(m: MatRef<'_, f64>, shift: impl Fn(usize) -> f64, work: &mut Vec<
             m[(i, j)]
         }
     }));
-    let l = work;
-    for k in 0..n {
-        let d = l[k + k * n];
-        // NaN fails too.
-        if d.is_nan() || d <= 0.0 {
-            return false;
-        }
-        let r = d.sqrt();
-        l[k + k * n] = r;
-        for i in k + 1..n {
-            l[i + k * n] /= r;
-        }
-        for j in k + 1..n {
-            let f = l[j + k * n];
-            if f != 0.0 {
-                for i in j..n {
-                    l[i + j * n] -= l[i + k * n] * f;
-                }
-            }
-        }
-    }
-    true
+    s2c_lti::linalg::cholesky_in_place(work, n)
 }
 
 fn frobenius(m: MatRef<'_, f64>) -> f64 {

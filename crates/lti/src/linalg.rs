@@ -1,6 +1,7 @@
-//! Small dense helpers. `norm1` and `inverse_rcond` are public
-//! for the other s2c crates (the CARE solver of `s2c-baselines` uses them); the block
-//! helpers are internal.
+//! Small dense helpers. `norm1`, `inverse_rcond` and the unblocked Cholesky
+//! factorisation are public for the other s2c crates (the CARE solver of `s2c-baselines`,
+//! the certificate of `s2c-lmi`, the H∞ Hamiltonian of `s2c-verify`); the block helpers
+//! are internal.
 //!
 //! Operator 1-norm `‖M‖₁ = max_j Σ_i |m_ij|`, inverse with the exact 1-norm reciprocal
 //! condition number `rcond(M) = 1 / (‖M‖₁ ‖M⁻¹‖₁)`, and block assembly.
@@ -149,6 +150,63 @@ impl SmallLu {
             }
         }
         Some(logdet)
+    }
+}
+
+/// The Cholesky factor `L` (`M = L Lᵀ`) of the symmetric n × n column-major matrix in `l`,
+/// in place in its lower triangle (the strict upper triangle is left as it was, and read
+/// nowhere): unblocked and right-looking, for the small orders where faer's blocked `llt`
+/// spends more on scratch allocation than on flops (the certificate's Ψ, the γ²I − DᵀD of
+/// the H∞ Hamiltonian). `false` when a pivot is not positive (or NaN): M is not
+/// numerically positive definite.
+///
+/// ```
+/// // [[4, 2], [2, 5]] = L Lᵀ with L = [[2, 0], [1, 2]].
+/// let mut l = vec![4.0, 2.0, 2.0, 5.0];
+/// assert!(s2c_lti::linalg::cholesky_in_place(&mut l, 2));
+/// assert_eq!([l[0], l[1], l[3]], [2.0, 1.0, 2.0]);
+/// let mut x = vec![8.0, 9.0]; // M⁻¹ [8, 9] = [22, 20] / 16
+/// s2c_lti::linalg::cholesky_solve_in_place(&l, 2, &mut x);
+/// assert!((x[0] - 1.375).abs() < 1e-15 && (x[1] - 1.25).abs() < 1e-15);
+/// assert!(!s2c_lti::linalg::cholesky_in_place(&mut vec![1.0, 2.0, 2.0, 1.0], 2));
+/// ```
+pub fn cholesky_in_place(l: &mut [f64], n: usize) -> bool {
+    debug_assert_eq!(l.len(), n * n);
+    for k in 0..n {
+        let d = l[k + k * n];
+        // NaN fails too.
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let r = d.sqrt();
+        l[k + k * n] = r;
+        for i in k + 1..n {
+            l[i + k * n] /= r;
+        }
+        for j in k + 1..n {
+            let f = l[j + k * n];
+            if f != 0.0 {
+                for i in j..n {
+                    l[i + j * n] -= l[i + k * n] * f;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// `X ← (L Lᵀ)⁻¹ X` for the factor of [`cholesky_in_place`] (order n) and the column-major
+/// n × r matrix `x` (r = `x.len() / n`).
+pub fn cholesky_solve_in_place(l: &[f64], n: usize, x: &mut [f64]) {
+    for col in x.chunks_exact_mut(n) {
+        for i in 0..n {
+            let s = col[i] - (0..i).map(|t| l[i + t * n] * col[t]).sum::<f64>();
+            col[i] = s / l[i + i * n];
+        }
+        for i in (0..n).rev() {
+            let s = col[i] - (i + 1..n).map(|t| l[t + i * n] * col[t]).sum::<f64>();
+            col[i] = s / l[i + i * n];
+        }
     }
 }
 

@@ -414,9 +414,9 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     let lambda = if m == 2 {
         // Closed form for a 2×2 Hermitian matrix [[a, b], [b̄, d]]: no cancellation. The
         // scaled Gram entries are at most 8 max(ny, nu) in modulus and a + d ≥ 1 (the
-        // largest entry of the scaled G has modulus ≥ 1), so the squares neither overflow nor matter
-        // where they underflow, and no hypot is needed (it was 5 % of a norm with
-        // nw = nz = 2).
+        // largest entry of the scaled G has modulus ≥ 1), so the squares neither overflow
+        // nor matter where they underflow, and no hypot is needed (it was 5 % of a norm
+        // with nw = nz = 2).
         let (a, d, b) = (gram(0, 0).re, gram(1, 1).re, gram(0, 1));
         let h = 0.5 * (a - d);
         0.5 * (a + d) + (h * h + b.norm_sqr()).sqrt()

@@ -72,9 +72,9 @@
 //! `value ≤ ‖G‖∞ ≤ value·(1 + rel_tol)`. On small systems (up to 8 states, or 32 with few
 //! inputs and outputs) that one value is evaluated once more by a dense LU of `zI − A`
 //! with one step of iterative refinement (`crate::freq::refined_sigma_max`), whose error
-//! does not grow with the orthogonal reduction's ε‖A‖: on a graded loop (entries of 1e7, eigenvalues −2 to −29) the
-//! Hessenberg evaluation was 2.1e-9 high, the refined one is within 2e-10 of the value in
-//! 60-digit arithmetic.
+//! does not grow with the orthogonal reduction's ε‖A‖: on a graded loop (entries of 1e7,
+//! eigenvalues −2 to −29) the Hessenberg evaluation was 2.1e-9 high, the refined one is
+//! within 2e-10 of the value in 60-digit arithmetic.
 //!
 //! **Imaginary-axis tolerance.** An eigenvalue λ of H(γ) is taken as imaginary when
 //! `|Re λ| ≤ imag_tol · max(|λ|, ‖A‖_F)` (default `imag_tol = 1e-6`). The test is generous
@@ -103,11 +103,10 @@
 //! on that quartet). Squaring makes eigenvalues with |λ| ≤ 1e-3·‖H‖ inaccurate; when
 //! there is one, or when the best frequency so far, next to which the quartet lies, or
 //! the slowest pole is itself that small (a peak at ω = 0), the unstructured iteration
-//! decides (it used to
-//! refine them by inverse iteration, which a review caught losing crossings: the test
-//! `a_slow_peak_just_above_a_fast_one_is_not_missed`). A quartet member accepted
-//! as imaginary gives the two crossings ω ± |Re λ|, an interval around the coalescing
-//! pair, as the unstructured solver's two nearby members do.
+//! decides (it used to refine them by inverse iteration, which a review caught losing
+//! crossings: the test `a_slow_peak_just_above_a_fast_one_is_not_missed`). A quartet
+//! member accepted as imaginary gives the two crossings ω ± |Re λ|, an interval around
+//! the coalescing pair, as the unstructured solver's two nearby members do.
 //!
 //! **Conventions.** An unstable or marginal model (continuous: some Re λ(A) ≥ −tol;
 //! discrete: some |λ(A)| ≥ 1 − tol_d, with the rounding tolerances of
@@ -139,6 +138,7 @@ use std::f64::consts::{PI, SQRT_2};
 use faer::prelude::Solve;
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
+use s2c_lti::linalg::{cholesky_in_place, cholesky_solve_in_place};
 use s2c_lti::{StateSpace, TimeDomain};
 use serde::{Deserialize, Serialize};
 
@@ -749,10 +749,10 @@ impl<'a> Hamiltonian<'a> {
             operation,
             reason: "not positive definite (γ is not above σ_max(D) in floating point)".into(),
         };
-        if !cholesky(&mut w, nu) {
+        if !cholesky_in_place(&mut w, nu) {
             return Err(not_pd("Cholesky of γ²I − DᵀD"));
         }
-        if !cholesky(&mut v, ny) {
+        if !cholesky_in_place(&mut v, ny) {
             return Err(not_pd("Cholesky of γ²I − DDᵀ"));
         }
         // X₁ = W⁻¹DᵀC and X₂ = W⁻¹Bᵀ (nu × n), Y = V⁻¹C (ny × n).
@@ -764,9 +764,9 @@ impl<'a> Hamiltonian<'a> {
             .collect();
         let mut x2: Vec<f64> = (0..nu * n).map(|t| b[t / nu + (t % nu) * n]).collect();
         let mut y = c.clone();
-        cholesky_solve(&w, nu, &mut x1);
-        cholesky_solve(&w, nu, &mut x2);
-        cholesky_solve(&v, ny, &mut y);
+        cholesky_solve_in_place(&w, nu, &mut x1);
+        cholesky_solve_in_place(&w, nu, &mut x2);
+        cholesky_solve_in_place(&v, ny, &mut y);
         for j in 0..n {
             for i in 0..n {
                 ar[i + j * n] += (0..nu).map(|k| b[i + k * n] * x1[k + j * nu]).sum::<f64>();
@@ -894,38 +894,6 @@ struct Blocks {
     ar: Vec<f64>,
     g: Vec<f64>,
     q: Vec<f64>,
-}
-
-/// The Cholesky factor L (lower triangle, in place) of the column-major symmetric k × k
-/// matrix `m`; `false` when it is not numerically positive definite.
-fn cholesky(m: &mut [f64], k: usize) -> bool {
-    for j in 0..k {
-        let d = m[j + j * k] - (0..j).map(|t| m[j + t * k] * m[j + t * k]).sum::<f64>();
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let l = d.sqrt();
-        m[j + j * k] = l;
-        for i in j + 1..k {
-            let s = m[i + j * k] - (0..j).map(|t| m[i + t * k] * m[j + t * k]).sum::<f64>();
-            m[i + j * k] = s / l;
-        }
-    }
-    true
-}
-
-/// `X ← (L Lᵀ)⁻¹ X` for the factor of [`cholesky`] and the column-major k × r matrix `x`.
-fn cholesky_solve(l: &[f64], k: usize, x: &mut [f64]) {
-    for col in x.chunks_exact_mut(k) {
-        for i in 0..k {
-            let s = col[i] - (0..i).map(|t| l[i + t * k] * col[t]).sum::<f64>();
-            col[i] = s / l[i + i * k];
-        }
-        for i in (0..k).rev() {
-            let s = col[i] - (i + 1..k).map(|t| l[t + i * k] * col[t]).sum::<f64>();
-            col[i] = s / l[i + i * k];
-        }
-    }
 }
 
 /// Block index and offset of `i` in the partition (n, n, first, rest).

@@ -79,22 +79,14 @@ pub(crate) fn half_spectrum(a: &[f64], g: &[f64], q: &[f64], n: usize) -> Option
             size: 0.0,
         });
     }
-    let max_abs = |m: &[f64]| m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-    // NaN never wins a `max`, so finiteness is checked on the sums below.
-    let fro = |m: &[f64], big: f64| {
-        if big == 0.0 {
-            return 0.0;
-        }
-        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
-    };
-    let (a_max, g_max, q_max) = (max_abs(a), max_abs(g), max_abs(q));
-    let (gn, qn) = (fro(g, g_max), fro(q, q_max));
     let finite = |m: &[f64]| m.iter().all(|x| x.is_finite());
-    if !(gn.is_finite() && qn.is_finite() && finite(a) && finite(g) && finite(q)) {
+    if !(finite(a) && finite(g) && finite(q)) {
         return None;
     }
+    let max_abs = |m: &[f64]| m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+    let (a_max, g_max, q_max) = (max_abs(a), max_abs(g), max_abs(q));
     // t = 2^k ≈ √(‖G‖/‖Q‖); G/t and tQ.
-    let k = power_for(gn, qn);
+    let k = balancing_power(g, q);
     let (gs, qs) = (pow2(-k), pow2(k));
     let big = a_max.max(g_max * gs).max(q_max * qs);
     if big == 0.0 {
@@ -198,37 +190,29 @@ pub(crate) fn hamiltonian_half_spectrum(
 /// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
 /// applies, `√(2‖a‖² + 2‖g‖‖q‖)`: the scale of its error bound, known before the reduction.
 pub(crate) fn balanced_norm(a: &[f64], g: &[f64], q: &[f64]) -> f64 {
-    let fro = |m: &[f64]| {
-        let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-        if big == 0.0 || !big.is_finite() {
-            return big;
-        }
-        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
-    };
-    let fa = fro(a);
-    (2.0 * fa * fa + 2.0 * fro(g) * fro(q)).sqrt()
+    let fa = frobenius(a);
+    (2.0 * fa * fa + 2.0 * frobenius(g) * frobenius(q)).sqrt()
 }
 
 /// The k of the balancing `[A, G/t; tQ, −Aᵀ]`, t = 2^k ≈ √(‖G‖_F/‖Q‖_F) (0 when either
 /// block is zero or a norm is not finite), for column-major blocks.
 pub(crate) fn balancing_power(g: &[f64], q: &[f64]) -> i32 {
-    let fro = |m: &[f64]| {
-        let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
-        if big == 0.0 || !big.is_finite() {
-            return big;
-        }
-        big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
-    };
-    power_for(fro(g), fro(q))
-}
-
-fn power_for(gn: f64, qn: f64) -> i32 {
+    let (gn, qn) = (frobenius(g), frobenius(q));
     if gn > 0.0 && qn > 0.0 && gn.is_finite() && qn.is_finite() {
         // Clamped so that 2^±k stays representable.
         ((0.5 * (gn.log2() - qn.log2())).round() as i32).clamp(-1000, 1000)
     } else {
         0
     }
+}
+
+/// ‖m‖_F, scaled by the largest magnitude so that the squares cannot overflow.
+fn frobenius(m: &[f64]) -> f64 {
+    let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
+    big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
 }
 
 /// 2^k for |k| ≤ 1023 (exact).
