@@ -165,7 +165,8 @@ impl HessenbergRealisation {
         let (n, nu, ny) = (self.n, self.nu, self.ny);
         let zero = Complex64::new(0.0, 0.0);
         // M = zI − H (row-major) and X = B̃ (column-major), eliminated in place.
-        let Buffers { m, x, g } = buffers;
+        let Buffers { m, x, g, inv } = buffers;
+        inv.clear();
         m.clear();
         m.extend(self.h.iter().map(|&x| Complex64::new(-x, 0.0)));
         for i in 0..n {
@@ -188,8 +189,10 @@ impl HessenbergRealisation {
             if pivot == zero {
                 return false;
             }
+            let r = reciprocal(pivot);
+            inv.push(r);
             if k + 1 < n {
-                let l = cdiv(m[(k + 1) * n + k], pivot);
+                let l = quotient(m[(k + 1) * n + k], pivot, r);
                 if l != zero {
                     let (top, bottom) = m.split_at_mut((k + 1) * n);
                     for (lower, upper) in bottom[k + 1..n]
@@ -217,7 +220,7 @@ impl HessenbergRealisation {
                 for (u, xi) in row.iter().zip(&col[k + 1..]) {
                     s -= u * xi;
                 }
-                col[k] = cdiv(s, m[k * n + k]);
+                col[k] = quotient(s, m[k * n + k], inv[k]);
             }
         }
         g.clear();
@@ -326,6 +329,9 @@ struct Buffers {
     m: Vec<Complex64>,
     x: Vec<Complex64>,
     g: Vec<Complex64>,
+    /// 1/pivot of each row of the eliminated factor, or NaN where the pivot is outside
+    /// the range in which a reciprocal is safe ([`reciprocal`]).
+    inv: Vec<Complex64>,
 }
 
 thread_local! {
@@ -346,6 +352,33 @@ fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
         Complex64::new((a.re * r + a.im) / den, (a.im * r - a.re) / den)
     }
 }
+
+/// `1/b` (Smith's division) where `|re b| + |im b|` lies in [2⁻⁵⁰⁰, 2⁵⁰⁰], so that
+/// `a·(1/b)` can neither overflow nor underflow where `a/b` would not; NaN outside it.
+/// A small system's evaluation divides by each pivot once per input column: Smith's three
+/// divisions each time were most of its cost.
+fn reciprocal(b: Complex64) -> Complex64 {
+    let size = b.re.abs() + b.im.abs();
+    if (RECIPROCAL_MIN..=RECIPROCAL_MAX).contains(&size) {
+        cdiv(Complex64::new(1.0, 0.0), b)
+    } else {
+        Complex64::new(f64::NAN, f64::NAN)
+    }
+}
+
+/// `a / b` as `a·inv` with `inv` = [`reciprocal`]`(b)` (a few ulps from the quotient),
+/// or by [`cdiv`] where that is NaN.
+fn quotient(a: Complex64, b: Complex64, inv: Complex64) -> Complex64 {
+    if inv.re.is_nan() {
+        cdiv(a, b)
+    } else {
+        a * inv
+    }
+}
+
+/// The range of [`reciprocal`].
+const RECIPROCAL_MIN: f64 = 3.054936363499605e-151; // 2^-500
+const RECIPROCAL_MAX: f64 = 3.273390607896142e150; // 2^500
 
 /// Largest singular value of a column-major `ny × nu` complex matrix. An infinite entry
 /// (overflow, or the limit at a pole) gives +∞; a NaN entry is an error, never dropped.
@@ -467,7 +500,7 @@ pub(crate) fn refine_pays(n: usize, nu: usize, ny: usize) -> bool {
 }
 
 /// σ_max(G(z)) from a dense LU solve of `(zI − A) X = B` with partial pivoting (by
-/// |re| + |im|, quotients by Smith's [`cdiv`] as in the Hessenberg path) on the matrices
+/// |re| + |im|, quotients by [`quotient`] as in the Hessenberg path) on the matrices
 /// as given, and one step of iterative refinement with the residual in f64
 /// (Skeel 1980), for the single frequency a norm reports. The Hessenberg path's error
 /// grows with ‖A‖ ‖(zI − A)⁻¹‖ through the orthogonal reduction; on a graded A (the HF2D14
@@ -493,6 +526,7 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
     }
     lu.copy_from_slice(m);
     let mut perm: Vec<usize> = (0..n).collect();
+    let mut inv = vec![zero; n];
     for k in 0..n {
         let p = (k..n)
             .max_by(|&i, &j| cabs1(lu[i * n + k]).total_cmp(&cabs1(lu[j * n + k])))
@@ -507,10 +541,11 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
             perm.swap(k, p);
         }
         let pivot = lu[k * n + k];
+        inv[k] = reciprocal(pivot);
         let (top, bottom) = lu.split_at_mut((k + 1) * n);
         let row_k = &top[k * n..];
         for row in bottom.chunks_exact_mut(n) {
-            let l = cdiv(row[k], pivot);
+            let l = quotient(row[k], pivot, inv[k]);
             row[k] = l;
             for (x, u) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
                 *x -= l * u;
@@ -529,7 +564,7 @@ pub(crate) fn refined_sigma_max(sys: &StateSpace, z: Complex64) -> Result<Option
         }
         for i in (0..n).rev() {
             let s: Complex64 = (i + 1..n).map(|k| lu[i * n + k] * y[k]).sum();
-            y[i] = cdiv(y[i] - s, lu[i * n + i]);
+            y[i] = quotient(y[i] - s, lu[i * n + i], inv[i]);
         }
         v.copy_from_slice(y);
     };

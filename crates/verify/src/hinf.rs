@@ -146,7 +146,8 @@ use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
 use crate::schur::eigenvalues_only;
 use crate::square_reduced::{
-    balanced_norm, balancing_power, hamiltonian_half_spectrum, TRUSTED_MIN,
+    balanced_norm, balancing_power, hamiltonian_half_spectrum, is_trusted, symplectic_balance,
+    TRUSTED_MIN,
 };
 
 /// The level-set algorithm used by [`hinf_norm`].
@@ -640,11 +641,15 @@ struct Hamiltonian<'a> {
     sigma_d: f64,
     /// ‖A‖_F, the absolute floor of the imaginary-axis test.
     scale: f64,
-    /// The smallest |pole| of A: where it is below the square-reduced method's trusted
-    /// range, so is usually an eigenvalue of H(γ), and that method is not tried (it would
-    /// decline after its reduction).
-    slowest_pole: f64,
+    /// The smallest |p| of A's real poles and of its complex ones: where either is below
+    /// the square-reduced method's trusted range (`square_reduced::is_trusted`), so
+    /// usually is an eigenvalue of H(γ), that method is not tried (it would decline after
+    /// its reduction).
+    slowest_pole: [f64; 2],
     imag_tol: f64,
+    /// The Schur realisation `(T, UᵀB, CU)` (column-major), computed when first needed
+    /// (see [`schur_realisation`]); `None` inside when it does not apply.
+    schur: std::cell::OnceCell<Option<[Vec<f64>; 3]>>,
 }
 
 impl<'a> Hamiltonian<'a> {
@@ -662,22 +667,30 @@ impl<'a> Hamiltonian<'a> {
             c,
             d,
             d_is_zero: d.norm_max() == 0.0,
-            cols: [a, b, c, d].map(|m| {
-                (0..m.ncols())
-                    .flat_map(|j| (0..m.nrows()).map(move |i| m[(i, j)]))
-                    .collect()
-            }),
+            cols: [a, b, c, d].map(column_major),
             sigma_d,
             scale: a.norm_l2(),
-            slowest_pole: f64::INFINITY,
+            slowest_pole: [f64::INFINITY; 2],
             imag_tol,
+            schur: std::cell::OnceCell::new(),
         }
     }
 
-    /// Records the smallest |pole| of A (see the field).
+    /// Records the smallest |pole| of A, real and complex (see the field).
     fn with_slowest_pole(mut self, poles: impl Iterator<Item = Complex64>) -> Self {
-        self.slowest_pole = poles.map(|p| p.norm()).fold(f64::INFINITY, f64::min);
+        for p in poles {
+            let k = usize::from(p.im != 0.0);
+            self.slowest_pole[k] = self.slowest_pole[k].min(p.norm());
+        }
         self
+    }
+
+    /// Whether a pole of A is below the square-reduced method's trusted range for an H of
+    /// that size.
+    fn slow_pole(&self, size: f64) -> bool {
+        let [real, complex] = self.slowest_pole;
+        !(is_trusted(Complex64::new(real, 0.0), size)
+            && is_trusted(Complex64::new(0.0, complex), size))
     }
 
     /// H(γ) for γ > σ_max(D).
@@ -715,7 +728,14 @@ impl<'a> Hamiltonian<'a> {
     /// faer's general products and solves cost more than the eigenvalues). G and Q are
     /// symmetrised.
     fn blocks(&self, gamma: f64) -> Result<Blocks> {
-        let [a, b, c, d] = &self.cols;
+        let [a, b, c, _] = &self.cols;
+        self.blocks_from([a, b, c], gamma)
+    }
+
+    /// [`Self::blocks`] for another realisation `(A, B, C)` (column-major) of the same
+    /// state dimension with the same D.
+    fn blocks_from(&self, [a, b, c]: [&Vec<f64>; 3], gamma: f64) -> Result<Blocks> {
+        let d = &self.cols[3];
         let (n, nu, ny) = (self.a.nrows(), self.b.ncols(), self.c.nrows());
         let mut ar = a.clone();
         let mut g = vec![0.0; n * n];
@@ -831,14 +851,34 @@ impl<'a> Hamiltonian<'a> {
             self.pencil_eigenvalues(gamma)?
         } else {
             let n = self.a.nrows();
-            let blocks = self.blocks(gamma)?;
-            let Blocks { ar, g, q } = &blocks;
+            let balanced = |mut blocks: Blocks| {
+                let Blocks { ar, g, q } = &mut blocks;
+                symplectic_balance(ar, g, q, n);
+                let size = balanced_norm(ar, g, q);
+                (blocks, size)
+            };
+            let (mut blocks, mut size) = balanced(self.blocks(gamma)?);
             // A NaN `near` (no hint) does not rule the method out.
-            let floor = TRUSTED_MIN * balanced_norm(ar, g, q);
-            let below_trusted = near < floor || self.slowest_pole < floor;
-            if n <= SQUARE_REDUCED_MAX && !below_trusted {
-                if let Some(half) = hamiltonian_half_spectrum(ar, g, q, n) {
-                    return Ok(self.imaginary_pairs(half));
+            let below_trusted = |size: f64| near < TRUSTED_MIN * size || self.slow_pole(size);
+            if n <= SQUARE_REDUCED_MAX {
+                let mut tried = !below_trusted(size);
+                // A peak at ω > 0 below the trusted range may be inside it in the Schur
+                // basis, whose balanced H can be far smaller (see `schur_realisation`).
+                // Not for a peak at ω = 0: near it H has a pair ±λ → 0 in any basis.
+                if !tried && near > 0.0 {
+                    if let Some([a, b, c]) = self.schur.get_or_init(|| schur_realisation(self)) {
+                        let (other, other_size) = balanced(self.blocks_from([a, b, c], gamma)?);
+                        if other_size < size {
+                            (blocks, size) = (other, other_size);
+                            tried = !below_trusted(size);
+                        }
+                    }
+                }
+                if tried {
+                    let Blocks { ar, g, q } = &blocks;
+                    if let Some(half) = hamiltonian_half_spectrum(ar, g, q, n) {
+                        return Ok(self.imaginary_pairs(half));
+                    }
                 }
             }
             let h = self.matrix_of(&blocks);
@@ -887,6 +927,51 @@ impl<'a> Hamiltonian<'a> {
         !self.d_is_zero
             && gamma * gamma - self.sigma_d * self.sigma_d <= PENCIL_SWITCH * gamma * gamma
     }
+}
+
+/// The entries of `m` in column-major order.
+fn column_major(m: MatRef<'_, f64>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(m.nrows() * m.ncols());
+    for j in 0..m.ncols() {
+        out.extend(m.col(j).iter());
+    }
+    out
+}
+
+/// The realisation `(T, UᵀB, CU)` of the Hamiltonian's system, with `A = U T Uᵀ` the real
+/// Schur form (column-major); `None` when an entry of A is outside the range where the
+/// unscaled Schur iteration is safe or the iteration fails.
+///
+/// Why: a state basis such as a rotated companion form (`[0, 1; −ω², −2ζω]` blocks, ‖A‖_F
+/// ≈ ω² with poles of modulus ω) makes ‖H(γ)‖ far larger than its spectrum, and the
+/// square-reduced method's trusted range with it. The Schur form is orthogonally similar
+/// (backward error ε‖A‖, the order of the Hamiltonian eigenvalue solver's own), and its
+/// 2 × 2 blocks `[a, b; c, a]` with |b| ≫ |c| are what the diagonal symplectic balancing
+/// then scales to `[a, √|bc|; −√|bc|, a]`. On such a 5-state loop ‖H‖ fell from 4·10⁴ to
+/// 5·10², which brought a slow peak (ω = 0.65) into the trusted range.
+fn schur_realisation(ham: &Hamiltonian<'_>) -> Option<[Vec<f64>; 3]> {
+    let (a, b, c) = (ham.a, ham.b, ham.c);
+    let (n, nu, ny) = (a.nrows(), b.ncols(), c.nrows());
+    let big = a.norm_max();
+    if !(big.is_finite() && (big == 0.0 || (EIG_SAFE_MIN..=EIG_SAFE_MAX).contains(&big))) {
+        return None;
+    }
+    let schur = crate::schur::real_schur(a).ok()?;
+    let u = &schur.u;
+    let t: Vec<f64> = (0..n * n).map(|k| schur.t[(k % n, k / n)]).collect();
+    let bs: Vec<f64> = (0..n * nu)
+        .map(|k| {
+            let (i, j) = (k % n, k / n);
+            (0..n).map(|l| u[(l, i)] * b[(l, j)]).sum()
+        })
+        .collect();
+    let cs: Vec<f64> = (0..ny * n)
+        .map(|k| {
+            let (i, j) = (k % ny, k / ny);
+            (0..n).map(|l| c[(i, l)] * u[(l, j)]).sum()
+        })
+        .collect();
+    Some([t, bs, cs])
 }
 
 /// The column-major n × n blocks of H(γ) = [ar, g; q, −arᵀ] (g, q symmetric).

@@ -183,9 +183,28 @@ pub(crate) fn hamiltonian_half_spectrum(
     let half = half_spectrum(a, g, q, n)?;
     half.lambda
         .iter()
-        .all(|l| l.norm() > TRUSTED_MIN * half.size)
+        .all(|l| is_trusted(*l, half.size))
         .then_some(half.lambda)
 }
+
+/// Whether the square-reduced estimate λ = √μ is trusted, for [`HalfSpectrum::size`] s:
+/// |λ| > [`TRUSTED_MIN`]·s, or λ real (μ > 0 a real eigenvalue of N) with
+/// |λ| > [`REAL_TRUSTED_MIN`]·s.
+///
+/// A real μ is a simple eigenvalue of the real N, so it moves along the real axis under
+/// N's perturbation of size ε·s²; only a perturbation larger than μ itself could make it a
+/// crossing (μ < 0). At |λ| = 1e-5·s that is μ > 4.5e5·ε·s², a margin of 4.5e5 for the
+/// eigenvalue's condition number. A slow real pole next to fast lightly damped modes
+/// in a companion basis (‖H‖ ≈ ω², |λ| ≈ 1) is such a pair. Complex and imaginary λ near
+/// zero are the pairs about to coalesce, whose error grows like the square root of the
+/// perturbation: they keep the stricter [`TRUSTED_MIN`].
+pub(crate) fn is_trusted(lambda: Complex64, size: f64) -> bool {
+    let r = lambda.norm();
+    r > TRUSTED_MIN * size || (lambda.im == 0.0 && r > REAL_TRUSTED_MIN * size)
+}
+
+/// The trusted floor of [`is_trusted`] for a real λ.
+pub(crate) const REAL_TRUSTED_MIN: f64 = 1e-5;
 
 /// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
 /// applies, `√(2‖a‖² + 2‖g‖‖q‖)`: the scale of its error bound, known before the reduction.
@@ -206,6 +225,86 @@ pub(crate) fn balancing_power(g: &[f64], q: &[f64]) -> i32 {
     }
 }
 
+/// Symplectic balancing of `H = [a, g; q, −aᵀ]` in place: the similarity
+/// `diag(D, D⁻¹)⁻¹ H diag(D, D⁻¹) = [D⁻¹AD, D⁻¹GD⁻¹; DQD, −(D⁻¹AD)ᵀ]`, D diagonal with
+/// powers of two, so that H stays Hamiltonian, the blocks symmetric, and the eigenvalues
+/// are those of the input exactly (scaling by 2^k commutes with rounding).
+///
+/// Parlett and Reinsch's iteration on the pairs (k, n + k) of indices (Benner 2001): d_k
+/// multiplies column k of A and Q and divides row k of A and G, so the 1-norms c of
+/// column k (A off the diagonal, and Q) and r of row k (A off the diagonal, and G) become
+/// c·d_k and r/d_k; d_k = 2^j with c·2^j ≈ r/2^j, kept only where c + r falls by 5 %
+/// (LAPACK's `dgebal` rule), and |j| ≤ [`BALANCE_MAX_POWER`] in all. A state-space
+/// model in a badly scaled basis (a companion form, ‖A‖_F = 3·10⁴ with poles of modulus
+/// ≤ 172) then has ‖H‖ near its spectral scale, which shrinks the rounding error of either
+/// eigenvalue solver and the square-reduced method's trusted floor with it.
+///
+/// # References
+/// - B. N. Parlett, C. Reinsch, "Balancing a matrix for calculation of eigenvalues and
+///   eigenvectors", *Numer. Math.* 13, 1969.
+/// - P. Benner, "Symplectic balancing of Hamiltonian matrices", *SIAM J. Sci. Comput.*
+///   22(5), 2001 (SLICOT `MB04DD`).
+pub(crate) fn symplectic_balance(a: &mut [f64], g: &mut [f64], q: &mut [f64], n: usize) {
+    debug_assert!(a.len() == n * n && g.len() == n * n && q.len() == n * n);
+    let mut power = vec![0i32; n];
+    for _sweep in 0..BALANCE_SWEEPS {
+        let mut changed = false;
+        for k in 0..n {
+            let (mut c, mut r) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                if i != k {
+                    c += a[i + k * n].abs();
+                    r += a[k + i * n].abs();
+                }
+                c += q[i + k * n].abs();
+                r += g[k + i * n].abs();
+            }
+            if !(c > 0.0 && r > 0.0 && c.is_finite() && r.is_finite()) {
+                continue;
+            }
+            // c·2^j ≈ r·2^-j: j = ⌊(e + 1)/2⌋ for r/c in [2^e, 2^(e+1)), from its exponent
+            // bits (log2 was a tenth of this function's cost). An overflowing or vanishing
+            // quotient gives e = 1024 or −1023, which the clamp below bounds.
+            let e = ((((r / c).to_bits() >> 52) & 0x7ff) as i32) - 1023;
+            let j = (e + 1).div_euclid(2);
+            let j = j.clamp(-BALANCE_MAX_POWER - power[k], BALANCE_MAX_POWER - power[k]);
+            if j == 0 {
+                continue;
+            }
+            let f = pow2(j);
+            if c * f + r / f >= 0.95 * (c + r) {
+                continue;
+            }
+            power[k] += j;
+            changed = true;
+            let fi = pow2(-j);
+            let (f2, fi2) = (pow2(2 * j), pow2(-2 * j));
+            for i in 0..n {
+                if i != k {
+                    a[i + k * n] *= f;
+                    a[k + i * n] *= fi;
+                    q[i + k * n] *= f;
+                    q[k + i * n] *= f;
+                    g[i + k * n] *= fi;
+                    g[k + i * n] *= fi;
+                }
+            }
+            q[k + k * n] *= f2;
+            g[k + k * n] *= fi2;
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
+/// Sweeps of [`symplectic_balance`] at most (it usually settles in two or three).
+const BALANCE_SWEEPS: usize = 12;
+
+/// The largest |j| of a factor 2^j of [`symplectic_balance`]: entries scale by at most
+/// 2^(2j), far from over- or underflow for the finite blocks it is given.
+const BALANCE_MAX_POWER: i32 = 64;
+
 /// ‖m‖_F, scaled by the largest magnitude so that the squares cannot overflow.
 fn frobenius(m: &[f64]) -> f64 {
     let big = m.iter().fold(0.0f64, |t, x| t.max(x.abs()));
@@ -215,9 +314,14 @@ fn frobenius(m: &[f64]) -> f64 {
     big * m.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
 }
 
-/// 2^k for |k| ≤ 1023 (exact).
+/// 2^k, exact wherever it is a normal number (by its bits for −1022 ≤ k ≤ 1023).
 fn pow2(k: i32) -> f64 {
-    2f64.powi(k)
+    if (-1022..=1023).contains(&k) {
+        // The normal number with a zero mantissa and exponent k, exact.
+        f64::from_bits(((1023 + k) as u64) << 52)
+    } else {
+        2f64.powi(k)
+    }
 }
 
 /// `w ← H²` (column-major, order 2n, zeroed on entry) for the column-major n × n blocks
