@@ -101,12 +101,22 @@
 //! N of order n with eigenvalues λ², so the near-defective quartet ±ε ± iω that H has just
 //! above a peak is one conjugate pair there (a 10 × 10 H took 36 Francis sweeps, 23 of them
 //! on that quartet). Squaring makes eigenvalues with |λ| ≤ 1e-3·‖H‖ inaccurate; when
-//! there is one, or when the best frequency so far, next to which the quartet lies, or
-//! the slowest pole is itself that small (a peak at ω = 0), the unstructured iteration
-//! decides (it used to refine them by inverse iteration, which a review caught losing
-//! crossings: the test `a_slow_peak_just_above_a_fast_one_is_not_missed`). A quartet
-//! member accepted as imaginary gives the two crossings ω ± |Re λ|, an interval around
-//! the coalescing pair, as the unstructured solver's two nearby members do.
+//! there is one (for a real λ, one with |λ| ≤ 1e-4·‖H‖: such a λ stays real,
+//! `square_reduced::is_trusted`), or when the best frequency so far, next to which the
+//! quartet lies, or the slowest pole is itself that small (a peak at ω = 0), the
+//! unstructured iteration decides (it used to refine them by inverse iteration, which a
+//! review caught losing crossings: the test `a_slow_peak_just_above_a_fast_one_is_not_missed`).
+//! A quartet member accepted as imaginary gives the two crossings ω ± |Re λ|, an interval
+//! around the coalescing pair, as the unstructured solver's two nearby members do.
+//!
+//! Before either solver, H(γ)'s blocks are balanced by a diagonal symplectic similarity
+//! of powers of two (`square_reduced::symplectic_balance`), exact. A state basis can still
+//! make ‖H‖ far larger than its spectrum (a rotated companion form: ‖A‖_F ≈ ω² for poles
+//! of modulus ω). When the best frequency so far is above 0 but outside the trusted
+//! range, the level test is repeated in the real Schur basis of A (`schur_realisation`,
+//! once per norm), whose 2 × 2 blocks the balancing can scale to normal ones; on such a
+//! 5-state loop ‖H‖ fell from 4·10⁴ to 5·10², and a slow peak at ω = 0.65 came into range
+//! (test `peaks_in_a_rotated_companion_basis_are_not_missed`).
 //!
 //! **Conventions.** An unstable or marginal model (continuous: some Re λ(A) ≥ −tol;
 //! discrete: some |λ(A)| ≥ 1 − tol_d, with the rounding tolerances of
@@ -1443,29 +1453,90 @@ mod tests {
     /// by hand, maximised by golden sections. An earlier refinement of small eigenvalues by
     /// inverse iteration returned values down to 1e-5 below it (s = 1); the unstructured
     /// solver on the unbalanced Hamiltonian did so at s = 1e2.
+    /// The weight of the slow mode's second state in C of [`two_modes`].
+    const C01: f64 = 0.3;
+
+    /// |g(jω)| of the system of [`two_modes`] written out by hand: a slow mode (ω₁, ζ₁),
+    /// a fast one (ω₂, ζ₂) with input weight b₂, and a real pole −r with residue k.
+    fn two_mode_gain(
+        slow: (f64, f64),
+        fast: (f64, f64),
+        b2: f64,
+        real: (f64, f64),
+        om: f64,
+    ) -> f64 {
+        use num_complex::Complex64 as C;
+        let ((w1, z1), (w2, z2), (r, k)) = (slow, fast, real);
+        let s = C::new(0.0, om);
+        let fast = C::new(w2 * b2, 0.0) / ((s + z2 * w2) * (s + z2 * w2) + w2 * w2);
+        let slow =
+            (C::new(w1, 0.0) + (s + z1 * w1) * C01) / ((s + z1 * w1) * (s + z1 * w1) + w1 * w1);
+        (slow + fast + C::new(k, 0.0) / (s + r)).norm()
+    }
+
+    /// (A, B, C) in modal form of [`two_mode_gain`]'s system: the blocks
+    /// `[−ζω, ω; −ω, −ζω]` and, when k ≠ 0, the real pole −r as a third block.
+    fn two_modes(
+        slow: (f64, f64),
+        fast: (f64, f64),
+        b2: f64,
+        real: (f64, f64),
+    ) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+        let n = if real.1 == 0.0 { 4 } else { 5 };
+        let mut a = Mat::<f64>::zeros(n, n);
+        for (j, (w, z)) in [slow, fast].into_iter().enumerate() {
+            a[(2 * j, 2 * j)] = -z * w;
+            a[(2 * j + 1, 2 * j + 1)] = -z * w;
+            a[(2 * j, 2 * j + 1)] = w;
+            a[(2 * j + 1, 2 * j)] = -w;
+        }
+        let mut b = Mat::<f64>::zeros(n, 1);
+        let mut c = Mat::<f64>::zeros(1, n);
+        (b[(1, 0)], b[(3, 0)]) = (1.0, b2);
+        (c[(0, 0)], c[(0, 1)], c[(0, 2)]) = (1.0, C01, 1.0);
+        if n == 5 {
+            a[(4, 4)] = -real.0;
+            (b[(4, 0)], c[(0, 4)]) = (1.0, real.1);
+        }
+        (a, b, c)
+    }
+
+    /// The maximum of `f` on [a, b] by 120 golden sections (a unimodal interval).
+    fn golden_max(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..120 {
+            let (c, d) = (b - r * (b - a), a + r * (b - a));
+            if f(c) > f(d) {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        f(0.5 * (a + b))
+    }
+
+    /// b₂ such that the slow peak of [`two_mode_gain`] is `k`·1e-9 relative above the fast
+    /// one, and the two peaks.
+    fn calibrated(slow: (f64, f64), fast: (f64, f64), real: (f64, f64), k: f64) -> (f64, f64, f64) {
+        let ((w1, z1), (w2, z2)) = (slow, fast);
+        let peaks = |b2: f64| {
+            let g = |om: f64| two_mode_gain(slow, fast, b2, real, om);
+            (
+                golden_max(&g, 0.9 * w1, 1.1 * w1),
+                golden_max(&g, 0.98 * w2, 1.02 * w2),
+            )
+        };
+        let mut b2 = z2 * w2 / (z1 * w1);
+        for _ in 0..20 {
+            let (p1, p2) = peaks(b2);
+            b2 *= p1 / (1.0 + k * 1e-9) / p2;
+        }
+        let (p1, p2) = peaks(b2);
+        (b2, p1, p2)
+    }
+
     #[test]
     fn a_slow_peak_just_above_a_fast_one_is_not_missed() {
-        use num_complex::Complex64 as C;
-        const C01: f64 = 0.3;
-        let g_of = |w1: f64, z1: f64, w2: f64, z2: f64, b2: f64, om: f64| {
-            let s = C::new(0.0, om);
-            let fast = C::new(w2 * b2, 0.0) / ((s + z2 * w2) * (s + z2 * w2) + w2 * w2);
-            let slow =
-                (C::new(w1, 0.0) + (s + z1 * w1) * C01) / ((s + z1 * w1) * (s + z1 * w1) + w1 * w1);
-            (slow + fast).norm()
-        };
-        let golden = |f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64| {
-            let r = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..120 {
-                let (c, d) = (b - r * (b - a), a + r * (b - a));
-                if f(c) > f(d) {
-                    b = d;
-                } else {
-                    a = c;
-                }
-            }
-            f(0.5 * (a + b))
-        };
         let (w2, z2) = (5000.0, 0.01);
         let modes = [
             (1.0, 0.01),
@@ -1480,28 +1551,12 @@ mod tests {
             .flat_map(|m| [(m, 1.0), (m, 1e-2), (m, 1e2)])
         {
             for k in [2.0, 5.0, 10.0, 100.0, 1e3, 1e4, 1e5] {
-                let mut b2 = z2 * w2 / (z1 * w1);
-                let peaks = |b2: f64| {
-                    (
-                        golden(&|om| g_of(w1, z1, w2, z2, b2, om), 0.9 * w1, 1.1 * w1),
-                        golden(&|om| g_of(w1, z1, w2, z2, b2, om), 0.98 * w2, 1.02 * w2),
-                    )
-                };
-                for _ in 0..20 {
-                    let (p1, p2) = peaks(b2);
-                    b2 *= p1 / (1.0 + k * 1e-9) / p2;
-                }
-                let (p1, p2) = peaks(b2);
-                let mut a = Mat::<f64>::zeros(4, 4);
-                for (j, (w, z)) in [(w1, z1), (w2, z2)].into_iter().enumerate() {
-                    a[(2 * j, 2 * j)] = -z * w;
-                    a[(2 * j + 1, 2 * j + 1)] = -z * w;
-                    a[(2 * j, 2 * j + 1)] = w;
-                    a[(2 * j + 1, 2 * j)] = -w;
-                }
+                let none = (1.0, 0.0);
+                let (b2, p1, p2) = calibrated((w1, z1), (w2, z2), none, k);
+                let (a, b, c) = two_modes((w1, z1), (w2, z2), b2, none);
                 // B·s, C/s: the same transfer function, another balance of H's blocks.
-                let b = mat![[0.0], [scale], [0.0], [b2 * scale]];
-                let c = mat![[1.0 / scale, C01 / scale, 1.0 / scale, 0.0]];
+                let b = b * faer::Scale(scale);
+                let c = c * faer::Scale(1.0 / scale);
                 let sys =
                     StateSpace::new(a, b, c, Mat::zeros(1, 1), TimeDomain::Continuous).unwrap();
                 let h = hinf_norm(&sys, &HinfNormOptions::default()).unwrap();
@@ -1523,6 +1578,63 @@ mod tests {
     /// The blocks by small Cholesky factors against the textbook formula with faer's
     /// inverses, A_r = A + B W⁻¹DᵀC, G = γ B W⁻¹ Bᵀ, Q = −γ Cᵀ V⁻¹ C, on a system with
     /// D ≠ 0 (3 states, 2 inputs, 3 outputs); and the typed error below γ = σ_max(D).
+    /// The systems of [`two_mode_gain`] with a fast mode at 180 rad/s, a slow one from
+    /// 0.05 to 1 rad/s, and a real pole at −0.8 or −2.6 (or none), realised in a rotated
+    /// companion basis: each mode's states scaled to (x, ẋ/ω), so that its block is
+    /// `[−ζω, 1; −ω², −ζω]`, then a random orthogonal change of basis, as in the benchmark's
+    /// small-n family (‖A‖_F ≈ 3e4 with poles of modulus ≤ 180). Such a slow real pole, in
+    /// the original basis below the square-reduced method's trusted range for complex
+    /// pairs, is a real pair the method trusts ([`crate::square_reduced::is_trusted`]);
+    /// such a slow peak is inside its range in the Schur basis (`schur_realisation`). The
+    /// norm must be the higher peak to within rel_tol, whichever of the two it is, and not
+    /// above it by more than that either (the evaluation's rounding in this basis, about
+    /// ε‖A‖‖(jωI − A)⁻¹‖, reached 4e-11).
+    #[test]
+    fn peaks_in_a_rotated_companion_basis_are_not_missed() {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let fast = (180.0, 0.01);
+        let mut checked = 0;
+        for slow in [(1.0, 0.01), (0.65, 0.003), (0.2, 0.01), (0.05, 0.02)] {
+            for real in [(1.0, 0.0), (0.8, 0.05), (2.6, 0.3)] {
+                // The slow peak higher by k·1e-9, or lower (k < 0).
+                for k in [-1e3, -10.0, 2.0, 10.0, 1e3, 1e5] {
+                    let (b2, p1, p2) = calibrated(slow, fast, real, k);
+                    let (a, b, c) = two_modes(slow, fast, b2, real);
+                    let n = a.nrows();
+                    let mut t = Mat::<f64>::identity(n, n);
+                    (t[(1, 1)], t[(3, 3)]) = (1.0 / slow.0, 1.0 / fast.0);
+                    let t_inv =
+                        Mat::from_fn(n, n, |i, j| if i == j { 1.0 / t[(i, i)] } else { 0.0 });
+                    let q = random_orthogonal(n, &mut rng);
+                    let a = q.transpose() * &t_inv * &a * &t * &q;
+                    let b = q.transpose() * &t_inv * &b;
+                    let c = &c * &t * &q;
+                    let sys =
+                        StateSpace::new(a, b, c, Mat::zeros(1, 1), TimeDomain::Continuous).unwrap();
+                    let h = hinf_norm(&sys, &HinfNormOptions::default()).unwrap();
+                    let truth = p1.max(p2);
+                    assert!(
+                        h.value * (1.0 + 1e-9) >= truth && h.value <= truth * (1.0 + 1e-9),
+                        "slow {slow:?}, real {real:?}, k = {k}: {} against {truth} ({:.1e})",
+                        h.value,
+                        h.value / truth - 1.0
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 72);
+    }
+
+    /// A random orthogonal matrix (the Q factor of a Gaussian one).
+    fn random_orthogonal(n: usize, rng: &mut rand_chacha::ChaCha8Rng) -> Mat<f64> {
+        use rand_distr::Distribution;
+        let normal = rand_distr::StandardNormal;
+        let m = Mat::<f64>::from_fn(n, n, |_, _| normal.sample(rng));
+        m.qr().compute_Q()
+    }
+
     #[test]
     fn blocks_match_the_formula_and_refuse_gamma_below_sigma_d() {
         use faer::linalg::solvers::DenseSolveCore;

@@ -33,12 +33,14 @@
 //! ε‖H‖² (the error of forming the square, which for a non-normal H is far larger than
 //! ε‖H²‖), so λ = √μ only to about ε‖H‖²/|λ| (Van Loan 1984), poor for |λ| ≪ ‖H‖.
 //! [`HalfSpectrum::size`] is therefore √max(‖H²‖_F, ‖H‖_F²), and
-//! [`hamiltonian_half_spectrum`] answers only when every |λ| > [`TRUSTED_MIN`]·size. A real eigenvalue of N stays real under small real perturbations, so
-//! an isolated crossing of the imaginary axis (μ < 0) is not lost; μ near 0, and
-//! ill-conditioned eigenvalues, are what the threshold guards against. With the threshold
-//! at 1e-4 and the size √‖H²‖ a review's replica lost crossings that the unstructured
-//! solver finds on strongly non-normal loops (66 of 900 level tests); with the size above,
-//! 1 of 600 at 1e-4 and none of 1500 at 1e-3, the value used.
+//! [`hamiltonian_half_spectrum`] answers only when every |λ| > [`TRUSTED_MIN`]·size, or
+//! for a real λ > [`REAL_TRUSTED_MIN`]·size ([`is_trusted`]). A real eigenvalue of N stays
+//! real under small real perturbations, so an isolated crossing of the imaginary axis
+//! (μ < 0) is not lost; μ near 0, and ill-conditioned eigenvalues, are what the
+//! thresholds guard against. With the threshold at 1e-4 and the size √‖H²‖ a review's
+//! replica lost crossings that the unstructured solver finds on strongly non-normal loops
+//! (66 of 900 level tests); with the size above, 1 of 600 at 1e-4 and none of 1500 at
+//! 1e-3, the value used.
 //!
 //! Before squaring, G and Q are balanced, `H ← diag(tI, I)⁻¹ H diag(tI, I) =
 //! [A, G/t; tQ, −Aᵀ]` with t a power of two near √(‖G‖/‖Q‖) (a similarity that keeps H
@@ -191,20 +193,23 @@ pub(crate) fn hamiltonian_half_spectrum(
 /// |λ| > [`TRUSTED_MIN`]·s, or λ real (μ > 0 a real eigenvalue of N) with
 /// |λ| > [`REAL_TRUSTED_MIN`]·s.
 ///
-/// A real μ is a simple eigenvalue of the real N, so it moves along the real axis under
-/// N's perturbation of size ε·s²; only a perturbation larger than μ itself could make it a
-/// crossing (μ < 0). At |λ| = 1e-5·s that is μ > 4.5e5·ε·s², a margin of 4.5e5 for the
-/// eigenvalue's condition number. A slow real pole next to fast lightly damped modes
-/// in a companion basis (‖H‖ ≈ ω², |λ| ≈ 1) is such a pair. Complex and imaginary λ near
-/// zero are the pairs about to coalesce, whose error grows like the square root of the
-/// perturbation: they keep the stricter [`TRUSTED_MIN`].
+/// A real μ is an eigenvalue of the real N, so it moves along the real axis under N's
+/// perturbation of about κ·ε·s² (κ its condition number in N); it can become a crossing
+/// (μ < 0) only if that exceeds μ itself. At |λ| = 1e-4·s, μ = 1e-8·s² = 4.5e7·ε·s². The
+/// level tests of the tests below met κ up to about 7e4: with the real floor at 1e-6 a
+/// crossing at ω = 0.0035 came out as the real λ = 0.0038 = 2.8e-6·s, and at 3e-6 one
+/// at ω ≈ 0 (levels at σ_max(G(0))); at 1e-5 and 1e-4 none was lost, and 1e-4 keeps a
+/// margin of 30 over the first failure. A slow real pole next to fast lightly damped
+/// modes in a companion basis (‖H‖ ≈ ω², |λ| ≈ 1) is such a pair. Complex and
+/// imaginary λ near zero are pairs about to coalesce, whose error grows like the square
+/// root of the perturbation: they keep the stricter [`TRUSTED_MIN`].
 pub(crate) fn is_trusted(lambda: Complex64, size: f64) -> bool {
     let r = lambda.norm();
     r > TRUSTED_MIN * size || (lambda.im == 0.0 && r > REAL_TRUSTED_MIN * size)
 }
 
 /// The trusted floor of [`is_trusted`] for a real λ.
-pub(crate) const REAL_TRUSTED_MIN: f64 = 1e-5;
+pub(crate) const REAL_TRUSTED_MIN: f64 = 1e-4;
 
 /// ‖H‖_F of `H = [a, g; q, −aᵀ]` after the balancing of G and Q that [`half_spectrum`]
 /// applies, `√(2‖a‖² + 2‖g‖‖q‖)`: the scale of its error bound, known before the reduction.
@@ -574,23 +579,41 @@ mod tests {
         })
     }
 
-    /// Level-set Hamiltonians of strongly non-normal loops, A = Q(D + cN)Qᵀ with D
-    /// lightly damped, N strictly upper triangular, c up to 1e3: ‖H‖² is far above ‖H²‖,
-    /// and a trust threshold scaled by √‖H²‖ lost crossings that the unstructured solver
-    /// finds (a review's numpy replica: 66 of 900 level tests). Now every crossing faer's
-    /// solver finds is found, or the method declines (`None`) and the caller uses faer's.
-    #[test]
-    fn non_normal_hamiltonians_lose_no_crossing() {
-        let mut seed = 2024u64;
-        let (mut tried, mut declined, mut with_crossings) = (0, 0, 0);
+    /// How [`level_tests`] went: level tests tried, declined by the method, with at least
+    /// one crossing, and answered with a real λ below the complex floor
+    /// (`REAL_TRUSTED_MIN`·size < |λ| ≤ `TRUSTED_MIN`·size).
+    #[derive(Debug, Default)]
+    struct Counts {
+        tried: usize,
+        declined: usize,
+        with_crossings: usize,
+        real_rule: usize,
+    }
+
+    /// Level tests of 120 loops A = Q(D + cN)Qᵀ (n = 2..5, D lightly damped modes and
+    /// real poles, N strictly upper triangular, c from 1 to 1e4), one or two inputs and
+    /// outputs, at 0.3, 0.7 and 0.95 of the peak of σ_max on a grid; with `slow_real`
+    /// also at 0.999 and 1.001 of σ_max(G(0)), with real poles from 1e-4 to 0.1, every
+    /// other loop with one real pole, and c from 1 to 100.
+    /// Asserts that every crossing faer's unstructured solver finds is found, unless the
+    /// method declines.
+    fn level_tests(mut seed: u64, slow_real: bool) -> Counts {
+        let mut counts = Counts::default();
         for case in 0..120 {
             let n = 2 + case % 4;
             let mut d = Mat::<f64>::zeros(n, n);
             for i in 0..n {
-                d[(i, i)] = -(10f64.powf(-1.0 + 2.0 * lcg(&mut seed)));
+                let e = if slow_real {
+                    -2.5 + 1.5 * lcg(&mut seed)
+                } else {
+                    -1.0 + 2.0 * lcg(&mut seed)
+                };
+                d[(i, i)] = -(10f64.powf(e));
             }
+            // With slow real poles, every other loop keeps its last pole real.
+            let complex_states = if slow_real && case % 2 == 0 { n - 1 } else { n };
             let mut i = 0;
-            while i + 1 < n {
+            while i + 1 < complex_states {
                 let w = 10f64.powf(lcg(&mut seed));
                 let z = 10f64.powf(-1.75 + 1.25 * lcg(&mut seed));
                 d[(i, i)] = -z * w;
@@ -599,7 +622,11 @@ mod tests {
                 d[(i + 1, i)] = -w;
                 i += 2;
             }
-            let c = 10f64.powf(2.0 + 2.0 * lcg(&mut seed));
+            let c = if slow_real {
+                10f64.powf(1.0 + lcg(&mut seed))
+            } else {
+                10f64.powf(2.0 + 2.0 * lcg(&mut seed))
+            };
             let up = Mat::from_fn(n, n, |i, j| if j > i { c * lcg(&mut seed) } else { 0.0 });
             let rot = Mat::from_fn(n, n, |_, _| lcg(&mut seed)).qr().compute_Q();
             let a = &rot * (&d + &up) * rot.transpose();
@@ -616,35 +643,71 @@ mod tests {
             let grid: Vec<f64> = (0..400)
                 .map(|k| 10f64.powf(-4.0 + 7.0 * k as f64 / 399.0))
                 .collect();
-            let Ok(sigma) = crate::freq::sigma_max_response(&sys, &grid) else {
+            let (Ok(sigma), Ok(dc)) = (
+                crate::freq::sigma_max_response(&sys, &grid),
+                crate::freq::sigma_max_at(&sys, 0.0),
+            ) else {
                 continue;
             };
             let peak = sigma.iter().copied().fold(0.0, f64::max);
-            // Levels below the peak, where crossings exist.
-            for frac in [0.3, 0.7, 0.95] {
-                let gamma = frac * peak;
+            let mut levels = vec![0.3 * peak, 0.7 * peak, 0.95 * peak];
+            if slow_real {
+                levels.extend([0.999 * dc, 1.001 * dc]);
+            }
+            for gamma in levels {
                 let g = &b * b.transpose() * faer::Scale(1.0 / gamma);
                 let q = cm_.transpose() * &cm_ * faer::Scale(-1.0 / gamma);
                 let h = hamiltonian(&a, &g, &q);
                 let reference = crossings(&faer_eigenvalues(&h), &a);
-                tried += 1;
-                with_crossings += usize::from(!reference.is_empty());
+                counts.tried += 1;
+                counts.with_crossings += usize::from(!reference.is_empty());
                 match trusted(&a, &g, &q) {
-                    None => declined += 1,
-                    Some(half) => {
-                        let all: Vec<Complex64> = half.iter().flat_map(|l| [*l, -*l]).collect();
+                    None => counts.declined += 1,
+                    Some(lambda) => {
+                        let size = half(&a, &g, &q).expect("converges").size;
+                        counts.real_rule += usize::from(
+                            lambda
+                                .iter()
+                                .any(|l| l.im == 0.0 && l.norm() <= TRUSTED_MIN * size),
+                        );
+                        let all: Vec<Complex64> = lambda.iter().flat_map(|l| [*l, -*l]).collect();
                         let ours = crossings(&all, &a);
                         assert!(
                             none_missed(&reference, &ours, h.norm_l2()),
-                            "case {case}, γ = {frac}·peak: faer {reference:?}, ours {ours:?}"
+                            "case {case}, γ = {gamma}: faer {reference:?}, ours {ours:?}"
                         );
                     }
                 }
             }
         }
-        eprintln!("tried {tried}, declined {declined}, with crossings {with_crossings}");
+        eprintln!("{counts:?}");
+        counts
+    }
+
+    /// Level-set Hamiltonians of strongly non-normal loops ([`level_tests`]): ‖H‖² is far
+    /// above ‖H²‖, and a trust threshold scaled by √‖H²‖ lost crossings that the
+    /// unstructured solver finds (a review's numpy replica: 66 of 900 level tests). Now
+    /// every crossing faer's solver finds is found, or the method declines (`None`) and the
+    /// caller uses faer's. With the real floor at 1e-6 instead of `REAL_TRUSTED_MIN` = 1e-4
+    /// this lost a crossing at ω = 0.0035 (a real λ = 0.0038 = 2.8e-6·size: μ's condition
+    /// number in N was about 7e4), at 3e-6 none.
+    #[test]
+    fn non_normal_hamiltonians_lose_no_crossing() {
+        let counts = level_tests(2024, false);
         // The method must also be used, not only decline.
-        assert!(declined < tried * 3 / 4, "declined {declined} of {tried}");
+        assert!(counts.declined < counts.tried * 3 / 4, "{counts:?}");
+    }
+
+    /// [`level_tests`] with slow real poles and levels just below and above σ_max(G(0)),
+    /// where H has a real or imaginary pair ±λ → 0: the real floor `REAL_TRUSTED_MIN` must
+    /// lose no crossing, and be what lets the method answer in some of them.
+    #[test]
+    fn slow_real_pairs_lose_no_crossing() {
+        let counts = level_tests(77, true);
+        assert!(
+            counts.real_rule > 0 && counts.with_crossings > 0,
+            "{counts:?}"
+        );
     }
 
     /// The review's case (bits of A, G, Q row by row, n = 5, ‖H‖_F ≈ 550): the pair
