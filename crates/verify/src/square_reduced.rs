@@ -239,10 +239,13 @@ pub(crate) fn balancing_power(g: &[f64], q: &[f64]) -> i32 {
 /// multiplies column k of A and Q and divides row k of A and G, so the 1-norms c of
 /// column k (A off the diagonal, and Q) and r of row k (A off the diagonal, and G) become
 /// c·d_k and r/d_k; d_k = 2^j with c·2^j ≈ r/2^j, kept only where c + r falls by 5 %
-/// (LAPACK's `dgebal` rule), and |j| ≤ [`BALANCE_MAX_POWER`] in all. A state-space
-/// model in a badly scaled basis (a companion form, ‖A‖_F = 3·10⁴ with poles of modulus
-/// ≤ 172) then has ‖H‖ near its spectral scale, which shrinks the rounding error of either
-/// eigenvalue solver and the square-reduced method's trusted floor with it.
+/// (LAPACK's `dgebal` rule), and |j| ≤ [`BALANCE_MAX_POWER`] in all. States in very
+/// different units (a graded A: on HF2D14's loop ‖H‖_F fell from 1.0·10⁷ to 4.2·10⁶) give a
+/// smaller ‖H‖, and with it a smaller rounding error of either eigenvalue solver and a
+/// lower trusted floor of the square-reduced method. A rotated basis is not diagonal
+/// scaling; for that `crate::hinf` goes to the Schur basis first. SLICOT's
+/// AB13DD does the same: it asks MB03XD for the Hamiltonian's eigenvalues with
+/// `BALANC = 'Both'` (permutation and this scaling, MB04DD).
 ///
 /// # References
 /// - B. N. Parlett, C. Reinsch, "Balancing a matrix for calculation of eigenvalues and
