@@ -699,8 +699,8 @@ impl<'a> Hamiltonian<'a> {
     /// that size.
     fn slow_pole(&self, size: f64) -> bool {
         let [real, complex] = self.slowest_pole;
-        !(is_trusted(Complex64::new(real, 0.0), size)
-            && is_trusted(Complex64::new(0.0, complex), size))
+        !(is_trusted(&[Complex64::new(real, 0.0)], 0, size)
+            && is_trusted(&[Complex64::new(0.0, complex)], 0, size))
     }
 
     /// H(γ) for γ > σ_max(D).

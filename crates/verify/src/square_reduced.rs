@@ -183,15 +183,15 @@ pub(crate) fn hamiltonian_half_spectrum(
     n: usize,
 ) -> Option<Vec<Complex64>> {
     let half = half_spectrum(a, g, q, n)?;
-    half.lambda
-        .iter()
-        .all(|l| is_trusted(*l, half.size))
+    let lambda = &half.lambda;
+    (0..lambda.len())
+        .all(|i| is_trusted(lambda, i, half.size))
         .then_some(half.lambda)
 }
 
-/// Whether the square-reduced estimate λ = √μ is trusted, for [`HalfSpectrum::size`] s:
-/// |λ| > [`TRUSTED_MIN`]·s, or λ real (μ > 0 a real eigenvalue of N) with
-/// |λ| > [`REAL_TRUSTED_MIN`]·s.
+/// Whether the square-reduced estimate `lambda[i]` = √μ is trusted, for
+/// [`HalfSpectrum::size`] s: |λ| > [`TRUSTED_MIN`]·s, or λ real (μ > 0 a real eigenvalue
+/// of N) with |λ| > [`REAL_TRUSTED_MIN`]·s and no other μ_j = λ_j² within |μ| of μ.
 ///
 /// A real μ is an eigenvalue of the real N, so it moves along the real axis under N's
 /// perturbation of about κ·ε·s² (κ its condition number in N); it can become a crossing
@@ -199,13 +199,27 @@ pub(crate) fn hamiltonian_half_spectrum(
 /// level tests of the tests below met κ up to about 7e4: with the real floor at 1e-6 a
 /// crossing at ω = 0.0035 came out as the real λ = 0.0038 = 2.8e-6·s, and at 3e-6 one
 /// at ω ≈ 0 (levels at σ_max(G(0))); at 1e-5 and 1e-4 none was lost, and 1e-4 keeps a
-/// margin of 30 over the first failure. A slow real pole next to fast lightly damped
-/// modes in a companion basis (‖H‖ ≈ ω², |λ| ≈ 1) is such a pair. Complex and
-/// imaginary λ near zero are pairs about to coalesce, whose error grows like the square
-/// root of the perturbation: they keep the stricter [`TRUSTED_MIN`].
-pub(crate) fn is_trusted(lambda: Complex64, size: f64) -> bool {
-    let r = lambda.norm();
-    r > TRUSTED_MIN * size || (lambda.im == 0.0 && r > REAL_TRUSTED_MIN * size)
+/// margin of 30 over the first failure. A large κ comes from a near-defective cluster;
+/// a review found κ up to 1e7 (κ·ε·s² up to 63 μ) on nearly defective chains of slow
+/// real poles, which other gates happened to decline, hence the gap condition: no other
+/// eigenvalue of N within |μ|. A slow real pole next to fast lightly damped modes in a
+/// companion basis (‖H‖ ≈ ω², |λ| ≈ 1) is such an isolated pair. Complex and imaginary λ
+/// near zero are pairs about to coalesce, whose error grows like the square root of the
+/// perturbation: they keep the stricter [`TRUSTED_MIN`].
+pub(crate) fn is_trusted(lambda: &[Complex64], i: usize, size: f64) -> bool {
+    let l = lambda[i];
+    let r = l.norm();
+    if r > TRUSTED_MIN * size {
+        return true;
+    }
+    if !(l.im == 0.0 && r > REAL_TRUSTED_MIN * size) {
+        return false;
+    }
+    let mu = l * l;
+    lambda
+        .iter()
+        .enumerate()
+        .all(|(j, x)| j == i || (x * x - mu).norm() > mu.norm())
 }
 
 /// The trusted floor of [`is_trusted`] for a real λ.
