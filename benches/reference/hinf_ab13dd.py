@@ -4,10 +4,12 @@ Builds seeded random systems (written as s2c plant JSON files whose w -> z chann
 system), then for each one times
   * s2c:  `s2c::verify::hinf_norm` with default options (two-step level set, rel_tol
           1e-9), through `cargo run --release --example hinf_timing` (median of R calls
-          in one process, file reading excluded);
+          in one process, file reading excluded; the median of that over five processes
+          with different memory layouts, LAYOUT_PADS);
   * AB13DD as python-control 0.10.2 `linfnorm` calls it (slycot 0.7.1: equil='S',
           jobd='Z' when D = 0, tol=1e-10), median of R calls of slycot.ab13dd itself,
-          so python-control's own Python overhead is not counted against it;
+          so python-control's own Python overhead is not counted against it (in worker
+          processes, one per memory layout as for s2c, median over them);
   * AB13DD without balancing and with jobd='D' ("AB13DD plain"), faster on some large
           systems, as a second reference;
   * for n <= 5 also python-control's documented entry point `control.norm(sys, 'inf')`
@@ -33,6 +35,7 @@ Writes benches/reference/hinf_ab13dd_times.json and prints a markdown table.
 """
 
 import os
+import pickle
 
 # One thread for the BLAS under slycot and numpy, as s2c runs on one: on the 2-vCPU
 # machine a multi-threaded OpenBLAS next to another process made AB13DD's times vary 100x.
@@ -99,6 +102,15 @@ def plant_json(name, a, b, c, d):
     }
 
 
+# Every timed process is started once per entry, with an environment variable of that many
+# bytes: the environment's size moves the stack (and ASLR moves stack and heap anyway), and
+# on this machine the same binary's median time per call moved by up to 1.4x with the
+# layout (a 5-state loop: 17 or 24 us, a bimodal split, deterministic under `setarch -R`
+# for a given layout). The s2c example and a worker process for python-control and AB13DD
+# run once per entry; each reported time is the median over them.
+LAYOUT_PADS = (0, 24, 48, 72, 96)
+
+
 def ab13dd(a, b, c, d, repeats, equil, jobd_auto):
     n, m, p = a.shape[0], b.shape[1], c.shape[0]
     jobd = ("Z" if not d.any() else "D") if jobd_auto else "D"
@@ -145,27 +157,40 @@ def main():
         files.append(f)
     subprocess.run(["cargo", "build", "--release", "--example", "hinf_timing"], cwd=ROOT, check=True)
     exe = ROOT / "target" / "release" / "examples" / "hinf_timing"
+    # The reference side in one worker process per layout too: the same protocol.
+    batch = tmp / "systems.pickle"
+    batch.write_bytes(pickle.dumps([(n, r, a, b, c, d) for (_, n, _, r, a, b, c, d) in systems]))
+    workers = []
+    for pad in LAYOUT_PADS:
+        env = dict(os.environ, S2C_LAYOUT_PAD="x" * pad)
+        out = subprocess.run([sys.executable, __file__, "--worker", str(batch)], check=True,
+                             capture_output=True, text=True, env=env).stdout
+        workers.append(json.loads(out))
     rows = []
-    for (fam, n, seed, r, a, b, c, d), f in zip(systems, files):
-        line = subprocess.run([str(exe), str(r), str(f)], check=True, capture_output=True, text=True).stdout
-        s2c = json.loads(line)
-        (g1, f1), t1 = ab13dd(a, b, c, d, r, "S", True)
-        (g2, f2), t2 = ab13dd(a, b, c, d, r, "N", False)
-        t3 = None
-        if n <= 5:  # the small systems and the COMPleib loops
-            ss = control.ss(a, b, c, d)
-            times = []
-            for _ in range(r):
-                t0 = time.perf_counter()
-                control.norm(ss, p="inf")
-                times.append(time.perf_counter() - t0)
-            t3 = float(np.median(times))
+    for k, ((fam, n, seed, r, a, b, c, d), f) in enumerate(zip(systems, files)):
+        # One process per memory layout (see LAYOUT_PADS); the median of their medians.
+        runs = []
+        for pad in LAYOUT_PADS:
+            env = dict(os.environ, S2C_LAYOUT_PAD="x" * pad)
+            line = subprocess.run([str(exe), str(r), str(f)], check=True, capture_output=True,
+                                  text=True, env=env).stdout
+            runs.append(json.loads(line))
+        s2c = dict(runs[0])
+        layouts = [x["seconds"] for x in runs]
+        s2c["seconds"] = float(np.median(layouts))
+        ref = [w[k] for w in workers]
+        g1, g2 = ref[0]["ab13dd"], ref[0]["ab13dd_plain"]
+        t1 = float(np.median([x["ab13dd_seconds"] for x in ref]))
+        t2 = float(np.median([x["ab13dd_plain_seconds"] for x in ref]))
+        t3s = [x["control_norm_seconds"] for x in ref]
+        t3 = float(np.median(t3s)) if n <= 5 else None
         rows.append({
             "family": fam, "n": n, "seed": seed, "repeats": r,
-            "s2c": s2c["hinf"], "s2c_seconds": s2c["seconds"],
+            "s2c": s2c["hinf"], "s2c_seconds": s2c["seconds"], "s2c_seconds_layouts": layouts,
             "ab13dd": g1, "ab13dd_seconds": t1,
             "ab13dd_plain": g2, "ab13dd_plain_seconds": t2,
             "control_norm_seconds": t3,
+            "control_norm_seconds_layouts": t3s if n <= 5 else None,
             "rel_diff": abs(s2c["hinf"] - g1) / g1,
         })
         print(f"{fam:8s} n={n:3d} seed={seed}: s2c {s2c['hinf']:.12g} in {s2c['seconds']:.3g} s,"
@@ -205,5 +230,29 @@ def main():
           f" median {float(np.median(ratios)):.1f}x; >= 5x on {sum(r >= 5 for r in ratios)} of {len(ratios)}.")
 
 
+def worker(path):
+    """Times AB13DD (both ways) and, for n <= 5, control.norm on every system of the
+    pickled batch, in this process; prints one JSON list."""
+    out = []
+    for n, r, a, b, c, d in pickle.loads(Path(path).read_bytes()):
+        (g1, _), t1 = ab13dd(a, b, c, d, r, "S", True)
+        (g2, _), t2 = ab13dd(a, b, c, d, r, "N", False)
+        t3 = None
+        if n <= 5:  # the small systems and the COMPleib loops
+            ss = control.ss(a, b, c, d)
+            times = []
+            for _ in range(r):
+                t0 = time.perf_counter()
+                control.norm(ss, p="inf")
+                times.append(time.perf_counter() - t0)
+            t3 = float(np.median(times))
+        out.append({"ab13dd": g1, "ab13dd_seconds": t1, "ab13dd_plain": g2,
+                    "ab13dd_plain_seconds": t2, "control_norm_seconds": t3})
+    print(json.dumps(out))
+
+
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--worker":
+        worker(sys.argv[2])
+    else:
+        main()
