@@ -424,9 +424,13 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     // so the scaling is exact and a multiplication (a division by `scale` in the inner
     // products was a sixth of a norm with five inputs and seven outputs). A scale near the
     // ends of the exponent range, whose power of two might not be representable, divides.
-    let e = scale.log2().floor();
-    let (inv, scale) = if (-1000.0..=1000.0).contains(&e) {
-        ((-e).exp2(), e.exp2())
+    // e from the exponent bits (log2 and two exp2 were a tenth of a small norm's
+    // evaluations); a subnormal scale (biased exponent 0) takes the dividing path.
+    let biased = ((scale.to_bits() >> 52) & 0x7ff) as i32;
+    let e = biased - 1023;
+    let (inv, scale) = if biased > 0 && (-1000..=1000).contains(&e) {
+        let pow2 = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
+        (pow2(-e), pow2(e))
     } else {
         (0.0, scale)
     };

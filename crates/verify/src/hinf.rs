@@ -305,8 +305,14 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 }
             };
             let mut candidates = vec![0.0, f64::INFINITY, 1.0];
+            let mut real_seeds = Vec::new();
             for p in pole_candidates(&poles, sys.nu(), sys.ny()) {
-                candidates.push(resonance_frequency(p));
+                let seeds = if p.im > 0.0 {
+                    &mut candidates
+                } else {
+                    &mut real_seeds
+                };
+                seeds.push(resonance_frequency(p));
             }
             let ham = Hamiltonian::new(
                 sys.a(),
@@ -321,7 +327,11 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 eval: &eval,
                 mid: mid_continuous,
             };
-            let (value, peak, iterations) = level_set(&ham, &sampler, candidates, &poles, opts)?;
+            let seeds = Seeds {
+                first: candidates,
+                unless_dc: real_seeds,
+            };
+            let (value, peak, iterations) = level_set(&ham, &sampler, seeds, &poles, opts)?;
             let at = peak.is_finite().then(|| Complex64::new(0.0, peak));
             Ok(HinfNorm {
                 value: refined_value(sys, value, at)?,
@@ -366,8 +376,14 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                     f64::INFINITY
                 });
             }
+            let mut real_seeds = Vec::new();
             for p in pole_candidates(&image_poles, sys.nu(), sys.ny()) {
-                candidates.push(resonance_frequency(p));
+                let seeds = if p.im > 0.0 {
+                    &mut candidates
+                } else {
+                    &mut real_seeds
+                };
+                seeds.push(resonance_frequency(p));
             }
             let sigma_dc = crate::freq::sigma_max_of(
                 &(0..dc.ncols())
@@ -391,8 +407,16 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 eval: &eval,
                 mid: mid_arc,
             };
-            let (value, nu, iterations) =
-                level_set(&ham, &sampler, candidates, &image_poles, opts)?;
+            let (value, nu, iterations) = level_set(
+                &ham,
+                &sampler,
+                Seeds {
+                    first: candidates,
+                    unless_dc: real_seeds,
+                },
+                &image_poles,
+                opts,
+            )?;
             let theta = theta_of(nu);
             let at = theta
                 .is_finite()
@@ -966,21 +990,28 @@ fn schur_realisation(ham: &Hamiltonian<'_>) -> Option<[Vec<f64>; 3]> {
     if !(big.is_finite() && (big == 0.0 || (EIG_SAFE_MIN..=EIG_SAFE_MAX).contains(&big))) {
         return None;
     }
-    let schur = crate::schur::real_schur(a).ok()?;
-    let u = &schur.u;
-    let t: Vec<f64> = (0..n * n).map(|k| schur.t[(k % n, k / n)]).collect();
-    let bs: Vec<f64> = (0..n * nu)
-        .map(|k| {
-            let (i, j) = (k % n, k / n);
-            (0..n).map(|l| u[(l, i)] * b[(l, j)]).sum()
-        })
-        .collect();
-    let cs: Vec<f64> = (0..ny * n)
-        .map(|k| {
-            let (i, j) = (k % ny, k / ny);
-            (0..n).map(|l| c[(i, l)] * u[(l, j)]).sum()
-        })
-        .collect();
+    let (t, u, _) = crate::schur::schur_columns(a).ok()?;
+    let (b, c) = (column_major(b), column_major(c));
+    // UᵀB and CU, column-major, from contiguous columns of U and B.
+    let mut bs = vec![0.0; n * nu];
+    for j in 0..nu {
+        for i in 0..n {
+            let ui = &u[i * n..(i + 1) * n];
+            bs[i + j * n] = ui
+                .iter()
+                .zip(&b[j * n..(j + 1) * n])
+                .map(|(x, y)| x * y)
+                .sum();
+        }
+    }
+    let mut cs = vec![0.0; ny * n];
+    for j in 0..n {
+        for (l, &ulj) in u[j * n..(j + 1) * n].iter().enumerate() {
+            for i in 0..ny {
+                cs[i + j * ny] += c[i + l * ny] * ulj;
+            }
+        }
+    }
     Some([t, bs, cs])
 }
 
@@ -1105,19 +1136,26 @@ fn best_midpoint(crossings: &[f64], eval: &Sampler<'_>) -> Result<Option<(f64, f
 fn level_set(
     ham: &Hamiltonian,
     eval: &Sampler<'_>,
-    mut candidates: Vec<f64>,
+    seeds: Seeds,
     poles: &[Complex64],
     opts: &HinfNormOptions,
 ) -> Result<(f64, f64, usize)> {
-    candidates.retain(|w| !w.is_nan());
-    candidates.sort_by(f64::total_cmp);
-    candidates.dedup();
     let mut best = (0.0_f64, 0.0_f64);
-    for &w in &candidates {
-        let s = (eval.eval)(w)?;
-        if s > best.0 {
-            best = (s, w);
+    let evaluate = |mut candidates: Vec<f64>, best: &mut (f64, f64)| -> Result<()> {
+        candidates.retain(|w| !w.is_nan());
+        candidates.sort_by(f64::total_cmp);
+        candidates.dedup();
+        for &w in &candidates {
+            let s = (eval.eval)(w)?;
+            if s > best.0 {
+                *best = (s, w);
+            }
         }
+        Ok(())
+    };
+    evaluate(seeds.first, &mut best)?;
+    if best.1 != 0.0 || best.0 == 0.0 {
+        evaluate(seeds.unless_dc, &mut best)?;
     }
     if best.0 == 0.0 {
         // A nonzero entry of G is p(s)/q(s) with deg p ≤ n, so G vanishing at more than
@@ -1177,6 +1215,20 @@ fn level_set(
         iterations += it;
     }
     Ok((value, peak, iterations))
+}
+
+/// The frequencies at which [`level_set`] evaluates σ_max for its first lower bound.
+struct Seeds {
+    /// 0, ∞, 1 and the resonant frequencies of the complex poles.
+    first: Vec<f64>,
+    /// The real poles' frequencies |p|/2 ([`resonance_frequency`]), evaluated only when
+    /// the best of `first` is not at ω = 0. A real pole's mode peaks at ω = 0, which is a
+    /// seed already; its own frequency helps where zeros lift the response above a
+    /// corner (DIS2's loop: σ(0) = 0.83, σ(1) = 0.92, the peak 0.973 at 2.56, the seed
+    /// at 2.89 gave 0.972). On the loops whose peak is at ω = 0 (HF2D12–18: five real
+    /// poles, an evaluation costing a microsecond with five inputs and seven outputs)
+    /// they were a third of the norm's time. Either way the level set bounds the rest.
+    unless_dc: Vec<f64>,
 }
 
 /// Rounds of [`polish`] and level-set restarts in [`level_set`].

@@ -46,20 +46,8 @@ pub(crate) struct RealSchur {
 /// block does not converge within the `dlahqr` budget of 30·max(10, n) sweeps.
 pub(crate) fn real_schur(a: MatRef<'_, f64>) -> Result<RealSchur, usize> {
     let n = a.nrows();
-    debug_assert_eq!(a.ncols(), n);
-    let mut h = vec![0.0; n * n];
-    for j in 0..n {
-        for i in 0..n {
-            h[i + j * n] = a[(i, j)];
-        }
-    }
-    let mut z = vec![0.0; n * n];
-    for i in 0..n {
-        z[i + i * n] = 1.0;
-    }
-    hessenberg(&mut h, Some(&mut z), n);
-    let eigenvalues = francis(&mut h, n, Want::Schur(&mut z))?;
-    let t = Mat::<f64>::from_fn(n, n, |i, j| if i > j + 1 { 0.0 } else { h[i + j * n] });
+    let (h, z, eigenvalues) = schur_columns(a)?;
+    let t = Mat::<f64>::from_fn(n, n, |i, j| h[i + j * n]);
     let u = Mat::<f64>::from_fn(n, n, |i, j| z[i + j * n]);
     let mut blocks = Vec::with_capacity(n);
     let mut i = 0;
@@ -78,6 +66,34 @@ pub(crate) fn real_schur(a: MatRef<'_, f64>) -> Result<RealSchur, usize> {
         blocks,
         eigenvalues,
     })
+}
+
+/// `(T, U, eigenvalues)` of [`schur_columns`].
+pub(crate) type SchurColumns = (Vec<f64>, Vec<f64>, Vec<Complex64>);
+
+/// [`real_schur`]'s factors as column-major vectors `(T, U)`, T with exact zeros below its
+/// block diagonal, and the eigenvalues: no matrix types, for callers that work on slices.
+pub(crate) fn schur_columns(a: MatRef<'_, f64>) -> Result<SchurColumns, usize> {
+    let n = a.nrows();
+    debug_assert_eq!(a.ncols(), n);
+    let mut h = vec![0.0; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            h[i + j * n] = a[(i, j)];
+        }
+    }
+    let mut z = vec![0.0; n * n];
+    for i in 0..n {
+        z[i + i * n] = 1.0;
+    }
+    hessenberg(&mut h, Some(&mut z), n);
+    let eigenvalues = francis(&mut h, n, Want::Schur(&mut z))?;
+    for j in 0..n {
+        for i in j + 2..n {
+            h[i + j * n] = 0.0;
+        }
+    }
+    Ok((h, z, eigenvalues))
 }
 
 /// The eigenvalues of the square matrix `a` (Hessenberg reduction, then [`francis`] with
