@@ -157,28 +157,34 @@ def main():
         files.append(f)
     subprocess.run(["cargo", "build", "--release", "--example", "hinf_timing"], cwd=ROOT, check=True)
     exe = ROOT / "target" / "release" / "examples" / "hinf_timing"
-    # The reference side in one worker process per layout too: the same protocol.
+    # The reference side in one worker process per layout too, the same protocol; each
+    # system is timed by both sides within seconds of each other, so that a slow phase of
+    # the machine (another tenant, clock changes) falls on both alike.
     batch = tmp / "systems.pickle"
     batch.write_bytes(pickle.dumps([(n, r, a, b, c, d) for (_, n, _, r, a, b, c, d) in systems]))
     workers = []
     for pad in LAYOUT_PADS:
         env = dict(os.environ, S2C_LAYOUT_PAD="x" * pad)
-        out = subprocess.run([sys.executable, __file__, "--worker", str(batch)], check=True,
-                             capture_output=True, text=True, env=env).stdout
-        workers.append(json.loads(out))
+        workers.append(subprocess.Popen([sys.executable, __file__, "--worker", str(batch)],
+                                        stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                        text=True, env=env))
+    for w in workers:  # started (imports done) before anything is timed
+        assert w.stdout.readline().strip() == "ready"
     rows = []
     for k, ((fam, n, seed, r, a, b, c, d), f) in enumerate(zip(systems, files)):
         # One process per memory layout (see LAYOUT_PADS); the median of their medians.
-        runs = []
-        for pad in LAYOUT_PADS:
+        runs, ref = [], []
+        for pad, w in zip(LAYOUT_PADS, workers):
             env = dict(os.environ, S2C_LAYOUT_PAD="x" * pad)
             line = subprocess.run([str(exe), str(r), str(f)], check=True, capture_output=True,
                                   text=True, env=env).stdout
             runs.append(json.loads(line))
+            w.stdin.write(f"{k}\n")
+            w.stdin.flush()
+            ref.append(json.loads(w.stdout.readline()))
         s2c = dict(runs[0])
         layouts = [x["seconds"] for x in runs]
         s2c["seconds"] = float(np.median(layouts))
-        ref = [w[k] for w in workers]
         g1, g2 = ref[0]["ab13dd"], ref[0]["ab13dd_plain"]
         t1 = float(np.median([x["ab13dd_seconds"] for x in ref]))
         t2 = float(np.median([x["ab13dd_plain_seconds"] for x in ref]))
@@ -196,6 +202,9 @@ def main():
         print(f"{fam:8s} n={n:3d} seed={seed}: s2c {s2c['hinf']:.12g} in {s2c['seconds']:.3g} s,"
               f" AB13DD {g1:.12g} in {t1:.3g} s (plain {t2:.3g} s), rel diff {rows[-1]['rel_diff']:.1e}",
               file=sys.stderr)
+    for w in workers:
+        w.stdin.close()
+        w.wait()
     meta = {
         "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs",
         "python": platform.python_version(), "numpy": np.__version__,
@@ -231,10 +240,13 @@ def main():
 
 
 def worker(path):
-    """Times AB13DD (both ways) and, for n <= 5, control.norm on every system of the
-    pickled batch, in this process; prints one JSON list."""
-    out = []
-    for n, r, a, b, c, d in pickle.loads(Path(path).read_bytes()):
+    """Serves timings of the pickled batch's systems: for each index read from stdin, times
+    AB13DD (both ways) and, for n <= 5, control.norm in this process, and writes one JSON
+    line."""
+    batch = pickle.loads(Path(path).read_bytes())
+    print("ready", flush=True)
+    for line in sys.stdin:
+        n, r, a, b, c, d = batch[int(line)]
         (g1, _), t1 = ab13dd(a, b, c, d, r, "S", True)
         (g2, _), t2 = ab13dd(a, b, c, d, r, "N", False)
         t3 = None
@@ -246,9 +258,8 @@ def worker(path):
                 control.norm(ss, p="inf")
                 times.append(time.perf_counter() - t0)
             t3 = float(np.median(times))
-        out.append({"ab13dd": g1, "ab13dd_seconds": t1, "ab13dd_plain": g2,
-                    "ab13dd_plain_seconds": t2, "control_norm_seconds": t3})
-    print(json.dumps(out))
+        print(json.dumps({"ab13dd": g1, "ab13dd_seconds": t1, "ab13dd_plain": g2,
+                          "ab13dd_plain_seconds": t2, "control_norm_seconds": t3}), flush=True)
 
 
 if __name__ == "__main__":
