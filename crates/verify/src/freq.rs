@@ -71,8 +71,27 @@ impl HessenbergRealisation {
         let mut h = a.to_owned();
         let mut bt = b.to_owned();
         let mut ct = c.to_owned();
+        let big = a.norm_max();
+        let in_range = (crate::hinf::EIG_SAFE_MIN..=crate::hinf::EIG_SAFE_MAX).contains(&big);
+        // faer's blocked reduction for large systems whose entries need no scaling (the
+        // loop below scales each column against over- and underflow).
+        let faer_path = n >= crate::schur::FAER_HESSENBERG_MIN && in_range;
+        if faer_path {
+            let householder = crate::schur::faer_hessenberg_reflectors(h.as_mut());
+            crate::schur::apply_reflectors(
+                h.as_ref(),
+                householder.as_ref(),
+                bt.as_mut(),
+                ct.as_mut(),
+            );
+            for j in 0..n {
+                for i in j + 2..n {
+                    h[(i, j)] = 0.0;
+                }
+            }
+        }
         let mut v = vec![0.0; n];
-        for k in 0..n.saturating_sub(2) {
+        for k in 0..if faer_path { 0 } else { n.saturating_sub(2) } {
             // Householder vector v that maps h[k+1.., k] onto a multiple of e1. The column
             // is scaled by its largest magnitude first: Σh² overflows for entries ≳ 1e154
             // (and underflows for tiny ones), while the reflector I − τvvᵀ does not depend
@@ -1027,6 +1046,60 @@ mod tests {
             }
             let s = e.singular_values().unwrap()[0];
             assert_relative_eq!(real.sigma_max(z).unwrap(), s, max_relative = 1e-12);
+        }
+    }
+
+    /// Both reductions to Hessenberg form, the column-scaled loop (n < 96) and faer's
+    /// (n ≥ 96, `schur::FAER_HESSENBERG_MIN`), give G(jω) of a random stable system to
+    /// 1e-11 of its largest entry against the dense LU solve, and the same poles.
+    #[test]
+    fn both_hessenberg_reductions_match_dense_lu() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for n in [40, 95, 96, 130] {
+            let mut a =
+                Mat::<f64>::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0) / (n as f64).sqrt());
+            for i in 0..n {
+                a[(i, i)] -= 2.0;
+            }
+            let b = Mat::<f64>::from_fn(n, 3, |_, _| rng.gen_range(-1.0..1.0));
+            let c = Mat::<f64>::from_fn(2, n, |_, _| rng.gen_range(-1.0..1.0));
+            let d = Mat::<f64>::from_fn(2, 3, |_, _| rng.gen_range(-1.0..1.0));
+            let sys = StateSpace::new(a, b, c, d, TimeDomain::Continuous).unwrap();
+            let real = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+            for &w in &[0.0, 0.5, 2.0, 30.0] {
+                let z = Complex64::new(0.0, w);
+                let g = real.transfer(z).unwrap();
+                let e = direct(&sys, z);
+                let scale = e.norm_max();
+                for j in 0..3 {
+                    for i in 0..2 {
+                        assert!(
+                            (g[i + j * 2] - e[(i, j)]).norm() <= 1e-11 * scale,
+                            "n = {n}, ω = {w}"
+                        );
+                    }
+                }
+            }
+            // The poles from H against faer's eigenvalues of A, matched one to one.
+            let ours = real.eigenvalues().unwrap();
+            let mut theirs: Vec<Complex64> = sys
+                .a()
+                .eigenvalues()
+                .unwrap()
+                .iter()
+                .map(|z| Complex64::new(z.re, z.im))
+                .collect();
+            assert_eq!(ours.len(), n);
+            for x in &ours {
+                let (k, dist) = theirs
+                    .iter()
+                    .map(|y| (x - y).norm())
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |b, t| if t.1 < b.1 { t } else { b });
+                assert!(dist <= 1e-9, "n = {n}: pole {x} unmatched ({dist:e})");
+                theirs.swap_remove(k);
+            }
         }
     }
 

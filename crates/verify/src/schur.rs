@@ -113,8 +113,103 @@ pub(crate) fn eigenvalues_only(a: MatRef<'_, f64>) -> Option<Vec<Complex64>> {
             h[i + j * n] = x;
         }
     }
-    hessenberg(&mut h, None, n);
+    if n >= FAER_HESSENBERG_MIN {
+        faer_hessenberg(&mut h, n);
+    } else {
+        hessenberg(&mut h, None, n);
+    }
     francis(&mut h, n, Want::Eigenvalues).ok()
+}
+
+/// From this order [`eigenvalues_only`] reduces to Hessenberg form by faer's
+/// `hessenberg_in_place` (its vectorised updates) instead of [`hessenberg`]: on the machine
+/// of docs/benchmarks.md faer's took 0.57 ms against 1.20 ms at order 128 and 0.63 against
+/// 2.08 ms at 160, the same at 64, and more below (4.4 against 2.4 µs at 16).
+pub(crate) const FAER_HESSENBERG_MIN: usize = 96;
+
+/// [`hessenberg`] without Z by faer, with the reflectors that faer keeps below the
+/// subdiagonal replaced by zeros (the Francis iteration reads the Hessenberg band only, and
+/// exact zeros below it keep that so).
+fn faer_hessenberg(h: &mut [f64], n: usize) {
+    faer_hessenberg_reflectors(faer::MatMut::from_column_major_slice_mut(h, n, n));
+    for j in 0..n {
+        for i in j + 2..n {
+            h[i + j * n] = 0.0;
+        }
+    }
+}
+
+/// faer's Hessenberg reduction of the square `h` in place, `h ← QᵀhQ` above the
+/// subdiagonal; below it, Q's reflectors, whose block factor is returned (faer's
+/// `hessenberg_in_place`). [`apply_reflectors`] applies Q.
+pub(crate) fn faer_hessenberg_reflectors(h: faer::MatMut<'_, f64>) -> Mat<f64> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::hessenberg::{hessenberg_in_place, hessenberg_in_place_scratch};
+    let n = h.nrows();
+    let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(
+        n.saturating_sub(1),
+        n.saturating_sub(1),
+    );
+    let params: faer::linalg::evd::hessenberg::HessenbergParams = faer::Auto::<f64>::auto();
+    let mut mem = MemBuffer::new(hessenberg_in_place_scratch::<f64>(
+        n,
+        bs,
+        faer::Par::Seq,
+        params.into(),
+    ));
+    let mut householder = Mat::<f64>::zeros(bs, n.saturating_sub(1));
+    hessenberg_in_place(
+        h,
+        householder.as_mut(),
+        faer::Par::Seq,
+        MemStack::new(&mut mem),
+        params.into(),
+    );
+    householder
+}
+
+/// `b ← Qᵀb` (rows) and `c ← cQ` (columns) for the Q of [`faer_hessenberg_reflectors`]
+/// (`h` the reduced matrix with the reflectors below its subdiagonal, `householder` the
+/// block factor it returned). Q = diag(1, Q̂): the first row of b and column of c stay.
+pub(crate) fn apply_reflectors(
+    h: MatRef<'_, f64>,
+    householder: MatRef<'_, f64>,
+    b: faer::MatMut<'_, f64>,
+    c: faer::MatMut<'_, f64>,
+) {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::householder as hh;
+    let n = h.nrows();
+    if n < 2 {
+        return;
+    }
+    let basis = h.submatrix(1, 0, n - 1, n - 1);
+    let bs = householder.nrows();
+    let (nu, ny) = (b.ncols(), c.nrows());
+    let mut mem = MemBuffer::new(faer::dyn_stack::StackReq::any_of(&[
+        hh::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
+            n - 1,
+            bs,
+            nu,
+        ),
+        hh::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, ny),
+    ]));
+    hh::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
+        basis,
+        householder,
+        faer::Conj::No,
+        b.submatrix_mut(1, 0, n - 1, nu),
+        faer::Par::Seq,
+        MemStack::new(&mut mem),
+    );
+    hh::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+        basis,
+        householder,
+        faer::Conj::No,
+        c.submatrix_mut(0, 1, ny, n - 1),
+        faer::Par::Seq,
+        MemStack::new(&mut mem),
+    );
 }
 
 /// Reduces the column-major `n × n` matrix `h` to upper Hessenberg form, `h ← Pᵀ h P`, and,
