@@ -90,11 +90,12 @@
 //! original G at `z = e^{jθ}`, and θ = π (ν = ∞) and θ = 0 are candidates. The returned
 //! peak frequency is `θ/T` in rad/s, in `[0, π/T]`.
 //!
-//! **Eigenvalues.** The poles and the Hamiltonian's eigenvalues come from an unblocked
-//! Householder–Hessenberg reduction and LAPACK `dlahqr`'s Francis double-shift iteration
-//! (`crate::schur`, eigenvalues only: each sweep confined to the active window) up to
-//! order 32, which on the 2n × 2n Hamiltonians of small loops is several times cheaper
-//! than faer's general solver; larger matrices, and the (never observed) case that the
+//! **Eigenvalues.** The poles and the Hamiltonian's eigenvalues come from a
+//! Householder–Hessenberg reduction (unblocked below order 96, faer's above) and LAPACK
+//! `dlahqr`'s Francis double-shift iteration (`crate::schur`, eigenvalues only: each sweep
+//! confined to the active window) up to order 160 (`SMALL_EIG_MAX`), which on the 2n × 2n
+//! Hamiltonians of small loops is several times cheaper than faer's general solver and
+//! faster up to that order; larger matrices, and the (never observed) case that the
 //! iteration does not converge, go to faer. Badly scaled matrices are first rescaled by an
 //! exact power of two. The level tests of systems with up to 16 states take H(γ)'s
 //! eigenvalues from Van Loan's square-reduced method instead (`crate::square_reduced`):

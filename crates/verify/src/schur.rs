@@ -9,7 +9,8 @@
 //! `b c < 0` (a complex pair `a ± i √|b c|`), in LAPACK's standard form. faer 0.24 keeps
 //! its real Schur routines crate-private, so this module ports LAPACK's unblocked path:
 //! Householder reduction to Hessenberg form ([`hessenberg`], reflectors accumulated only
-//! when the Schur vectors are wanted), then one port of `dlahqr` ([`francis`]) with its
+//! when the Schur vectors are wanted; for eigenvalues only from order 96 faer's public
+//! `hessenberg_in_place`, which is faster there), then one port of `dlahqr` ([`francis`]) with its
 //! `WANTT`/`WANTZ` switch ([`Want`]): for the Schur form every sweep updates the full rows
 //! and columns of T and accumulates Z, and `dlanv2`'s rotation is applied to T and U; for
 //! eigenvalues only (the poles and Hamiltonians of `crate::hinf`) every sweep is confined
