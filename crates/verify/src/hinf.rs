@@ -306,14 +306,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 }
             };
             let mut candidates = vec![0.0, f64::INFINITY, 1.0];
-            let mut real_seeds = Vec::new();
             for p in pole_candidates(&poles, sys.nu(), sys.ny()) {
-                let seeds = if p.im > 0.0 {
-                    &mut candidates
-                } else {
-                    &mut real_seeds
-                };
-                seeds.push(resonance_frequency(p));
+                candidates.push(resonance_frequency(p));
             }
             let ham = Hamiltonian::new(
                 sys.a(),
@@ -328,11 +322,7 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 eval: &eval,
                 mid: mid_continuous,
             };
-            let seeds = Seeds {
-                first: candidates,
-                unless_dc: real_seeds,
-            };
-            let (value, peak, iterations) = level_set(&ham, &sampler, seeds, &poles, opts)?;
+            let (value, peak, iterations) = level_set(&ham, &sampler, candidates, &poles, opts)?;
             let at = peak.is_finite().then(|| Complex64::new(0.0, peak));
             Ok(HinfNorm {
                 value: refined_value(sys, value, at)?,
@@ -377,14 +367,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                     f64::INFINITY
                 });
             }
-            let mut real_seeds = Vec::new();
             for p in pole_candidates(&image_poles, sys.nu(), sys.ny()) {
-                let seeds = if p.im > 0.0 {
-                    &mut candidates
-                } else {
-                    &mut real_seeds
-                };
-                seeds.push(resonance_frequency(p));
+                candidates.push(resonance_frequency(p));
             }
             let sigma_dc = crate::freq::sigma_max_of(
                 &(0..dc.ncols())
@@ -408,16 +392,8 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
                 eval: &eval,
                 mid: mid_arc,
             };
-            let (value, nu, iterations) = level_set(
-                &ham,
-                &sampler,
-                Seeds {
-                    first: candidates,
-                    unless_dc: real_seeds,
-                },
-                &image_poles,
-                opts,
-            )?;
+            let (value, nu, iterations) =
+                level_set(&ham, &sampler, candidates, &image_poles, opts)?;
             let theta = theta_of(nu);
             let at = theta
                 .is_finite()
@@ -1137,26 +1113,24 @@ fn best_midpoint(crossings: &[f64], eval: &Sampler<'_>) -> Result<Option<(f64, f
 fn level_set(
     ham: &Hamiltonian,
     eval: &Sampler<'_>,
-    seeds: Seeds,
+    mut candidates: Vec<f64>,
     poles: &[Complex64],
     opts: &HinfNormOptions,
 ) -> Result<(f64, f64, usize)> {
+    // Every pole's seed, the real ones too: skipping a real pole's |p|/2 when the best
+    // other seed is at ω = 0 made the loops with five real poles and a peak at ω = 0
+    // (HF2D12–18) 17 → 12.5 µs, but a review found real-pole systems whose narrow peak
+    // near ω = 0 then went unseen (12 of 1214 at 3–94 % low before the odd-crossings rule
+    // of `two_step`, 2 at 2e-9 and 2e-8 low after it).
+    candidates.retain(|w| !w.is_nan());
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
     let mut best = (0.0_f64, 0.0_f64);
-    let evaluate = |mut candidates: Vec<f64>, best: &mut (f64, f64)| -> Result<()> {
-        candidates.retain(|w| !w.is_nan());
-        candidates.sort_by(f64::total_cmp);
-        candidates.dedup();
-        for &w in &candidates {
-            let s = (eval.eval)(w)?;
-            if s > best.0 {
-                *best = (s, w);
-            }
+    for &w in &candidates {
+        let s = (eval.eval)(w)?;
+        if s > best.0 {
+            best = (s, w);
         }
-        Ok(())
-    };
-    evaluate(seeds.first, &mut best)?;
-    if best.1 != 0.0 || best.0 == 0.0 {
-        evaluate(seeds.unless_dc, &mut best)?;
     }
     if best.0 == 0.0 {
         // A nonzero entry of G is p(s)/q(s) with deg p ≤ n, so G vanishing at more than
@@ -1216,20 +1190,6 @@ fn level_set(
         iterations += it;
     }
     Ok((value, peak, iterations))
-}
-
-/// The frequencies at which [`level_set`] evaluates σ_max for its first lower bound.
-struct Seeds {
-    /// 0, ∞, 1 and the resonant frequencies of the complex poles.
-    first: Vec<f64>,
-    /// The real poles' frequencies |p|/2 ([`resonance_frequency`]), evaluated only when
-    /// the best of `first` is not at ω = 0. A real pole's mode peaks at ω = 0, which is a
-    /// seed already; its own frequency helps where zeros lift the response above a
-    /// corner (DIS2's loop: σ(0) = 0.83, σ(1) = 0.92, the peak 0.973 at 2.56, the seed
-    /// at 2.89 gave 0.972). On the loops whose peak is at ω = 0 (HF2D12–18: five real
-    /// poles, an evaluation costing a microsecond with five inputs and seven outputs)
-    /// they were a third of the norm's time. Either way the level set bounds the rest.
-    unless_dc: Vec<f64>,
 }
 
 /// Rounds of [`polish`] and level-set restarts in [`level_set`].
@@ -1433,7 +1393,23 @@ fn two_step(
         }
         let gamma = best.0 * (1.0 + opts.rel_tol);
         iterations += 1;
-        let w = ham.crossings(gamma, best.1)?;
+        let mut w = ham.crossings(gamma, best.1)?;
+        // γ is above σ_max at both ends of the axis (0 and ∞ are seeds, and γ exceeds every
+        // evaluation), so in exact arithmetic the crossings come in pairs. An odd count
+        // means one was lost, usually the lower one of a pair whose eigenvalues ±iω sit
+        // next to 0, where the imaginary-axis test is tightest (a review's real-pole loop:
+        // crossings at 1.2e-8 and 0.076 around a peak at 1.3e-3, the first one lost, the
+        // norm returned as σ(0), 94 % low). The ends 0 and ∞ then close the unpaired
+        // intervals, so that their midpoints are evaluated too (test
+        // `an_unpaired_crossing_still_brackets_the_peak`).
+        if w.len() % 2 == 1 {
+            if w[0] > 0.0 {
+                w.insert(0, 0.0);
+            }
+            if w[w.len() - 1] < f64::INFINITY {
+                w.push(f64::INFINITY);
+            }
+        }
         let Some((s, m)) = best_midpoint(&w, eval)? else {
             break;
         };
@@ -1686,6 +1662,49 @@ mod tests {
         let normal = rand_distr::StandardNormal;
         let m = Mat::<f64>::from_fn(n, n, |_, _| normal.sample(rng));
         m.qr().compute_Q()
+    }
+
+    /// A review's loop with two real poles (−4.07e-4, −4.40e-3), σ(0) = 0.0247 and a
+    /// narrow peak 0.3903857769 (mpmath) at ω = 1.34e-3. From the lower bound σ(0), the
+    /// level test at σ(0)(1 + 1e-9) finds the crossing at 0.076 but loses the one at
+    /// 1.2e-8 (a pair ±iω next to 0, below the imaginary-axis test's floor): one crossing,
+    /// no interval, and the two-step iteration used to stop at σ(0), 94 % low. An odd
+    /// count now closes the interval with ω = 0.
+    #[test]
+    fn an_unpaired_crossing_still_brackets_the_peak() {
+        let sys = StateSpace::new(
+            mat![
+                [-0.0016402880915173594, 0.0018444989767615202],
+                [0.0018463944148679194, -0.0031686169277223]
+            ],
+            mat![[-0.8340148477823135], [-0.5517595581528653]],
+            mat![[-0.23684194758523586, 0.3545976877603605]],
+            Mat::zeros(1, 1),
+            TimeDomain::Continuous,
+        )
+        .unwrap();
+        let original = HessenbergRealisation::new(sys.a(), sys.b(), sys.c(), sys.d());
+        let eval = |w: f64| {
+            if w.is_finite() {
+                original.sigma_max(Complex64::new(0.0, w))
+            } else {
+                original.sigma_max_d()
+            }
+        };
+        let ham = Hamiltonian::new(sys.a(), sys.b(), sys.c(), sys.d(), 1e-6, 0.0);
+        let sampler = Sampler {
+            eval: &eval,
+            mid: mid_continuous,
+        };
+        let dc = eval(0.0).unwrap();
+        assert!((dc - 0.0246712).abs() < 1e-6);
+        let opts = HinfNormOptions::default();
+        let (value, peak, _) = two_step(&ham, &sampler, (dc, 0.0), &opts).unwrap();
+        approx::assert_relative_eq!(value, 0.3903857769, max_relative = 1e-8);
+        assert!((peak - 1.337e-3).abs() < 1e-5, "peak at {peak}");
+        // And the whole norm.
+        let h = hinf_norm(&sys, &opts).unwrap();
+        approx::assert_relative_eq!(h.value, 0.3903857769, max_relative = 1e-8);
     }
 
     #[test]
