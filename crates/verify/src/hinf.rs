@@ -90,6 +90,11 @@
 //! original G at `z = e^{jθ}`, and θ = π (ν = ∞) and θ = 0 are candidates. The returned
 //! peak frequency is `θ/T` in rad/s, in `[0, π/T]`.
 //!
+//! **Graded realisations.** A realisation whose A a diagonal balancing of the states
+//! (powers of two, exact) shrinks at least 100 times in ‖A‖_F is replaced by the balanced
+//! one before anything else (`balanced_realisation`): the evaluations' rounding grows with
+//! ‖A‖, and on a loop graded from 8e-9 to 2.3e7 it made the norm 62 % high.
+//!
 //! **Eigenvalues.** The poles and the Hamiltonian's eigenvalues come from a
 //! Householder–Hessenberg reduction (unblocked below order 96, faer's above) and LAPACK
 //! `dlahqr`'s Francis double-shift iteration (`crate::schur`, eigenvalues only: each sweep
@@ -268,6 +273,8 @@ pub struct HinfNorm {
 /// ```
 pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
     opts.validate()?;
+    let scaled = balanced_realisation(sys)?;
+    let sys = scaled.as_ref().unwrap_or(sys);
     let method = opts.method;
     if sys.nu() == 0 || sys.ny() == 0 {
         return Ok(HinfNorm {
@@ -407,6 +414,126 @@ pub fn hinf_norm(sys: &StateSpace, opts: &HinfNormOptions) -> Result<HinfNorm> {
         }
     }
 }
+
+/// `(D⁻¹AD, D⁻¹B, CD, D)` with D diagonal of powers of two, or `None` when D = I: the
+/// same transfer function exactly (a power of two scales without rounding), computed
+/// with the rounding of its own, smaller ‖A‖.
+///
+/// Why: the orthogonal Hessenberg reduction behind every evaluation of G(jω) mixes the
+/// scales of a graded A, and its error grows like ε‖A‖‖(jωI − A)⁻¹‖. On a review's
+/// 12-state loop with entries from 8e-9 to 2.3e7 and poles of modulus 0.5–7 the norm
+/// came out 12.088 against 7.48100043988 (mpmath), 62 % high; SLICOT's AB13DD with its
+/// own scaling gave 4.32. This is Parlett and Reinsch's balancing of the state indices of
+/// the system matrix [A, B; C, 0] (SLICOT TB01ID's idea, MATLAB's `prescale`): index k is
+/// scaled by 2^j with the 1-norms c of column k of [A; C] and r of row k of [A, B] (A
+/// off the diagonal) becoming c·2^j ≈ r·2^-j, where c + r falls by 5 %.
+fn balanced_realisation(sys: &StateSpace) -> Result<Option<StateSpace>> {
+    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    let (n, nu, ny) = (a.nrows(), b.ncols(), c.nrows());
+    let mut power = vec![0i32; n];
+    // 2^power[i], kept beside the powers (the exponent is at most 64 in magnitude).
+    let pow2 = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
+    let mut factor = vec![1.0f64; n];
+    let mut changed = false;
+    for _sweep in 0..BALANCE_SWEEPS {
+        let mut moved = false;
+        for k in 0..n {
+            let f = factor[k];
+            let mut col = 0.0;
+            let mut row = 0.0;
+            for i in 0..n {
+                if i != k {
+                    col += (a[(i, k)] * factor[i].recip()).abs();
+                    row += (a[(k, i)] * factor[i]).abs();
+                }
+            }
+            // c·f and r/f with the diagonal factor f of index k applied at the end (exact).
+            let (col, row) = (col * f, row / f);
+            let col = col + (0..ny).map(|i| (c[(i, k)] * f).abs()).sum::<f64>();
+            let row = row + (0..nu).map(|j| (b[(k, j)] / f).abs()).sum::<f64>();
+            if !(col > 0.0 && row > 0.0 && col.is_finite() && row.is_finite()) {
+                continue;
+            }
+            let e = ((((row / col).to_bits() >> 52) & 0x7ff) as i32) - 1023;
+            let j = (e + 1)
+                .div_euclid(2)
+                .clamp(-BALANCE_MAX_POWER - power[k], BALANCE_MAX_POWER - power[k]);
+            if j == 0 {
+                continue;
+            }
+            let g = pow2(j);
+            if col * g + row / g >= 0.95 * (col + row) {
+                continue;
+            }
+            power[k] += j;
+            factor[k] = pow2(power[k]);
+            moved = true;
+        }
+        changed |= moved;
+        if !moved {
+            break;
+        }
+    }
+    if !changed {
+        return Ok(None);
+    }
+    // Only a graded A is rescaled: elsewhere the given realisation is kept, with the
+    // rounding of the evaluations it had (on the benchmark's loops the balancing shrank
+    // ‖A‖_F by at most 2.6×, and on HF2D14's, whose σ_max is flat to 1e-10 over
+    // 0 ≤ ω ≤ 1, it moved the best evaluation away from ω = 0 and doubled the time).
+    // Squared norms relative to the largest entry, which cannot overflow.
+    let big = a.norm_max();
+    let inv: Vec<f64> = power.iter().map(|&p| pow2(-p)).collect();
+    let (mut given, mut scaled) = (0.0, 0.0);
+    for j in 0..n {
+        for i in 0..n {
+            let x = a[(i, j)] / big;
+            given += x * x;
+            let y = x * factor[j] * inv[i];
+            scaled += y * y;
+        }
+    }
+    if scaled * BALANCE_GAIN * BALANCE_GAIN > given {
+        return Ok(None);
+    }
+    let d = |i: usize| factor[i];
+    let ab = Mat::from_fn(n, n, |i, j| a[(i, j)] * (d(j) / d(i)));
+    let bb = Mat::from_fn(n, nu, |i, j| b[(i, j)] / d(i));
+    let cb = Mat::from_fn(ny, n, |i, j| c[(i, j)] * d(j));
+    // Exact unless an entry over- or underflows (a model near the ends of the exponent
+    // range): then the realisation as given.
+    let exact = |scaled: MatRef<'_, f64>, given: MatRef<'_, f64>| {
+        (0..given.ncols()).all(|j| {
+            (0..given.nrows()).all(|i| {
+                let (x, y) = (scaled[(i, j)], given[(i, j)]);
+                x.is_finite()
+                    && (x == 0.0) == (y == 0.0)
+                    && (y == 0.0 || x.abs() >= f64::MIN_POSITIVE)
+            })
+        })
+    };
+    if !(exact(ab.as_ref(), a) && exact(bb.as_ref(), b) && exact(cb.as_ref(), c)) {
+        return Ok(None);
+    }
+    Ok(Some(StateSpace::new(
+        ab,
+        bb,
+        cb,
+        sys.d().to_owned(),
+        sys.time(),
+    )?))
+}
+
+/// [`balanced_realisation`] applies only where it shrinks ‖A‖_F at least this many times
+/// (the review's graded loop: 1.5·10⁶ times).
+const BALANCE_GAIN: f64 = 100.0;
+
+/// Sweeps of [`balanced_realisation`] at most.
+const BALANCE_SWEEPS: usize = 12;
+
+/// The largest |power| of a state's factor in [`balanced_realisation`] (entries scale by at
+/// most 2^±128).
+const BALANCE_MAX_POWER: i32 = 64;
 
 /// The reported value: the level set's best evaluation, re-evaluated at its point `at`
 /// by [`crate::freq::refined_sigma_max`] where that is cheap

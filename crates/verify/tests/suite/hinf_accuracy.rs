@@ -106,16 +106,40 @@ fn a_pole_within_rounding_of_the_axis_gives_an_infinite_norm() {
     assert!(h.value.is_infinite(), "{}", h.value);
 }
 
-/// A graded loop (HF2D14's BRL loop: A_cl entries of 1e7, eigenvalues −2 to −29, peak at
-/// ω = 0) against its H∞ norm in 60-digit arithmetic (tests/data/hf2d14_loop.json): the
-/// Hessenberg evaluation alone was 2.1e-9 high there; the refined re-evaluation of the
-/// reported peak brings both methods within 5e-10, and within 1e-9 of AB13DD.
+/// A 12-state loop whose A is graded from 8e-9 to 2.3e7 (tests/data/graded_loop.json, a
+/// review's adversarial case) against its norm in 50-digit arithmetic: the Hessenberg
+/// evaluations of the realisation as given were 62 % high (12.088 against 7.4810), AB13DD
+/// as python-control calls it gave 4.32; the diagonally rescaled realisation
+/// (`balanced_realisation` in crates/verify/src/hinf.rs) gives the norm to 1e-10.
 #[test]
-fn a_graded_loop_matches_its_high_precision_norm() {
-    let doc: serde_json::Value =
-        serde_json::from_str(include_str!("../data/hf2d14_loop.json")).unwrap();
-    let rows = |key: &str| -> Vec<Vec<f64>> {
-        doc[key]
+fn a_strongly_graded_loop_is_rescaled_to_its_true_norm() {
+    let (sys, doc) = loop_from(include_str!("../data/graded_loop.json"));
+    let exact: f64 = doc["reference_hinf"].as_str().unwrap().parse().unwrap();
+    let peak: f64 = doc["reference_peak_frequency"]
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    for method in [HinfMethod::TwoStep, HinfMethod::Bisection] {
+        let h = hinf_norm(
+            &sys,
+            &HinfNormOptions {
+                method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        approx::assert_relative_eq!(h.value, exact, max_relative = 1e-10);
+        approx::assert_relative_eq!(h.peak_frequency, peak, max_relative = 1e-6);
+    }
+}
+
+/// The continuous-time system and the whole document of a test-data loop file (keys
+/// `A`, `B`, `C`, `D`).
+fn loop_from(text: &str) -> (StateSpace, serde_json::Value) {
+    let doc: serde_json::Value = serde_json::from_str(text).unwrap();
+    let mat = |key: &str| {
+        let r: Vec<Vec<f64>> = doc[key]
             .as_array()
             .unwrap()
             .iter()
@@ -126,10 +150,7 @@ fn a_graded_loop_matches_its_high_precision_norm() {
                     .map(|x| x.as_f64().unwrap())
                     .collect()
             })
-            .collect()
-    };
-    let mat = |key: &str| {
-        let r = rows(key);
+            .collect();
         faer::Mat::from_fn(r.len(), r[0].len(), |i, j| r[i][j])
     };
     let sys = StateSpace::new(
@@ -140,6 +161,16 @@ fn a_graded_loop_matches_its_high_precision_norm() {
         TimeDomain::Continuous,
     )
     .unwrap();
+    (sys, doc)
+}
+
+/// A graded loop (HF2D14's BRL loop: A_cl entries of 1e7, eigenvalues −2 to −29, peak at
+/// ω = 0) against its H∞ norm in 60-digit arithmetic (tests/data/hf2d14_loop.json): the
+/// Hessenberg evaluation alone was 2.1e-9 high there; the refined re-evaluation of the
+/// reported peak brings both methods within 5e-10, and within 1e-9 of AB13DD.
+#[test]
+fn a_graded_loop_matches_its_high_precision_norm() {
+    let (sys, doc) = loop_from(include_str!("../data/hf2d14_loop.json"));
     let exact: f64 = doc["reference_hinf"].as_str().unwrap().parse().unwrap();
     let ab13dd = doc["ab13dd_hinf"].as_f64().unwrap();
     for method in [HinfMethod::TwoStep, HinfMethod::Bisection] {
