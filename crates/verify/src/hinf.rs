@@ -454,17 +454,11 @@ fn balanced_realisation(sys: &StateSpace) -> Result<Option<StateSpace>> {
             if !(col > 0.0 && row > 0.0 && col.is_finite() && row.is_finite()) {
                 continue;
             }
-            let e = ((((row / col).to_bits() >> 52) & 0x7ff) as i32) - 1023;
-            let j = (e + 1)
-                .div_euclid(2)
-                .clamp(-BALANCE_MAX_POWER - power[k], BALANCE_MAX_POWER - power[k]);
-            if j == 0 {
+            let Some(j) =
+                crate::square_reduced::balance_power(col, row, power[k], BALANCE_MAX_POWER)
+            else {
                 continue;
-            }
-            let g = pow2(j);
-            if col * g + row / g >= 0.95 * (col + row) {
-                continue;
-            }
+            };
             power[k] += j;
             factor[k] = pow2(power[k]);
             moved = true;

@@ -284,19 +284,10 @@ pub(crate) fn symplectic_balance(a: &mut [f64], g: &mut [f64], q: &mut [f64], n:
             if !(c > 0.0 && r > 0.0 && c.is_finite() && r.is_finite()) {
                 continue;
             }
-            // c·2^j ≈ r·2^-j: j = ⌊(e + 1)/2⌋ for r/c in [2^e, 2^(e+1)), from its exponent
-            // bits (log2 was a tenth of this function's cost). An overflowing or vanishing
-            // quotient gives e = 1024 or −1023, which the clamp below bounds.
-            let e = ((((r / c).to_bits() >> 52) & 0x7ff) as i32) - 1023;
-            let j = (e + 1).div_euclid(2);
-            let j = j.clamp(-BALANCE_MAX_POWER - power[k], BALANCE_MAX_POWER - power[k]);
-            if j == 0 {
+            let Some(j) = balance_power(c, r, power[k], BALANCE_MAX_POWER) else {
                 continue;
-            }
+            };
             let f = pow2(j);
-            if c * f + r / f >= 0.95 * (c + r) {
-                continue;
-            }
             power[k] += j;
             changed = true;
             let fi = pow2(-j);
@@ -318,6 +309,23 @@ pub(crate) fn symplectic_balance(a: &mut [f64], g: &mut [f64], q: &mut [f64], n:
             break;
         }
     }
+}
+
+/// One step of Parlett and Reinsch's balancing for an index whose column and row norms
+/// (1-norms, positive and finite) are `c` and `r`: the power j of the factor 2^j with
+/// c·2^j ≈ r·2^-j, so that the index's total power `power + j` stays within ±`max`, or
+/// `None` when j = 0 or c + r would not fall by 5 % (LAPACK's `dgebal` rule).
+/// j = ⌊(e + 1)/2⌋ for r/c in [2^e, 2^(e+1)), from its exponent bits (log2 was a tenth of
+/// the balancing's cost); an overflowing or vanishing quotient gives e = 1024 or −1023,
+/// which the clamp bounds.
+pub(crate) fn balance_power(c: f64, r: f64, power: i32, max: i32) -> Option<i32> {
+    let e = ((((r / c).to_bits() >> 52) & 0x7ff) as i32) - 1023;
+    let j = (e + 1).div_euclid(2).clamp(-max - power, max - power);
+    if j == 0 {
+        return None;
+    }
+    let f = pow2(j);
+    (c * f + r / f < 0.95 * (c + r)).then_some(j)
 }
 
 /// Sweeps of [`symplectic_balance`] at most (it usually settles in two or three).

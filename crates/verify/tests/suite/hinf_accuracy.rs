@@ -120,18 +120,24 @@ fn a_strongly_graded_loop_is_rescaled_to_its_true_norm() {
         .unwrap()
         .parse()
         .unwrap();
-    for method in [HinfMethod::TwoStep, HinfMethod::Bisection] {
-        let h = hinf_norm(
-            &sys,
-            &HinfNormOptions {
-                method,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+    for h in by_both_methods(&sys) {
         approx::assert_relative_eq!(h.value, exact, max_relative = 1e-10);
         approx::assert_relative_eq!(h.peak_frequency, peak, max_relative = 1e-6);
     }
+}
+
+/// The norm of `sys` by the two-step method and by bisection, default options otherwise.
+fn by_both_methods(sys: &StateSpace) -> Vec<s2c_verify::HinfNorm> {
+    [HinfMethod::TwoStep, HinfMethod::Bisection]
+        .into_iter()
+        .map(|method| {
+            let opts = HinfNormOptions {
+                method,
+                ..Default::default()
+            };
+            hinf_norm(sys, &opts).unwrap()
+        })
+        .collect()
 }
 
 /// The continuous-time system and the whole document of a test-data loop file (keys
@@ -173,15 +179,7 @@ fn a_graded_loop_matches_its_high_precision_norm() {
     let (sys, doc) = loop_from(include_str!("../data/hf2d14_loop.json"));
     let exact: f64 = doc["reference_hinf"].as_str().unwrap().parse().unwrap();
     let ab13dd = doc["ab13dd_hinf"].as_f64().unwrap();
-    for method in [HinfMethod::TwoStep, HinfMethod::Bisection] {
-        let h = hinf_norm(
-            &sys,
-            &HinfNormOptions {
-                method,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+    for h in by_both_methods(&sys) {
         approx::assert_relative_eq!(h.value, exact, max_relative = 5e-10);
         approx::assert_relative_eq!(h.value, ab13dd, max_relative = 1e-9);
     }
