@@ -84,14 +84,12 @@ impl HessenbergRealisation {
                 bt.as_mut(),
                 ct.as_mut(),
             );
-            for j in 0..n {
-                for i in j + 2..n {
-                    h[(i, j)] = 0.0;
-                }
-            }
+            crate::schur::clear_below_subdiagonal(h.as_mut());
         }
         let mut v = vec![0.0; n];
-        for k in 0..if faer_path { 0 } else { n.saturating_sub(2) } {
+        // The column-scaled loop, when faer's reduction did not run.
+        let steps = if faer_path { 0 } else { n.saturating_sub(2) };
+        for k in 0..steps {
             // Householder vector v that maps h[k+1.., k] onto a multiple of e1. The column
             // is scaled by its largest magnitude first: Σh² overflows for entries ≳ 1e154
             // (and underflows for tiny ones), while the reflector I − τvvᵀ does not depend
@@ -448,7 +446,7 @@ pub(crate) fn sigma_max_of(g: &[Complex64], ny: usize, nu: usize) -> Result<f64>
     let biased = ((scale.to_bits() >> 52) & 0x7ff) as i32;
     let e = biased - 1023;
     let (inv, scale) = if biased > 0 && (-1000..=1000).contains(&e) {
-        let pow2 = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
+        let pow2 = crate::square_reduced::pow2;
         (pow2(-e), pow2(e))
     } else {
         (0.0, scale)

@@ -162,7 +162,7 @@ use crate::error::{Result, VerifyError};
 use crate::freq::HessenbergRealisation;
 use crate::schur::eigenvalues_only;
 use crate::square_reduced::{
-    balanced_norm, balancing_power, hamiltonian_half_spectrum, is_trusted, symplectic_balance,
+    above_floor, balanced_norm, balancing_power, hamiltonian_half_spectrum, symplectic_balance,
     TRUSTED_MIN,
 };
 
@@ -431,8 +431,8 @@ fn balanced_realisation(sys: &StateSpace) -> Result<Option<StateSpace>> {
     let (a, b, c) = (sys.a(), sys.b(), sys.c());
     let (n, nu, ny) = (a.nrows(), b.ncols(), c.nrows());
     let mut power = vec![0i32; n];
-    // 2^power[i], kept beside the powers (the exponent is at most 64 in magnitude).
-    let pow2 = |k: i32| f64::from_bits(((1023 + k) as u64) << 52);
+    // 2^power[i], kept beside the powers.
+    let pow2 = crate::square_reduced::pow2;
     let mut factor = vec![1.0f64; n];
     let mut changed = false;
     for _sweep in 0..BALANCE_SWEEPS {
@@ -774,7 +774,7 @@ struct Hamiltonian<'a> {
     /// ‖A‖_F, the absolute floor of the imaginary-axis test.
     scale: f64,
     /// The smallest |p| of A's real poles and of its complex ones: where either is below
-    /// the square-reduced method's trusted range (`square_reduced::is_trusted`), so
+    /// the square-reduced method's trusted range (`square_reduced::above_floor`), so
     /// usually is an eigenvalue of H(γ), that method is not tried (it would decline after
     /// its reduction).
     slowest_pole: [f64; 2],
@@ -821,8 +821,8 @@ impl<'a> Hamiltonian<'a> {
     /// that size.
     fn slow_pole(&self, size: f64) -> bool {
         let [real, complex] = self.slowest_pole;
-        !(is_trusted(&[Complex64::new(real, 0.0)], 0, size)
-            && is_trusted(&[Complex64::new(0.0, complex)], 0, size))
+        !(above_floor(Complex64::new(real, 0.0), size)
+            && above_floor(Complex64::new(0.0, complex), size))
     }
 
     /// H(γ) for γ > σ_max(D).
@@ -1595,14 +1595,6 @@ mod tests {
     use super::*;
     use faer::mat;
 
-    /// Two lightly damped modes whose peaks differ by k·1e-9 relative, the slow one at
-    /// ω₁ ≪ ‖H‖ the higher (a review's reproduction), with B·s and C/s for s = 1, 1e-2,
-    /// 1e2: the best seed is the fast peak, the level test's crossings of the slow one lie
-    /// below the square-reduced method's trusted range, and the norm must still be the
-    /// slow peak to rel_tol. The reference is the peak of the transfer function written out
-    /// by hand, maximised by golden sections. An earlier refinement of small eigenvalues by
-    /// inverse iteration returned values down to 1e-5 below it (s = 1); the unstructured
-    /// solver on the unbalanced Hamiltonian did so at s = 1e2.
     /// The weight of the slow mode's second state in C of [`two_modes`].
     const C01: f64 = 0.3;
 
@@ -1685,6 +1677,14 @@ mod tests {
         (b2, p1, p2)
     }
 
+    /// Two lightly damped modes whose peaks differ by k·1e-9 relative, the slow one at
+    /// ω₁ ≪ ‖H‖ the higher (a review's reproduction), with B·s and C/s for s = 1, 1e-2,
+    /// 1e2: the best seed is the fast peak, the level test's crossings of the slow one lie
+    /// below the square-reduced method's trusted range, and the norm must still be the
+    /// slow peak to rel_tol. The reference is the peak of the transfer function written out
+    /// by hand, maximised by golden sections. An earlier refinement of small eigenvalues by
+    /// inverse iteration returned values down to 1e-5 below it (s = 1); the unstructured
+    /// solver on the unbalanced Hamiltonian did so at s = 1e2.
     #[test]
     fn a_slow_peak_just_above_a_fast_one_is_not_missed() {
         let (w2, z2) = (5000.0, 0.01);

@@ -10,8 +10,8 @@
 //! its real Schur routines crate-private, so this module ports LAPACK's unblocked path:
 //! Householder reduction to Hessenberg form ([`hessenberg`], reflectors accumulated only
 //! when the Schur vectors are wanted; for eigenvalues only from order 96 faer's public
-//! `hessenberg_in_place`, which is faster there), then one port of `dlahqr` ([`francis`]) with its
-//! `WANTT`/`WANTZ` switch ([`Want`]): for the Schur form every sweep updates the full rows
+//! `hessenberg_in_place`, which is faster there), then one port of `dlahqr` ([`francis`])
+//! with its `WANTT`/`WANTZ` switch ([`Want`]): for the Schur form every sweep updates the full rows
 //! and columns of T and accumulates Z, and `dlanv2`'s rotation is applied to T and U; for
 //! eigenvalues only (the poles and Hamiltonians of `crate::hinf`) every sweep is confined
 //! to the active diagonal window. The Schur form costs about 25n³ flops (Golub–Van Loan
@@ -89,11 +89,7 @@ pub(crate) fn schur_columns(a: MatRef<'_, f64>) -> Result<SchurColumns, usize> {
     }
     hessenberg(&mut h, Some(&mut z), n);
     let eigenvalues = francis(&mut h, n, Want::Schur(&mut z))?;
-    for j in 0..n {
-        for i in j + 2..n {
-            h[i + j * n] = 0.0;
-        }
-    }
+    clear_below_subdiagonal(faer::MatMut::from_column_major_slice_mut(&mut h, n, n));
     Ok((h, z, eigenvalues))
 }
 
@@ -132,10 +128,18 @@ pub(crate) const FAER_HESSENBERG_MIN: usize = 96;
 /// subdiagonal replaced by zeros (the Francis iteration reads the Hessenberg band only, and
 /// exact zeros below it keep that so).
 fn faer_hessenberg(h: &mut [f64], n: usize) {
-    faer_hessenberg_reflectors(faer::MatMut::from_column_major_slice_mut(h, n, n));
+    let mut h = faer::MatMut::from_column_major_slice_mut(h, n, n);
+    faer_hessenberg_reflectors(h.as_mut());
+    clear_below_subdiagonal(h);
+}
+
+/// Exact zeros below the subdiagonal of the square `h` (what the reductions leave there is
+/// reflector data or rounding, and the callers read the Hessenberg band only).
+pub(crate) fn clear_below_subdiagonal(mut h: faer::MatMut<'_, f64>) {
+    let n = h.nrows();
     for j in 0..n {
         for i in j + 2..n {
-            h[i + j * n] = 0.0;
+            h[(i, j)] = 0.0;
         }
     }
 }

@@ -208,11 +208,10 @@ pub(crate) fn hamiltonian_half_spectrum(
 /// perturbation: they keep the stricter [`TRUSTED_MIN`].
 pub(crate) fn is_trusted(lambda: &[Complex64], i: usize, size: f64) -> bool {
     let l = lambda[i];
-    let r = l.norm();
-    if r > TRUSTED_MIN * size {
+    if l.norm() > TRUSTED_MIN * size {
         return true;
     }
-    if !(l.im == 0.0 && r > REAL_TRUSTED_MIN * size) {
+    if !above_floor(l, size) {
         return false;
     }
     let mu = l * l;
@@ -220,6 +219,17 @@ pub(crate) fn is_trusted(lambda: &[Complex64], i: usize, size: f64) -> bool {
         .iter()
         .enumerate()
         .all(|(j, x)| j == i || (x * x - mu).norm() > mu.norm())
+}
+
+/// Whether λ is above [`is_trusted`]'s floor for its kind: |λ| > [`TRUSTED_MIN`]·size, or
+/// for a real λ |λ| > [`REAL_TRUSTED_MIN`]·size (the gap condition aside).
+pub(crate) fn above_floor(lambda: Complex64, size: f64) -> bool {
+    let floor = if lambda.im == 0.0 {
+        REAL_TRUSTED_MIN
+    } else {
+        TRUSTED_MIN
+    };
+    lambda.norm() > floor * size
 }
 
 /// The trusted floor of [`is_trusted`] for a real λ.
@@ -345,7 +355,7 @@ fn frobenius(m: &[f64]) -> f64 {
 }
 
 /// 2^k, exact wherever it is a normal number (by its bits for −1022 ≤ k ≤ 1023).
-fn pow2(k: i32) -> f64 {
+pub(crate) fn pow2(k: i32) -> f64 {
     if (-1022..=1023).contains(&k) {
         // The normal number with a zero mantissa and exponent k, exact.
         f64::from_bits(((1023 + k) as u64) << 52)
